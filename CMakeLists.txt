@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(conav VERSION 0.1.0 DESCRIPTION "Human-robot co-navigation with haptic guidance"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Planning and the study are compute-bound; tests run optimised too (checks stay on).
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(CONAV_BUILD_TESTS "Build the unit and integration tests" ON)
+option(CONAV_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# Warnings as errors on our own code only: generated code links this target never.
+add_library(conav_warnings INTERFACE)
+add_library(conav::warnings ALIAS conav_warnings)
+target_compile_options(conav_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Werror)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# OMPL's config gives variables only, and OMPL_LIBRARIES names Boost libraries that exist
+# only with extra -dev packages; libompl.so (its first entry) is all we link.
+find_package(ompl REQUIRED)
+list(GET OMPL_LIBRARIES 0 CONAV_OMPL_LIBRARY)
+add_library(conav_ompl INTERFACE)
+add_library(conav::ompl ALIAS conav_ompl)
+target_include_directories(conav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(conav_ompl INTERFACE ${CONAV_OMPL_LIBRARY} Eigen3::Eigen)
+
+add_subdirectory(server)
+
+if(CONAV_BUILD_TESTS OR CONAV_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

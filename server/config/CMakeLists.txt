@@ -1,0 +1,8 @@
+# Reading config and map files (YAML) into the core's plain structs. Only mains call it.
+add_library(conav_config
+  map_yaml.cc
+  pose_text.cc
+)
+add_library(conav::config ALIAS conav_config)
+target_include_directories(conav_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(conav_config PUBLIC conav::geometry PRIVATE yaml-cpp conav::warnings)

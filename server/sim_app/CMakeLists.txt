@@ -1,0 +1,7 @@
+# conav-sim: the offline tool (plan now; the guidance study joins it later).
+add_executable(conav-sim
+  main.cc
+  plan_command.cc
+)
+target_link_libraries(conav-sim PRIVATE conav::planning conav::config conav::report CLI11::CLI11
+                      conav::warnings)

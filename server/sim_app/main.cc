@@ -1,0 +1,33 @@
+// conav-sim: plan trees offline, draw them, export them.
+#include <cstdio>
+#include <exception>
+
+#include <ompl/util/Console.h>
+#include <CLI/CLI.hpp>
+
+#include "server/sim_app/plan_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav-sim: offline planning for human-robot co-navigation"};
+  app.require_subcommand(1);
+  conav::sim_app::PlanOptions plan_options;
+  CLI::App* plan = conav::sim_app::add_plan_command(app, plan_options);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-sim: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines are noise here.
+  try {
+    if (plan->parsed()) return conav::sim_app::run_plan(plan_options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-sim: error: %s\n", e.what());
+    return 2;
+  }
+  return 2;
+}
