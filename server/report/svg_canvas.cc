@@ -8,7 +8,7 @@ namespace conav::report {
 SvgCanvas::SvgCanvas(const geometry::Bounds& world, double pixels_per_m, double margin_px)
     : world_(world), scale_(pixels_per_m), margin_(margin_px) {
   body_.setf(std::ios::fixed);
-  body_.precision(2);
+  body_.precision(1);  // A tenth of a pixel is finer than any screen shows.
 }
 
 double SvgCanvas::px(double x_m) const { return margin_ + (x_m - world_.x_min) * scale_; }

@@ -11,6 +11,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "server/core/common/check.h"
+#include "server/core/planning/ompl_problem.h"
 
 namespace conav::planning {
 
@@ -22,9 +23,11 @@ namespace {
 /// Pseudo-id standing for the pose being queried, so neighbour queries need no tree node.
 constexpr NodeId kQueryId = kNoNode - 1;
 
-Pose2 to_pose(const ob::State* state) {
-  const auto* s = state->as<ob::SE2StateSpace::StateType>();
-  return Pose2{s->getX(), s->getY(), s->getYaw()};
+/// Writes a pose into an SE(2) state.
+void set_state(ob::State* state, const Pose2& p) {
+  auto* se2 = state->as<ob::SE2StateSpace::StateType>();
+  se2->setXY(p.x, p.y);
+  se2->setYaw(p.theta);
 }
 
 }  // namespace
@@ -208,10 +211,7 @@ ob::PlannerStatus BackwardRrtStar::solve(const ob::PlannerTerminationCondition& 
   auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
   for (NodeId id : tree_->branch(start_node_)) {
     ob::State* s = si_->allocState();
-    auto* se2 = s->as<ob::SE2StateSpace::StateType>();
-    const Pose2& p = tree_->node(id).pose;
-    se2->setXY(p.x, p.y);
-    se2->setYaw(p.theta);
+    set_state(s, tree_->node(id).pose);
     path->append(s);
     si_->freeState(s);
   }
@@ -228,10 +228,7 @@ void BackwardRrtStar::getPlannerData(ob::PlannerData& data) const {
   states.reserve(tree_->size());
   for (NodeId id = 0; id < tree_->size(); ++id) {
     ob::State* s = si_->allocState();
-    auto* se2 = s->as<ob::SE2StateSpace::StateType>();
-    const Pose2& p = tree_->node(id).pose;
-    se2->setXY(p.x, p.y);
-    se2->setYaw(p.theta);
+    set_state(s, tree_->node(id).pose);
     states.push_back(s);
     if (id == tree_->root()) {
       index[id] = data.addGoalVertex(ob::PlannerDataVertex(s));

@@ -97,11 +97,8 @@ SteerOutcome SteeringLaw::steer(const Pose2& from, const Pose2& to, std::vector<
   outcome.reached = true;
   outcome.position_error_m = r;
   outcome.heading_error_rad = std::abs(wrap_angle(p.theta - to.theta));
-  if (out.size() == 1) {
-    out.push_back(to);  // Already within tolerance: the edge is the jump to the target.
-  } else {
-    out.back() = to;
-  }
+  // Close the remaining gap (< tolerance_m) so that consecutive edges join exactly.
+  if (!(out.back() == to)) out.push_back(to);
   return outcome;
 }
 

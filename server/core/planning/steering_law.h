@@ -68,9 +68,10 @@ class SteeringLaw {
                           double max_speed_mps) const;
 
   /// Integrates the law from `from` toward `to` in arcs of step_m (exact constant-curvature
-  /// arcs), writing the poses into `out` (cleared first): out.front() == from. When the target
-  /// is reached, the last integrated point (within tolerance_m) is replaced by `to` itself, so
-  /// consecutive edges join exactly. `out` keeps its capacity, so reuse it to avoid allocation.
+  /// arcs), writing the poses into `out` (cleared first): out.front() == from, and consecutive
+  /// points are at most step_m apart. When the target is reached, `to` itself is appended after
+  /// the last integrated point (which is within tolerance_m of it), so consecutive edges join
+  /// exactly. `out` keeps its capacity: reuse it to avoid allocation.
   SteerOutcome steer(const geometry::Pose2& from, const geometry::Pose2& to,
                      std::vector<geometry::Pose2>& out) const;
 

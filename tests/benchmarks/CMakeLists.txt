@@ -1,0 +1,5 @@
+# Google Benchmark targets: built with everything, run by hand (never timed in tests).
+find_package(benchmark REQUIRED)
+add_executable(conav_planning_bench planning_bench.cc)
+target_link_libraries(conav_planning_bench PRIVATE conav::planning conav::ompl
+                      benchmark::benchmark benchmark::benchmark_main conav::warnings)
