@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <exception>
 
-#include <ompl/util/Console.h>
 #include <CLI/CLI.hpp>
 
+#include "server/core/planning/plan_tree.h"
 #include "server/sim_app/plan_command.h"
 
 int main(int argc, char** argv) {
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "conav-sim: error: %s (see --help)\n", e.what());
     return 2;
   }
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // OMPL's info lines are noise here.
+  conav::planning::silence_planner_info_logs();
   try {
     if (plan->parsed()) return conav::sim_app::run_plan(plan_options);
   } catch (const std::exception& e) {

@@ -14,6 +14,9 @@ add_library(conav_planning
 )
 add_library(conav::planning ALIAS conav_planning)
 target_include_directories(conav_planning PUBLIC ${PROJECT_SOURCE_DIR})
+# OMPL stays PRIVATE: only backward_rrt_star.h and ompl_problem.h expose it, and whoever
+# includes those links conav::ompl itself. The rest (trees, paths, the metric) is OMPL-free,
+# so the guidance library cannot include OMPL even by accident.
 target_link_libraries(conav_planning
-  PUBLIC conav::geometry conav::ompl
-  PRIVATE nanoflann::nanoflann conav::warnings)
+  PUBLIC conav::geometry
+  PRIVATE conav::ompl nanoflann::nanoflann conav::warnings)

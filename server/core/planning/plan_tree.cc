@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <ompl/util/Console.h>
+
 #include "server/core/common/check.h"
 #include "server/core/planning/backward_rrt_star.h"
 #include "server/core/planning/ompl_problem.h"
@@ -35,5 +37,7 @@ PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& pa
   result.tree = std::make_shared<const PlannedTree>(std::move(*tree), start);
   return result;
 }
+
+void silence_planner_info_logs() { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); }
 
 }  // namespace conav::planning

@@ -28,4 +28,8 @@ struct PlanResult {
 ///   validate_scenario() with params.clearance_m (the message says which check failed).
 PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& params);
 
+/// Limits OMPL's console output to warnings and errors, process-wide: its info lines (one per
+/// planner set-up) are noise in tools and servers.
+void silence_planner_info_logs();
+
 }  // namespace conav::planning
