@@ -1,0 +1,82 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "server/core/geometry/pose2.h"
+#include "server/core/guidance/cbf_filter.h"
+#include "server/core/guidance/guidance_params.h"
+#include "server/core/guidance/haptic_split.h"
+#include "server/core/guidance/obstacle.h"
+#include "server/core/guidance/path_tracker.h"
+
+namespace conav::guidance {
+
+/// One guidance step's input: the robot's state and the pilot's command, map frame.
+struct GuidanceInput {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0;
+  /// The pilot's command u_ref as a planar velocity (a unicycle's (v, omega) at heading theta
+  /// enters as v [cos theta, sin theta]).
+  Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
+};
+
+/// Everything one step of Algorithm 1 found.
+struct GuidanceOutput {
+  /// F of eq. (9) (or (11) in kClfOnly), N; 0 when u_ref = 0 (line 8), at the goal, or on
+  /// rejected input.
+  Eigen::Vector2d force_n = Eigen::Vector2d::Zero();
+  /// The same disagreement without line 8: k_f (u_target - u_ref). What a pilot who is not
+  /// braking feels; equal to force_n whenever u_ref != 0.
+  Eigen::Vector2d raw_force_n = Eigen::Vector2d::Zero();
+  HapticForce haptic;  ///< force_n split onto the stylus axes.
+  Eigen::Vector2d u_clf_mps = Eigen::Vector2d::Zero();
+  /// u_cbf of eq. (8); equals u_clf in kClfOnly (no QP is solved there).
+  Eigen::Vector2d u_cbf_mps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();  ///< x_tg (x_f in kDirect).
+  planning::NodeId path_id = planning::kNoNode;           ///< First node of P; kNoNode in kDirect.
+  double distance_to_path_m = 0.0;
+  double min_barrier_m2 = 0.0;  ///< min_i h_i(x); +infinity without obstacles.
+  std::uint8_t num_active = 0;  ///< Active CBF constraints (obstacle index or speed limit).
+  std::array<std::uint32_t, 2> active{};
+  CbfOutcome cbf_outcome = CbfOutcome::kSolved;
+  bool new_path = false;       ///< Algorithm 3 offered another path this step.
+  bool qp_infeasible = false;  ///< cbf_outcome != kSolved.
+  bool at_goal = false;        ///< |x - x_f| < epsilon: Algorithm 1 is done.
+  bool zero_command = false;   ///< u_ref = 0: no force (line 8).
+  bool invalid_input = false;  ///< Non-finite input: nothing computed, zero force.
+};
+
+/// Algorithm 1 (haptic feedback generation) for one session: keeps the suggested path and
+/// the CBF's buffers, and turns each (state, command, obstacles) into one force. The tree is
+/// shared and immutable; a Guidance is used by one thread at a time. step() allocates nothing
+/// and never throws.
+class Guidance {
+ public:
+  /// `tree` must hold a path from the start unless params.mode is kDirect (then it may be
+  /// null). `expected_obstacles` sizes the CBF's buffers.
+  /// @throws std::invalid_argument for invalid params, a missing tree or one without a path.
+  Guidance(const GuidanceParams& params, std::shared_ptr<const planning::PlannedTree> tree,
+           const geometry::Pose2& goal, std::size_t expected_obstacles = 64);
+
+  /// One pass of Algorithm 1's loop, lines 3-12. `obstacles` is every obstacle the CBF must
+  /// respect (the map's and the dynamic ones).
+  GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles);
+
+  const GuidanceParams& params() const { return params_; }
+  /// The path tracker; nullptr in kDirect.
+  const PathTracker* tracker() const { return tracker_ ? &*tracker_ : nullptr; }
+
+ private:
+  GuidanceParams params_;
+  Eigen::Vector2d goal_;
+  std::optional<PathTracker> tracker_;
+  CbfFilter cbf_;
+};
+
+}  // namespace conav::guidance

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstddef>
+#include <string_view>
+
+#include "server/core/guidance/cbf_filter.h"
+
+namespace conav::guidance {
+
+/// Which controller the force comes from.
+enum class GuidanceMode {
+  kClfCbf,   ///< RRT* + CLF + CBF: F = k_f (u_cbf - u_ref), seed eq. (9). The product.
+  kClfOnly,  ///< RRT* + CLF only: F = k_f (u_clf - u_ref), seed eq. (11). The seed's baseline.
+  kDirect,   ///< CLF-CBF toward x_f with no tree: the seed's Fig. 2 foil (local minima).
+};
+
+/// "clf-cbf", "clf", "direct".
+std::string_view to_string(GuidanceMode mode);
+/// @throws std::invalid_argument for any other name, listing the known ones.
+GuidanceMode parse_guidance_mode(std::string_view name);
+
+/// Constants of Algorithm 1 and eq. (5)-(11). Units in the names; ranges in validate().
+struct GuidanceParams {
+  GuidanceMode mode = GuidanceMode::kClfCbf;
+  /// Force gain k_f of eq. (9) (N per m/s). > 0.
+  double k_f = 10.0;
+  /// CLF decay rate p of eq. (2)/(6) (1/s). > 0.
+  double p = 1.6;
+  /// CBF-QP of eq. (8), including U (the speed limit shared with the CLF).
+  CbfParams cbf;
+  /// Algorithm 2's lookahead c, in path points (the path's spacing is the planner's step).
+  std::size_t lookahead_points = 20;
+  /// Algorithm 2's d_max: farther than this from P and the pilot has rejected it (m). > 0.
+  double d_max_m = 0.6;
+  /// Algorithm 1's epsilon: at the goal when |x - x_f| < this (m). > 0.
+  double goal_tolerance_m = 0.15;
+  /// Algorithm 1, line 8: a command no faster than this is "u_ref = 0" (m/s). >= 0.
+  double zero_command_mps = 1e-6;
+  /// Haptic split gains k_v (N/N) and k_omega (N/rad) of seed §IV-B. > 0.
+  double k_v = 1.0;
+  double k_omega = 1.0;
+};
+
+/// @throws std::invalid_argument naming the first parameter outside its range.
+void validate(const GuidanceParams& params);
+
+}  // namespace conav::guidance

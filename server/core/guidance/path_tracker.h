@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "server/core/guidance/tree_path.h"
+#include "server/core/planning/planned_tree.h"
+
+namespace conav::guidance {
+
+/// Algorithm 3 on the tree's edge-point index: the node whose edge passes nearest to `x`, if
+/// that edge comes strictly closer than `d_curr_m`; otherwise kNoNode ("no closer branch: keep
+/// the current path"). Logarithmic in the number of edge points.
+///
+/// Strictly closer, as the seed's text says ("no paths in T that are closer to the robot than
+/// d_curr"); its pseudo-code's `d <= d_curr` would also accept the current path's own edges
+/// and branches that merely join it at the nearest point, at exactly d_curr, and report them
+/// as new paths.
+planning::NodeId find_new_branch(const planning::PlannedTree& tree, const Eigen::Vector2d& x,
+                                 double d_curr_m);
+
+/// Algorithm 3's loop (lines 2-11) as a scan of every edge of the tree, with the same strict
+/// comparison (ties keep the lowest id). Linear in the tree: the test oracle and benchmark
+/// baseline.
+planning::NodeId find_new_branch_by_scan(const planning::Tree& tree, const Eigen::Vector2d& x,
+                                         double d_curr_m);
+
+/// Where Algorithm 2 put the temporary goal.
+struct TempGoal {
+  Eigen::Vector2d point_m = Eigen::Vector2d::Zero();
+  double distance_to_path_m = 0.0;               ///< d_path, before any path switch.
+  bool new_path = false;                         ///< Algorithm 3 replaced P this step.
+  planning::NodeId path_id = planning::kNoNode;  ///< First node of the current P.
+  std::size_t nearest_index = 0;                 ///< i_near on the (possibly new) P.
+};
+
+/// Algorithm 2 (getTempGoal) over a shared, immutable tree: keeps the suggested path P, the
+/// lookahead c (polyline points) and the rejection distance d_max. Starts on the planner's
+/// path from x(t0). Allocates nothing per update.
+class PathTracker {
+ public:
+  /// @throws std::invalid_argument when the tree is null or has no path, or d_max <= 0.
+  PathTracker(std::shared_ptr<const planning::PlannedTree> tree, std::size_t lookahead_points,
+              double d_max_m);
+
+  /// One call per guidance step.
+  TempGoal update(const Eigen::Vector2d& x);
+
+  /// Back to the planner's path.
+  void reset();
+
+  const TreePath& path() const { return path_; }
+  const planning::PlannedTree& tree() const { return *tree_; }
+
+ private:
+  std::shared_ptr<const planning::PlannedTree> tree_;
+  std::size_t lookahead_;
+  double d_max_m_;
+  TreePath path_;
+};
+
+}  // namespace conav::guidance

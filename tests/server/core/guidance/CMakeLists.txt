@@ -1,0 +1,10 @@
+conav_add_test(conav_guidance_test
+  SOURCES
+    cbf_filter_test.cc
+    clf_test.cc
+    guidance_test.cc
+    haptic_split_test.cc
+    path_tracker_test.cc
+    qp2d_test.cc
+    tree_path_test.cc
+  LIBS conav::guidance)

@@ -1,0 +1,165 @@
+#include "server/core/guidance/guidance.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "server/core/planning/plan_tree.h"
+
+// Counts heap allocations while enabled, to check that a guidance step makes none.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace conav::guidance {
+namespace {
+
+struct World {
+  geometry::Scenario scenario = geometry::builtin_scenario("default");
+  std::shared_ptr<const planning::PlannedTree> tree;
+  std::vector<MovingCircle> obstacles;
+
+  World() {
+    planning::silence_planner_info_logs();
+    planning::PlannerParams p;
+    p.max_nodes = 1500;
+    tree = planning::plan_tree(scenario, p).tree;
+    for (const auto& c : scenario.map.obstacles)
+      obstacles.push_back({c.center, c.radius_m, {0, 0}});
+  }
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+GuidanceInput at_start(const Eigen::Vector2d& u_ref) {
+  const auto& s = world().scenario.start;
+  return GuidanceInput{s.position(), s.theta, u_ref};
+}
+
+TEST(GuidanceTest, ZeroCommandGivesZeroForce) {
+  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+  const GuidanceOutput out = g.step(at_start({0, 0}), world().obstacles);
+  EXPECT_TRUE(out.zero_command);
+  EXPECT_EQ(out.force_n, Eigen::Vector2d::Zero());
+  EXPECT_EQ(out.haptic.linear_n, 0.0);
+  EXPECT_EQ(out.haptic.angular_n, 0.0);
+  // The guidance itself was still computed: a pilot who lets go is pulled the right way.
+  EXPECT_GT(out.u_cbf_mps.norm(), 0.1);
+  EXPECT_TRUE(out.raw_force_n.isApprox(GuidanceParams{}.k_f * out.u_cbf_mps));
+}
+
+TEST(GuidanceTest, ForceIsGainTimesDisagreementWithTheSafeInput) {
+  GuidanceParams p;
+  Guidance g(p, world().tree, world().scenario.goal);
+  const Eigen::Vector2d u_ref(0.1, -0.4);
+  const GuidanceOutput out = g.step(at_start(u_ref), world().obstacles);
+  EXPECT_FALSE(out.zero_command);
+  EXPECT_TRUE(out.force_n.isApprox(p.k_f * (out.u_cbf_mps - u_ref)));
+  EXPECT_EQ(out.path_id, world().tree->start_node());
+  EXPECT_LE(out.u_cbf_mps.norm(), p.cbf.max_speed_mps + 1e-9);
+  // The temp goal is on the path, ahead of the robot, toward the goal.
+  EXPECT_GT(out.temp_goal_m.x(), world().scenario.start.x);
+  const HapticForce h = split_force(out.force_n, world().scenario.start.theta, p.k_v, p.k_omega);
+  EXPECT_EQ(out.haptic.linear_n, h.linear_n);
+  EXPECT_EQ(out.haptic.angular_n, h.angular_n);
+}
+
+TEST(GuidanceTest, ClfOnlyBaselineUsesTheClfInput) {
+  GuidanceParams p;
+  p.mode = GuidanceMode::kClfOnly;
+  Guidance g(p, world().tree, world().scenario.goal);
+  const Eigen::Vector2d u_ref(0.3, 0.0);
+  const GuidanceOutput out = g.step(at_start(u_ref), world().obstacles);
+  EXPECT_EQ(out.u_cbf_mps, out.u_clf_mps);
+  EXPECT_TRUE(out.force_n.isApprox(p.k_f * (out.u_clf_mps - u_ref)));
+  EXPECT_EQ(out.num_active, 0);
+}
+
+TEST(GuidanceTest, CbfDeflectsAClfInputThatRunsIntoAnObstacle) {
+  GuidanceParams p;
+  p.mode = GuidanceMode::kDirect;
+  Guidance g(p, nullptr, world().scenario.goal);
+  // Just left of obstacle 0 at (3, 5.2), r = 0.7, heading for the goal at (9, 5).
+  const GuidanceInput in{{2.0, 5.15}, 0.0, {0.5, 0.0}};
+  const GuidanceOutput out = g.step(in, world().obstacles);
+  EXPECT_EQ(out.temp_goal_m, world().scenario.goal.position());
+  EXPECT_GT(out.u_clf_mps.x(), 0.0);
+  EXPECT_FALSE(out.u_cbf_mps.isApprox(out.u_clf_mps));
+  ASSERT_GE(out.num_active, 1);
+  EXPECT_EQ(out.active[0], 0u);  // Obstacle 0's constraint.
+  EXPECT_LT(out.u_cbf_mps.x(), out.u_clf_mps.x());
+}
+
+TEST(GuidanceTest, AtTheGoalItIsDone) {
+  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+  const GuidanceInput in{world().scenario.goal.position() + Eigen::Vector2d(0.05, 0), 0, {0.4, 0}};
+  const GuidanceOutput out = g.step(in, world().obstacles);
+  EXPECT_TRUE(out.at_goal);
+  EXPECT_EQ(out.force_n, Eigen::Vector2d::Zero());
+}
+
+TEST(GuidanceTest, NonFiniteInputIsRejectedWithZeroForce) {
+  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+  for (const GuidanceInput& in :
+       {GuidanceInput{{NAN, 5}, 0, {0.3, 0}}, GuidanceInput{{1, 5}, INFINITY, {0.3, 0}},
+        GuidanceInput{{1, 5}, 0, {0.3, -INFINITY}}}) {
+    const GuidanceOutput out = g.step(in, world().obstacles);
+    EXPECT_TRUE(out.invalid_input);
+    EXPECT_EQ(out.force_n, Eigen::Vector2d::Zero());
+  }
+  std::vector<MovingCircle> bad = world().obstacles;
+  bad[2].radius_m = NAN;
+  EXPECT_TRUE(g.step(at_start({0.3, 0}), bad).invalid_input);
+  // And it goes on working afterwards.
+  EXPECT_FALSE(g.step(at_start({0.3, 0}), world().obstacles).invalid_input);
+}
+
+TEST(GuidanceTest, AStepAllocatesNothing) {
+  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+  std::vector<MovingCircle> obs = world().obstacles;
+  obs.push_back({{5, 6}, 0.3, {0.2, 0}});
+  g.step(at_start({0.2, 0}), obs);  // Warm up.
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::Vector2d x = world().scenario.start.position();
+  for (int k = 0; k < 2000; ++k) {
+    // Wander, so paths switch and the QP sees different active sets.
+    x += Eigen::Vector2d(0.004, 0.002 * std::sin(k * 0.01));
+    g.step(GuidanceInput{x, 0.0, {0.3, 0.1}}, obs);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The counter itself works: a direct call of operator new (never elided) is seen.
+  g_counting = true;
+  void* p = ::operator new(16);
+  g_counting = false;
+  ::operator delete(p);
+  EXPECT_EQ(g_allocations.load(), 1);
+}
+
+TEST(GuidanceTest, RejectsBadConstruction) {
+  GuidanceParams p;
+  p.k_f = -1;
+  EXPECT_THROW(Guidance(p, world().tree, world().scenario.goal), std::invalid_argument);
+  EXPECT_THROW(Guidance(GuidanceParams{}, nullptr, world().scenario.goal), std::invalid_argument);
+  EXPECT_THROW(Guidance(GuidanceParams{}, world().tree, {NAN, 0, 0}), std::invalid_argument);
+  EXPECT_EQ(parse_guidance_mode("clf"), GuidanceMode::kClfOnly);
+  EXPECT_THROW(parse_guidance_mode("cbf"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace conav::guidance

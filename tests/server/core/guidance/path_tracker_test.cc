@@ -1,0 +1,120 @@
+#include "server/core/guidance/path_tracker.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "server/core/planning/plan_tree.h"
+
+namespace conav::guidance {
+namespace {
+
+using planning::kNoNode;
+using planning::NodeId;
+
+std::shared_ptr<const planning::PlannedTree> planned(std::size_t nodes) {
+  planning::silence_planner_info_logs();
+  planning::PlannerParams p;
+  p.max_nodes = nodes;
+  return planning::plan_tree(geometry::builtin_scenario("default"), p).tree;
+}
+
+double edge_distance(const planning::Tree& t, NodeId n, const Eigen::Vector2d& x) {
+  double d = 1e18;
+  for (const auto& p : t.node(n).edge) d = std::min(d, (p.position() - x).norm());
+  return d;
+}
+
+TEST(PathTrackerTest, IndexedNewPathMatchesTheScanOfAlgorithmThree) {
+  const auto tree = planned(2000);
+  const planning::Tree& t = tree->tree();
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-0.5, 10.5), d(0.0, 1.5);
+  int kept = 0, switched = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector2d x(u(rng), u(rng));
+    const double d_curr = d(rng);
+    const NodeId fast = find_new_branch(*tree, x, d_curr);
+    const NodeId scan = find_new_branch_by_scan(t, x, d_curr);
+    ASSERT_EQ(fast == kNoNode, scan == kNoNode) << "query " << i;
+    if (fast == kNoNode) {
+      ++kept;
+      continue;
+    }
+    ++switched;
+    // Ties may name different nodes: the edges must be equally near and nearer than d_curr.
+    ASSERT_DOUBLE_EQ(edge_distance(t, fast, x), edge_distance(t, scan, x));
+    ASSERT_LT(edge_distance(t, fast, x), d_curr);
+  }
+  // Both answers were exercised.
+  EXPECT_GT(kept, 500);
+  EXPECT_GT(switched, 500);
+}
+
+TEST(PathTrackerTest, TempGoalIsLookaheadPointsAhead) {
+  const auto tree = planned(1000);
+  PathTracker tracker(tree, 20, 0.6);
+  const auto& path = tracker.path();
+  const Eigen::Vector2d x = path.point(30) + Eigen::Vector2d(0.0, 0.01);
+  const TempGoal g = tracker.update(x);
+  EXPECT_FALSE(g.new_path);
+  EXPECT_EQ(g.path_id, tree->start_node());
+  EXPECT_EQ(g.nearest_index, 30u);
+  EXPECT_EQ(g.point_m, path.point(50));
+  EXPECT_NEAR(g.distance_to_path_m, 0.01, 1e-3);
+}
+
+TEST(PathTrackerTest, PastTheEndOfThePathTheTempGoalIsTheGoal) {
+  const auto tree = planned(1000);
+  PathTracker tracker(tree, 20, 0.6);
+  const std::size_t last = tracker.path().size() - 1;
+  const TempGoal g = tracker.update(tracker.path().point(last - 5));
+  EXPECT_EQ(g.point_m, tree->tree().node(0).pose.position());  // x_f.
+}
+
+TEST(PathTrackerTest, StrayingBeyondDmaxOffersTheNearestBranch) {
+  const auto tree = planned(2000);
+  PathTracker tracker(tree, 20, 0.6);
+  // The path runs between the rows of obstacles; a point near the top wall is far from it.
+  const Eigen::Vector2d far(5.0, 9.3);
+  ASSERT_GT(tracker.path().nearest(far).distance_m, 0.6);
+  const TempGoal g = tracker.update(far);
+  EXPECT_TRUE(g.new_path);
+  EXPECT_NE(g.path_id, tree->start_node());
+  EXPECT_EQ(g.path_id, find_new_branch(*tree, far, g.distance_to_path_m));
+  EXPECT_LT(tracker.path().nearest(far).distance_m, 0.2);  // The tree is dense there.
+  // Staying there is no further switch.
+  EXPECT_FALSE(tracker.update(far).new_path);
+  tracker.reset();
+  EXPECT_EQ(tracker.path().first_node(), tree->start_node());
+}
+
+TEST(PathTrackerTest, NoCloserBranchKeepsThePath) {
+  // A two-branch tree: the path from node 2, and a far-away branch from node 3.
+  planning::Tree t({0, 0, 0});
+  const NodeId a = t.add({1, 0, 0}, t.root(), 1.0, {{1, 0, 0}, {0.5, 0, 0}, {0, 0, 0}});
+  const NodeId b = t.add({2, 0, 0}, a, 1.0, {{2, 0, 0}, {1.5, 0, 0}, {1, 0, 0}});
+  t.add({0, 5, 0}, t.root(), 5.0, {{0, 5, 0}, {0, 2.5, 0}, {0, 0, 0}});
+  auto tree = std::make_shared<const planning::PlannedTree>(std::move(t), b);
+  PathTracker tracker(tree, 1, 0.5);
+  // 1 m below the path, and farther from the other branch: rejected, but no closer branch.
+  const TempGoal g = tracker.update({1.5, -1.0});
+  EXPECT_GT(g.distance_to_path_m, 0.5);
+  EXPECT_FALSE(g.new_path);
+  EXPECT_EQ(g.path_id, b);
+  // Near the other branch: switched to it.
+  const TempGoal h = tracker.update({0.3, 3.0});
+  EXPECT_TRUE(h.new_path);
+  EXPECT_EQ(h.path_id, 3u);
+}
+
+TEST(PathTrackerTest, RejectsMissingTreesAndBadDmax) {
+  EXPECT_THROW(PathTracker(nullptr, 10, 0.5), std::invalid_argument);
+  planning::Tree t({0, 0, 0});
+  auto no_path = std::make_shared<const planning::PlannedTree>(std::move(t), kNoNode);
+  EXPECT_THROW(PathTracker(no_path, 10, 0.5), std::invalid_argument);
+  EXPECT_THROW(PathTracker(planned(50), 10, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace conav::guidance
