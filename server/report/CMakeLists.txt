@@ -2,10 +2,11 @@
 add_library(conav_report
   plan_svg.cc
   svg_canvas.cc
+  trial_svg.cc
   tree_json.cc
 )
 add_library(conav::report ALIAS conav_report)
 target_include_directories(conav_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_report
-  PUBLIC conav::geometry conav::planning nlohmann_json::nlohmann_json
+  PUBLIC conav::geometry conav::planning conav::sim nlohmann_json::nlohmann_json
   PRIVATE conav::warnings)

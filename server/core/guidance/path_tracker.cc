@@ -53,20 +53,25 @@ PathTracker::PathTracker(std::shared_ptr<const planning::PlannedTree> tree,
   reset();
 }
 
-void PathTracker::reset() { path_.assign(tree_->start_node()); }
+void PathTracker::reset() {
+  path_.assign(tree_->start_node());
+  progress_ = 0;
+}
 
 TempGoal PathTracker::update(const Eigen::Vector2d& x) {
   TempGoal g;
-  TreePath::Nearest near = path_.nearest(x);  // Line 2.
+  TreePath::Nearest near = path_.nearest(x, progress_);  // Line 2, over P still ahead.
   g.distance_to_path_m = near.distance_m;
   if (near.distance_m > d_max_m_) {  // Lines 3-5: the pilot left P; look for a closer branch.
     const NodeId branch = find_new_branch(*tree_, x, near.distance_m);
-    if (branch != kNoNode) {  // Strictly closer, so never a node of the current path.
+    // Strictly closer, so never the part of P still ahead; the part behind is no new path.
+    if (branch != kNoNode && !path_.contains(branch)) {
       path_.assign(branch);
       g.new_path = true;
       near = path_.nearest(x);
     }
   }
+  progress_ = near.index;
   g.nearest_index = near.index;  // Line 6.
   g.path_id = path_.first_node();
   // Lines 7-10: c points ahead of i_near, or x_f (P's last point) past the end.

@@ -39,6 +39,13 @@ struct TempGoal {
 /// Algorithm 2 (getTempGoal) over a shared, immutable tree: keeps the suggested path P, the
 /// lookahead c (polyline points) and the rejection distance d_max. Starts on the planner's
 /// path from x(t0). Allocates nothing per update.
+///
+/// One deviation from the seed, for paths that pass near themselves: i_near and d_path are
+/// taken over the part of P not yet travelled (indices from the last i_near on; all of P
+/// again after a new path or reset()). With the seed's argmin over all of P, a path that
+/// loops back past its own start (the steering law turning a robot that starts facing away
+/// from its route) pulls the temp goal back round the loop each time the robot passes, and
+/// the robot circles for ever; we saw it in 2 % of random trials.
 class PathTracker {
  public:
   /// @throws std::invalid_argument when the tree is null or has no path, or d_max <= 0.
@@ -59,6 +66,7 @@ class PathTracker {
   std::size_t lookahead_;
   double d_max_m_;
   TreePath path_;
+  std::size_t progress_ = 0;  ///< The last i_near on the current path.
 };
 
 }  // namespace conav::guidance

@@ -30,6 +30,10 @@ void TreePath::assign(planning::NodeId node) {
   }
 }
 
+bool TreePath::contains(planning::NodeId node) const {
+  return std::find(nodes_.begin(), nodes_.end(), node) != nodes_.end();
+}
+
 Eigen::Vector2d TreePath::point(std::size_t i) const {
   CONAV_INVARIANT(i < size(), "callers clamp indices to the path");
   // The edge whose range holds i.
@@ -40,23 +44,26 @@ Eigen::Vector2d TreePath::point(std::size_t i) const {
   return edge[i - offsets_[k] + skip(k)].position();
 }
 
-TreePath::Nearest TreePath::nearest(const Eigen::Vector2d& x) const {
+TreePath::Nearest TreePath::nearest(const Eigen::Vector2d& x, std::size_t from) const {
   CONAV_INVARIANT(size() > 0, "a tracked path is never empty");
-  Nearest best{0, std::numeric_limits<double>::infinity()};
+  from = std::min(from, size() - 1);
+  Nearest best{from, std::numeric_limits<double>::infinity()};
   double best_sq = best.distance_m;
-  std::size_t index = 0;
-  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+  // Start at the edge holding `from`.
+  const auto it = std::upper_bound(offsets_.begin(), offsets_.end(), from);
+  const std::size_t first = static_cast<std::size_t>(it - offsets_.begin()) - 1;
+  for (std::size_t k = first; k < nodes_.size(); ++k) {
     const auto& edge = tree_->node(nodes_[k]).edge;
     if (edge.empty()) {
       const double d = (tree_->node(nodes_[k]).pose.position() - x).squaredNorm();
       if (d < best_sq) {
         best_sq = d;
-        best.index = index;
+        best.index = offsets_[k];
       }
-      ++index;
       continue;
     }
-    for (std::size_t j = skip(k); j < edge.size(); ++j, ++index) {
+    std::size_t index = std::max(offsets_[k], from);
+    for (std::size_t j = index - offsets_[k] + skip(k); j < edge.size(); ++j, ++index) {
       const double d = (edge[j].position() - x).squaredNorm();
       if (d < best_sq) {
         best_sq = d;

@@ -23,6 +23,8 @@ class TreePath {
 
   /// The node the branch starts at: the path's id.
   planning::NodeId first_node() const { return nodes_.empty() ? planning::kNoNode : nodes_[0]; }
+  /// True when `node`'s edge is part of the path.
+  bool contains(planning::NodeId node) const;
   /// Number of polyline points.
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.back(); }
   Eigen::Vector2d point(std::size_t i) const;
@@ -31,9 +33,10 @@ class TreePath {
     std::size_t index = 0;
     double distance_m = 0.0;
   };
-  /// argmin_i |x - P_i| and its distance (Algorithm 2, lines 2 and 6); the path must not be
-  /// empty. A linear scan: exact, and a few hundred points take well under a microsecond.
-  Nearest nearest(const Eigen::Vector2d& x) const;
+  /// argmin_{i >= from} |x - P_i| and its distance (Algorithm 2, lines 2 and 6); the path
+  /// must not be empty and `from` is clamped to it. A linear scan: exact, and a few hundred
+  /// points take well under a microsecond.
+  Nearest nearest(const Eigen::Vector2d& x, std::size_t from = 0) const;
 
   /// The polyline as poses (allocates: for display and tests).
   std::vector<geometry::Pose2> poses() const;

@@ -1,5 +1,6 @@
 #include "server/core/guidance/path_tracker.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -106,6 +107,47 @@ TEST(PathTrackerTest, NoCloserBranchKeepsThePath) {
   const TempGoal h = tracker.update({0.3, 3.0});
   EXPECT_TRUE(h.new_path);
   EXPECT_EQ(h.path_id, 3u);
+}
+
+/// Straight edge trajectory from a to b, 5 cm apart.
+std::vector<geometry::Pose2> straight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int n = static_cast<int>(std::ceil((b - a).norm() / 0.05));
+  std::vector<geometry::Pose2> out;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / n);
+    out.push_back({p.x(), p.y(), 0.0});
+  }
+  return out;
+}
+
+// A path that loops back past its own start: (0,0) -> (1,0) -> (1,-1) -> (0,-0.15) ->
+// (-0.3,3), its last leg passing 1.4 cm from the start. Once the robot has come round the
+// loop, the temp goal must not be sent back round it.
+TEST(PathTrackerTest, AnAlreadyTravelledLoopDoesNotPullTheTempGoalBack) {
+  const std::vector<Eigen::Vector2d> corners{{-0.3, 3}, {0, -0.15}, {1, -1}, {1, 0}, {0, 0}};
+  planning::Tree t({corners[0].x(), corners[0].y(), 0});
+  NodeId parent = t.root();
+  for (std::size_t i = 1; i < corners.size(); ++i) {
+    parent = t.add({corners[i].x(), corners[i].y(), 0}, parent, 1.0,
+                   straight(corners[i], corners[i - 1]));
+  }
+  auto tree = std::make_shared<const planning::PlannedTree>(std::move(t), parent);
+  PathTracker tracker(tree, 4, 0.6);
+  const TreePath& path = tracker.path();
+  // Drive round the loop: every point until the corner (0, -0.15).
+  std::size_t i = 0;
+  for (; (path.point(i) - Eigen::Vector2d(0, -0.15)).norm() > 1e-9; ++i) {
+    tracker.update(path.point(i));
+  }
+  const Eigen::Vector2d near_start(0.05, 0.02);
+  const TempGoal g = tracker.update(near_start);
+  EXPECT_FALSE(g.new_path);
+  EXPECT_GT(g.nearest_index, i);  // On the last leg...
+  EXPECT_GT(g.point_m.y(), 0.1);  // ...and the temp goal up it, not back round the loop.
+  EXPECT_LT(std::abs(g.point_m.x()), 0.1);
+  // A fresh tracker at the same place takes the loop's beginning, as the seed's argmin does.
+  PathTracker fresh(tree, 4, 0.6);
+  EXPECT_LT(fresh.update(near_start).nearest_index, 5u);
 }
 
 TEST(PathTrackerTest, RejectsMissingTreesAndBadDmax) {

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "server/core/guidance/guidance_params.h"
+#include "server/core/planning/tree.h"
+#include "server/core/sim/environment.h"
+#include "server/core/sim/study_params.h"
+#include "server/core/sim/virtual_pilot.h"
+
+namespace conav::sim {
+
+/// What one trial measured.
+struct TrialMetrics {
+  bool reached_goal = false;
+  bool collided = false;  ///< Centre distance < obstacle radius + robot radius, any obstacle.
+  bool timed_out = false;
+  double time_s = 0.0;            ///< To the goal, the collision, or the time limit.
+  double min_clearance_m = 0.0;   ///< min over time and obstacles of |x - o| - r - robot radius.
+  double min_barrier_m2 = 0.0;    ///< min over time of h_i(x) (eq. (7)) over the CBF's obstacles.
+  std::size_t path_switches = 0;  ///< New paths offered by Algorithm 3.
+  double mean_force_n = 0.0;      ///< Mean |F| over the steps.
+  double peak_force_n = 0.0;
+  std::size_t infeasible_steps = 0;  ///< Steps where the CBF-QP needed a fallback.
+};
+
+/// What a figure of the trial needs (recorded only on request).
+struct TrialTrace {
+  std::vector<Eigen::Vector2d> robot;    ///< Every few steps.
+  std::vector<Eigen::Vector2d> dynamic;  ///< The dynamic obstacle, at the same times.
+  struct ForceSample {
+    Eigen::Vector2d at;
+    Eigen::Vector2d force_n;
+  };
+  std::vector<ForceSample> forces;      ///< Twice a second.
+  std::vector<planning::NodeId> paths;  ///< Path ids in the order they were offered.
+};
+
+struct TrialResult {
+  std::uint64_t seed = 0;
+  TrialMetrics metrics;
+  TrialTrace trace;
+};
+
+/// Runs Algorithm 1 in closed loop with a virtual pilot in `env`: the point robot x' = u_ref,
+/// the pilot's u_ref' from eq. (10) (VirtualPilot), a fixed step dt, until the goal, a
+/// collision or the time limit.
+/// @throws std::invalid_argument for invalid params.
+TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode, PilotKind pilot,
+                      const StudyParams& params, bool record_trace = false);
+
+}  // namespace conav::sim
