@@ -2,7 +2,9 @@
 add_library(conav_config
   map_yaml.cc
   pose_text.cc
+  study_config.cc
 )
 add_library(conav::config ALIAS conav_config)
 target_include_directories(conav_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(conav_config PUBLIC conav::geometry PRIVATE yaml-cpp conav::warnings)
+target_link_libraries(conav_config PUBLIC conav::geometry conav::sim nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp conav::warnings)

@@ -1,6 +1,7 @@
 # What conav shows people and scripts: SVG figures and JSON exports of plans.
 add_library(conav_report
   plan_svg.cc
+  study_json.cc
   svg_canvas.cc
   trial_svg.cc
   tree_json.cc
@@ -8,5 +9,5 @@ add_library(conav_report
 add_library(conav::report ALIAS conav_report)
 target_include_directories(conav_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_report
-  PUBLIC conav::geometry conav::planning conav::sim nlohmann_json::nlohmann_json
+  PUBLIC conav::geometry conav::planning conav::sim conav::config nlohmann_json::nlohmann_json
   PRIVATE conav::warnings)

@@ -1,32 +1,15 @@
 #include "server/report/tree_json.h"
 
+#include "server/config/param_fields.h"
+
 namespace conav::report {
 
 using nlohmann::json;
 
 json planner_params_json(const planning::PlannerParams& p) {
-  const planning::SteeringParams& s = p.steering;
-  return json{
-      {"k_phi", s.metric.k_phi},
-      {"k_delta", s.metric.k_delta},
-      {"speed_beta", s.beta},
-      {"speed_lambda", s.lambda},
-      {"edge_step_m", s.step_m},
-      {"edge_tolerance_m", s.tolerance_m},
-      {"edge_heading_tolerance_rad", s.heading_tolerance_rad},
-      {"max_turn_per_step_rad", s.max_turn_per_step_rad},
-      {"max_curvature_1pm", s.max_curvature_1pm},
-      {"max_length_factor", s.max_length_factor},
-      {"clearance_m", p.clearance_m},
-      {"max_extend_m", p.max_extend_m},
-      {"rewire_gamma", p.rewire_gamma},
-      {"max_rewire_radius", p.max_rewire_radius},
-      {"nearest_candidates", p.nearest_candidates},
-      {"max_nodes", p.max_nodes},
-      {"max_time_s", p.max_time_s},
-      {"start_bias", p.start_bias},
-      {"seed", p.seed},
-  };
+  json out = json::object();
+  config::visit_planner_params(p, [&](const char* key, const auto& field) { out[key] = field; });
+  return out;
 }
 
 json pose_json(const geometry::Pose2& pose) { return json::array({pose.x, pose.y, pose.theta}); }

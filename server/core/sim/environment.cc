@@ -85,6 +85,39 @@ std::optional<DynamicObstacle> place_dynamic(Rng& rng, const geometry::Scenario&
   return std::nullopt;
 }
 
+/// Fig. 6c's obstacle: on the suggested path, where the pilot can get round it on at least
+/// one side (a passing point beyond the pilot's buffer, 0.5 m clear of every known
+/// obstacle's safe ring and of the walls); none when the path offers no such place.
+std::optional<geometry::Circle> place_unknown(Rng& rng, const geometry::Scenario& s,
+                                              const std::vector<geometry::Pose2>& path,
+                                              const StudyParams& p) {
+  const double r = p.sim.unknown_radius_m;
+  const double buffer = std::sqrt(r * r + p.sim.pilot_d_safe_m2);
+  const double d_safe = p.guidance.cbf.d_safe_m2;
+  for (int tries = 0; tries < 50; ++tries) {
+    const auto [centre, tangent] = point_along(path, uniform(rng, 0.35, 0.65));
+    const Eigen::Vector2d normal(-tangent.y(), tangent.x());
+    const auto room = [&](const Eigen::Vector2d& q) {
+      double clear = geometry::bounds_clearance_m(s.map.bounds, q);
+      for (const Circle& c : s.map.obstacles) {
+        clear =
+            std::min(clear, (q - c.center).norm() - std::sqrt(c.radius_m * c.radius_m + d_safe));
+      }
+      return clear;
+    };
+    const double reach = buffer + p.sim.robot_radius_m + 0.3;
+    bool overlaps = false;
+    for (const Circle& c : s.map.obstacles) {
+      overlaps = overlaps || (centre - c.center).norm() < r + c.radius_m + 0.1;
+    }
+    if (!overlaps &&
+        std::max(room(centre + reach * normal), room(centre - reach * normal)) >= 0.5) {
+      return Circle{centre, r};
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string_view to_string(ScenarioKind kind) {
@@ -150,8 +183,10 @@ TrialEnvironment make_environment(ScenarioKind kind, std::uint64_t seed, const S
       if (!env.dynamic) continue;
     }
     if (kind == ScenarioKind::kDisagreement) {
-      // Squarely on the suggested path, halfway along: the pilot has to leave it.
-      env.unknown.push_back({point_along(env.tree->path(), 0.5).first, p.sim.unknown_radius_m});
+      // Squarely on the suggested path: the pilot has to leave it.
+      const std::optional<Circle> unknown = place_unknown(rng, env.scenario, env.tree->path(), p);
+      if (!unknown) continue;
+      env.unknown.push_back(*unknown);
     }
     return env;
   }

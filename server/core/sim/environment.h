@@ -14,9 +14,11 @@
 namespace conav::sim {
 
 enum class ScenarioKind {
-  kRandom,        ///< The seed's study: random statics, one dynamic obstacle on the path.
-  kTrap,          ///< The built-in cup (seed Fig. 2); no dynamic obstacle.
-  kDisagreement,  ///< Fig. 6c: random statics and an obstacle on the path the robot does not know.
+  kRandom,  ///< The seed's study: random statics, one dynamic obstacle on the path.
+  kTrap,    ///< The built-in cup (seed Fig. 2); no dynamic obstacle.
+  /// Fig. 6c: random statics and an obstacle the robot does not know, on the suggested path
+  /// where there is room to get round it; no dynamic obstacle.
+  kDisagreement,
 };
 
 /// "random", "trap", "disagreement".

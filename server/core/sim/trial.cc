@@ -72,8 +72,8 @@ TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
       }
     }
 
-    pilot.update(out, x, unknown, sim.dt_s);  // Eq. (10).
-    x += sim.dt_s * pilot.command();          // The robot: x' = u_ref.
+    pilot.update(out, x, known, unknown, sim.dt_s);  // Eq. (10).
+    x += sim.dt_s * pilot.command();                 // The robot: x' = u_ref.
     if (pilot.command().norm() > 1e-9)
       heading = std::atan2(pilot.command().y(), pilot.command().x());
 

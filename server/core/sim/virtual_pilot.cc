@@ -1,19 +1,12 @@
 #include "server/core/sim/virtual_pilot.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace conav::sim {
-namespace {
-
-guidance::CbfParams own_params(const guidance::CbfParams& base, double d_safe_m2) {
-  guidance::CbfParams p = base;
-  p.d_safe_m2 = d_safe_m2;
-  return p;
-}
-
-}  // namespace
-
 std::string_view to_string(PilotKind kind) {
   return kind == PilotKind::kAgreeable ? "agreeable" : "disagreeing";
 }
@@ -25,15 +18,73 @@ PilotKind parse_pilot_kind(std::string_view name) {
                               "'; pilots are: agreeable, disagreeing");
 }
 
+namespace {
+
+/// +1 to pass `o` counter-clockwise (on the robot's left when facing it), -1 clockwise: the
+/// side whose passing point, just outside `o`, is farther from every other obstacle.
+double roomier_side(const Eigen::Vector2d& x, const guidance::MovingCircle& o,
+                    std::span<const guidance::MovingCircle> others) {
+  const Eigen::Vector2d to_o = (o.center - x).normalized();
+  const Eigen::Vector2d left(-to_o.y(), to_o.x());
+  const auto room = [&](const Eigen::Vector2d& p) {
+    double r = std::numeric_limits<double>::infinity();
+    for (const guidance::MovingCircle& c : others)
+      r = std::min(r, (p - c.center).norm() - c.radius_m);
+    return r;
+  };
+  const double reach = o.radius_m + 0.5;
+  // Counter-clockwise round o, as seen from x, passes on x's right: o's centre minus `left`.
+  return room(o.center - reach * left) >= room(o.center + reach * left) ? 1.0 : -1.0;
+}
+
+}  // namespace
+
 VirtualPilot::VirtualPilot(PilotKind kind, double k_f, const guidance::CbfParams& guidance_cbf,
                            double own_d_safe_m2)
-    : kind_(kind), k_f_(k_f), own_(own_params(guidance_cbf, own_d_safe_m2), 8) {}
+    : kind_(kind),
+      k_f_(k_f),
+      max_speed_mps_(guidance_cbf.max_speed_mps),
+      own_(guidance_cbf, 64),
+      extra_radius_sq_m2_(std::max(0.0, own_d_safe_m2 - guidance_cbf.d_safe_m2)) {}
 
 void VirtualPilot::update(const guidance::GuidanceOutput& out, const Eigen::Vector2d& x,
+                          std::span<const guidance::MovingCircle> known,
                           std::span<const guidance::MovingCircle> seen_only_by_pilot, double dt_s) {
   Eigen::Vector2d push = out.raw_force_n;
   if (kind_ == PilotKind::kDisagreeing && !seen_only_by_pilot.empty()) {
-    const guidance::CbfResult own = own_.filter(x, out.u_cbf_mps, seen_only_by_pilot);
+    seen_.assign(known.begin(), known.end());
+    // The nearest obstacle only the pilot sees, by the pilot's own barrier.
+    std::size_t near = 0;
+    double h = std::numeric_limits<double>::infinity();
+    for (const guidance::MovingCircle& o : seen_only_by_pilot) {
+      guidance::MovingCircle grown = o;
+      grown.radius_m = std::sqrt(o.radius_m * o.radius_m + extra_radius_sq_m2_);
+      const double ho = own_.barrier(x, grown);
+      if (ho < h) {
+        h = ho;
+        near = seen_.size();
+      }
+      seen_.push_back(grown);
+    }
+    // Noticed within 2 m^2 of the buffer's edge; the push grows to full speed at the edge.
+    constexpr double kNotice_m2 = 2.0;
+    Eigen::Vector2d nominal = out.u_cbf_mps;
+    if (h < kNotice_m2) {
+      const Eigen::Vector2d away = (x - seen_[near].center).normalized();
+      const Eigen::Vector2d tangent(-away.y(), away.x());
+      if (detour_sign_ == 0.0) detour_sign_ = roomier_side(x, seen_[near], known);
+      stuck_s_ = u_ref_.norm() < 0.15 ? stuck_s_ + dt_s : 0.0;
+      if (stuck_s_ > 3.0) {
+        detour_sign_ = -detour_sign_;
+        stuck_s_ = 0.0;
+      }
+      const double weight = std::clamp(1.0 - h / kNotice_m2, 0.0, 1.0);
+      nominal += weight * max_speed_mps_ * detour_sign_ * tangent;
+    } else {
+      detour_sign_ = 0.0;
+      stuck_s_ = 0.0;
+    }
+    const guidance::CbfResult own = own_.filter(x, nominal, seen_);
     push += k_f_ * (own.u - out.u_cbf_mps);
   }
   u_ref_ += dt_s * push;

@@ -2,6 +2,7 @@
 
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,9 +27,13 @@ PilotKind parse_pilot_kind(std::string_view name);
 /// raw_force_n), which equals F whenever u_ref != 0. Otherwise eq. (10) with line 8 would hold
 /// it at its start forever, since the seed starts it at u_ref = 0.
 ///
-/// The disagreeing pilot adds a push of its own: it passes the guidance's u_cbf through a
-/// CBF of its own around the obstacles only it can see (with a wide buffer), and steers to
-/// that: u_ref' = F + k_f (u_own - u_cbf).
+/// The disagreeing pilot adds a push of its own around obstacles only it can see: as it
+/// nears one it steers round it, adding to the guidance's u_cbf a push tangent to the
+/// obstacle (on the side it picks when it first notices it, and keeps), then filters that
+/// through a CBF of its own with a wide buffer: u_ref' = F + k_f (u_own - u_cbf). A barrier
+/// alone would only stop it at the buffer's edge, still pulled straight at the obstacle and
+/// never far enough from the path to be offered another one. Stuck (under 0.15 m/s for 3 s)
+/// while going round, it tries the other side, as a person would.
 class VirtualPilot {
  public:
   /// `own_d_safe_m2` is the disagreeing pilot's buffer; `k_f` the guidance's force gain.
@@ -37,14 +42,23 @@ class VirtualPilot {
 
   const Eigen::Vector2d& command() const { return u_ref_; }
 
-  /// Advances u_ref by one Euler step of length dt_s.
+  /// Advances u_ref by one Euler step of length dt_s. `known` are the obstacles the CBF
+  /// sees; the pilot sees those too, and `seen_only_by_pilot`.
   void update(const guidance::GuidanceOutput& out, const Eigen::Vector2d& x,
+              std::span<const guidance::MovingCircle> known,
               std::span<const guidance::MovingCircle> seen_only_by_pilot, double dt_s);
 
  private:
   PilotKind kind_;
   double k_f_;
+  double max_speed_mps_;
+  /// The guidance's CBF, over everything the pilot sees: the known obstacles as they are,
+  /// the others with radii grown so that its buffer there is own_d_safe_m2.
   guidance::CbfFilter own_;
+  double extra_radius_sq_m2_;
+  std::vector<guidance::MovingCircle> seen_;  ///< Scratch, reused every step.
+  double detour_sign_ = 0.0;  ///< +1 counter-clockwise, -1 clockwise, 0 while nothing is near.
+  double stuck_s_ = 0.0;      ///< How long it has barely moved while going round.
   Eigen::Vector2d u_ref_ = Eigen::Vector2d::Zero();
 };
 

@@ -1,0 +1,100 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "server/core/planning/planner_params.h"
+#include "server/core/sim/study_params.h"
+
+namespace conav::config {
+
+/// The one list of parameter names: config files, JSON output and the example files all go
+/// through these visitors, so a name is written once. `f(key, field)` is called with a
+/// reference to each field (double, std::size_t, std::uint32_t, int or bool). Units are in
+/// the key names.
+
+template <class P, class F>
+void visit_planner_params(P& p, F&& f) {
+  f("k_phi", p.steering.metric.k_phi);
+  f("k_delta", p.steering.metric.k_delta);
+  f("speed_beta", p.steering.beta);
+  f("speed_lambda", p.steering.lambda);
+  f("edge_step_m", p.steering.step_m);
+  f("edge_tolerance_m", p.steering.tolerance_m);
+  f("edge_heading_tolerance_rad", p.steering.heading_tolerance_rad);
+  f("max_turn_per_step_rad", p.steering.max_turn_per_step_rad);
+  f("max_curvature_1pm", p.steering.max_curvature_1pm);
+  f("max_length_factor", p.steering.max_length_factor);
+  f("clearance_m", p.clearance_m);
+  f("max_extend_m", p.max_extend_m);
+  f("rewire_gamma", p.rewire_gamma);
+  f("max_rewire_radius", p.max_rewire_radius);
+  f("nearest_candidates", p.nearest_candidates);
+  f("max_nodes", p.max_nodes);
+  f("max_time_s", p.max_time_s);
+  f("start_bias", p.start_bias);
+  f("seed", p.seed);
+}
+
+/// The guidance constants; `mode` is not among them (it is chosen per run).
+template <class P, class F>
+void visit_guidance_params(P& p, F&& f) {
+  f("k_f", p.k_f);
+  f("p", p.p);
+  f("q", p.cbf.q);
+  f("d_safe_m2", p.cbf.d_safe_m2);
+  f("max_speed_mps", p.cbf.max_speed_mps);
+  f("speed_polygon_sides", p.cbf.speed_polygon_sides);
+  f("use_obstacle_velocity", p.cbf.use_obstacle_velocity);
+  f("lookahead_points", p.lookahead_points);
+  f("d_max_m", p.d_max_m);
+  f("goal_tolerance_m", p.goal_tolerance_m);
+  f("zero_command_mps", p.zero_command_mps);
+  f("k_v", p.k_v);
+  f("k_omega", p.k_omega);
+}
+
+template <class P, class F>
+void visit_arena_params(P& p, F&& f) {
+  f("x_min_m", p.bounds.x_min);
+  f("y_min_m", p.bounds.y_min);
+  f("x_max_m", p.bounds.x_max);
+  f("y_max_m", p.bounds.y_max);
+  f("static_obstacles", p.static_obstacles);
+  f("min_radius_m", p.min_radius_m);
+  f("max_radius_m", p.max_radius_m);
+  f("min_gap_m", p.min_gap_m);
+  f("side_band_m", p.side_band_m);
+}
+
+template <class P, class F>
+void visit_dynamic_params(P& p, F&& f) {
+  f("enabled", p.enabled);
+  f("radius_m", p.radius_m);
+  f("speed_mps", p.speed_mps);
+  f("psi_radps", p.psi_radps);
+  f("min_path_fraction", p.min_path_fraction);
+  f("max_path_fraction", p.max_path_fraction);
+}
+
+template <class P, class F>
+void visit_sim_params(P& p, F&& f) {
+  f("dt_s", p.dt_s);
+  f("time_limit_s", p.time_limit_s);
+  f("robot_radius_m", p.robot_radius_m);
+  f("pilot_d_safe_m2", p.pilot_d_safe_m2);
+  f("unknown_radius_m", p.unknown_radius_m);
+}
+
+/// `g(section, visit)` for each section of a study file, where visit(f) runs the section's
+/// visitor with `f`.
+template <class P, class G>
+void visit_study_sections(P& p, G&& g) {
+  g("arena", [&](auto&& f) { visit_arena_params(p.arena, f); });
+  g("dynamic_obstacle", [&](auto&& f) { visit_dynamic_params(p.dynamic, f); });
+  g("sim", [&](auto&& f) { visit_sim_params(p.sim, f); });
+  g("planner", [&](auto&& f) { visit_planner_params(p.planner, f); });
+  g("guidance", [&](auto&& f) { visit_guidance_params(p.guidance, f); });
+}
+
+}  // namespace conav::config
