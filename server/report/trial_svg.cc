@@ -36,8 +36,11 @@ std::string trial_svg(const sim::TrialEnvironment& env, const sim::TrialResult& 
   if (env.dynamic) {
     const Eigen::Vector2d a = env.dynamic->start_m, b = env.dynamic->swing_end();
     svg.line(a, b, R"(stroke="#ff7f0e" stroke-width="3" stroke-dasharray="4,3")");
-    svg.circle(a, env.dynamic->radius_m, R"(fill="#ff7f0e" fill-opacity="0.8" stroke="none")");
-    safe_ring(a, env.dynamic->radius_m);
+    svg.circle(a, env.dynamic->radius_m, R"(fill="#ff7f0e" fill-opacity="0.3" stroke="none")");
+    // Where it was at the end of the trial (at a collision, what the robot hit).
+    const Eigen::Vector2d last = trial.trace.dynamic.empty() ? a : trial.trace.dynamic.back();
+    svg.circle(last, env.dynamic->radius_m, R"(fill="#ff7f0e" fill-opacity="0.9" stroke="none")");
+    safe_ring(last, env.dynamic->radius_m);
   }
   for (const geometry::Circle& c : env.unknown) {
     svg.circle(c.center, c.radius_m, R"(fill="#8c564b" stroke="none")");

@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 add_executable(conav_planning_bench planning_bench.cc)
 target_link_libraries(conav_planning_bench PRIVATE conav::planning conav::ompl
                       benchmark::benchmark benchmark::benchmark_main conav::warnings)
+
+add_executable(conav_guidance_bench guidance_bench.cc)
+target_link_libraries(conav_guidance_bench PRIVATE conav::guidance benchmark::benchmark
+                      benchmark::benchmark_main conav::warnings)

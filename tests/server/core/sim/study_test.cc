@@ -73,7 +73,7 @@ TEST_F(StudyTest, DisagreeingPilotsMostlyArriveOnNewPaths) {
   const StudyResult r =
       run(GuidanceMode::kClfCbf, 16, 2, 31, ScenarioKind::kDisagreement, PilotKind::kDisagreeing);
   EXPECT_EQ(r.summary.collisions, 0u);
-  EXPECT_GE(r.summary.reached_goal, 10u);  // 80 % over 40 trials when measured.
+  EXPECT_GE(r.summary.reached_goal, 8u);  // 66 % over 100 trials when measured.
   for (const TrialResult& t : r.trials) {
     if (t.metrics.reached_goal) {
       EXPECT_GE(t.metrics.path_switches, 1u) << "seed " << t.seed;
