@@ -36,6 +36,7 @@ add_library(conav::ompl ALIAS conav_ompl)
 target_include_directories(conav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(conav_ompl INTERFACE ${CONAV_OMPL_LIBRARY} Eigen3::Eigen)
 
+add_subdirectory(proto)
 add_subdirectory(server)
 
 if(CONAV_BUILD_TESTS OR CONAV_BUILD_BENCHMARKS)

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libompl-dev libnanoflann-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev
 )
 
 missing=()

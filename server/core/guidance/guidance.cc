@@ -9,12 +9,13 @@
 namespace conav::guidance {
 
 Guidance::Guidance(const GuidanceParams& params, std::shared_ptr<const planning::PlannedTree> tree,
-                   const geometry::Pose2& goal, std::size_t expected_obstacles)
+                   const geometry::Pose2& goal, std::size_t expected_obstacles,
+                   planning::NodeId first_node)
     : params_(params), goal_(goal.position()), cbf_(params.cbf, expected_obstacles) {
   validate(params_);
   CONAV_THROW_UNLESS(goal.is_finite(), "guidance: the goal must be finite");
   if (params_.mode != GuidanceMode::kDirect) {
-    tracker_.emplace(std::move(tree), params_.lookahead_points, params_.d_max_m);
+    tracker_.emplace(std::move(tree), params_.lookahead_points, params_.d_max_m, first_node);
   }
 }
 

@@ -59,10 +59,12 @@ struct GuidanceOutput {
 class Guidance {
  public:
   /// `tree` must hold a path from the start unless params.mode is kDirect (then it may be
-  /// null). `expected_obstacles` sizes the CBF's buffers.
+  /// null). `expected_obstacles` sizes the CBF's buffers. The suggested path starts at
+  /// `first_node`'s branch, or the planner's path when it is kNoNode.
   /// @throws std::invalid_argument for invalid params, a missing tree or one without a path.
   Guidance(const GuidanceParams& params, std::shared_ptr<const planning::PlannedTree> tree,
-           const geometry::Pose2& goal, std::size_t expected_obstacles = 64);
+           const geometry::Pose2& goal, std::size_t expected_obstacles = 64,
+           planning::NodeId first_node = planning::kNoNode);
 
   /// One pass of Algorithm 1's loop, lines 3-12. `obstacles` is every obstacle the CBF must
   /// respect (the map's and the dynamic ones).

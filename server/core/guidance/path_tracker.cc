@@ -34,27 +34,32 @@ NodeId find_new_branch_by_scan(const planning::Tree& tree, const Eigen::Vector2d
 
 namespace {
 
-const planning::Tree& tree_with_path(const std::shared_ptr<const planning::PlannedTree>& tree) {
+const planning::Tree& tree_with_path(const std::shared_ptr<const planning::PlannedTree>& tree,
+                                     NodeId first_node) {
   CONAV_THROW_UNLESS(tree != nullptr, "path tracker: no tree");
-  CONAV_THROW_UNLESS(tree->has_path(), "path tracker: the tree has no path from the start");
+  CONAV_THROW_UNLESS(first_node != kNoNode || tree->has_path(),
+                     "path tracker: the tree has no path from the start");
+  CONAV_THROW_UNLESS(first_node == kNoNode || first_node < tree->tree().size(),
+                     "path tracker: node " << first_node << " is not in the tree");
   return tree->tree();
 }
 
 }  // namespace
 
 PathTracker::PathTracker(std::shared_ptr<const planning::PlannedTree> tree,
-                         std::size_t lookahead_points, double d_max_m)
+                         std::size_t lookahead_points, double d_max_m, NodeId first_node)
     : tree_(std::move(tree)),
       lookahead_(lookahead_points),
       d_max_m_(d_max_m),
-      path_(tree_with_path(tree_)) {
+      path_(tree_with_path(tree_, first_node)),
+      first_node_(first_node == kNoNode ? tree_->start_node() : first_node) {
   CONAV_THROW_UNLESS(std::isfinite(d_max_m_) && d_max_m_ > 0.0,
                      "path tracker: d_max must be > 0, got " << d_max_m_);
   reset();
 }
 
 void PathTracker::reset() {
-  path_.assign(tree_->start_node());
+  path_.assign(first_node_);
   progress_ = 0;
 }
 

@@ -48,14 +48,16 @@ struct TempGoal {
 /// the robot circles for ever; we saw it in 2 % of random trials.
 class PathTracker {
  public:
-  /// @throws std::invalid_argument when the tree is null or has no path, or d_max <= 0.
+  /// Starts on the branch from `first_node`, or on the planner's path from x(t0) when it is
+  /// kNoNode (a session joining a shared tree starts on the branch it enters the tree at).
+  /// @throws std::invalid_argument when the tree is null, has no such branch, or d_max <= 0.
   PathTracker(std::shared_ptr<const planning::PlannedTree> tree, std::size_t lookahead_points,
-              double d_max_m);
+              double d_max_m, planning::NodeId first_node = planning::kNoNode);
 
   /// One call per guidance step.
   TempGoal update(const Eigen::Vector2d& x);
 
-  /// Back to the planner's path.
+  /// Back to the path it started on.
   void reset();
 
   const TreePath& path() const { return path_; }
@@ -66,6 +68,7 @@ class PathTracker {
   std::size_t lookahead_;
   double d_max_m_;
   TreePath path_;
+  planning::NodeId first_node_;
   std::size_t progress_ = 0;  ///< The last i_near on the current path.
 };
 

@@ -5,6 +5,7 @@ add_library(conav_planning
   collision_checker.cc
   edge_index.cc
   egopolar.cc
+  entry_node.cc
   ompl_problem.cc
   plan_tree.cc
   planned_tree.cc

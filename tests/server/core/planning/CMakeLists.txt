@@ -4,6 +4,7 @@ conav_add_test(conav_planning_test
     collision_checker_test.cc
     edge_index_test.cc
     egopolar_test.cc
+    entry_node_test.cc
     plan_tree_test.cc
     planned_tree_test.cc
     planner_params_test.cc
