@@ -12,7 +12,8 @@ namespace conav::planning {
 
 namespace ob = ompl::base;
 
-PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& params) {
+PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& params,
+                     const std::atomic<bool>* cancel) {
   validate(params);
   geometry::validate_scenario(scenario, params.clearance_m);
   auto checker = std::make_shared<const CollisionChecker>(scenario.map, params.clearance_m);
@@ -22,8 +23,12 @@ PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& pa
   planner.setProblemDefinition(make_problem(si, scenario.start, scenario.goal));
   planner.setup();
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status =
-      planner.solve(ob::timedPlannerTerminationCondition(params.max_time_s));
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(params.max_time_s);
+  if (cancel != nullptr) {
+    ptc = ob::plannerOrTerminationCondition(
+        ptc, ob::PlannerTerminationCondition([cancel] { return cancel->load(); }));
+  }
+  const ob::PlannerStatus status = planner.solve(ptc);
   const auto t1 = std::chrono::steady_clock::now();
 
   PlanResult result;

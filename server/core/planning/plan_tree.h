@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <memory>
 
@@ -26,7 +27,10 @@ struct PlanResult {
 /// params.max_nodes nodes, or params.max_time_s passes.
 /// @throws std::invalid_argument for invalid params, or a scenario that fails
 ///   validate_scenario() with params.clearance_m (the message says which check failed).
-PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& params);
+/// `cancel`, when given, stops growth as soon as it reads true (the result is then as for a
+/// timeout).
+PlanResult plan_tree(const geometry::Scenario& scenario, const PlannerParams& params,
+                     const std::atomic<bool>* cancel = nullptr);
 
 /// Limits OMPL's console output to warnings and errors, process-wide: its info lines (one per
 /// planner set-up) are noise in tools and servers.

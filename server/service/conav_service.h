@@ -1,0 +1,89 @@
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <set>
+
+#include <grpcpp/grpcpp.h>
+
+#include "conav/v1/conav.grpc.pb.h"
+#include "server/session/session_manager.h"
+
+namespace conav::service {
+
+/// Counters the service reports (Prometheus in the server; nothing in tests).
+struct ServiceHooks {
+  std::function<void(double compute_us)> on_pilot_command;
+  std::function<void(grpc::StatusCode)> on_error;
+  std::function<void(std::size_t sessions)> on_sessions;
+};
+
+/// A stream the service can end from outside its own callbacks (at shutdown).
+class StoppableStream {
+ public:
+  virtual ~StoppableStream() = default;
+  /// Ends the stream with `status`; a robot stream first sends a zero twist.
+  virtual void stop(const grpc::Status& status) = 0;
+};
+
+/// conav.v1.CoNav on gRPC's callback API: a thin translation over the SessionManager.
+/// Stream handlers run guidance (microseconds) on gRPC's threads and never plan.
+class CoNavService final : public v1::CoNav::CallbackService {
+ public:
+  explicit CoNavService(session::SessionManager& manager, ServiceHooks hooks = {});
+  ~CoNavService() override;
+
+  grpc::ServerUnaryReactor* UploadMap(grpc::CallbackServerContext* ctx,
+                                      const v1::UploadMapRequest* req, v1::MapInfo* resp) override;
+  grpc::ServerUnaryReactor* ListMaps(grpc::CallbackServerContext* ctx,
+                                     const v1::ListMapsRequest* req,
+                                     v1::ListMapsResponse* resp) override;
+  grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* ctx,
+                                          const v1::CreateSessionRequest* req,
+                                          v1::CreateSessionResponse* resp) override;
+  grpc::ServerUnaryReactor* GetSession(grpc::CallbackServerContext* ctx,
+                                       const v1::GetSessionRequest* req,
+                                       v1::SessionInfo* resp) override;
+  grpc::ServerUnaryReactor* ListSessions(grpc::CallbackServerContext* ctx,
+                                         const v1::ListSessionsRequest* req,
+                                         v1::ListSessionsResponse* resp) override;
+  grpc::ServerUnaryReactor* CloseSession(grpc::CallbackServerContext* ctx,
+                                         const v1::CloseSessionRequest* req,
+                                         v1::CloseSessionResponse* resp) override;
+  grpc::ServerUnaryReactor* UpdateObstacles(grpc::CallbackServerContext* ctx,
+                                            const v1::UpdateObstaclesRequest* req,
+                                            v1::UpdateObstaclesResponse* resp) override;
+  grpc::ServerUnaryReactor* GetTree(grpc::CallbackServerContext* ctx, const v1::GetTreeRequest* req,
+                                    v1::TreeResponse* resp) override;
+  grpc::ServerBidiReactor<v1::PilotCommand, v1::GuidanceReply>* Pilot(
+      grpc::CallbackServerContext* ctx) override;
+  grpc::ServerBidiReactor<v1::RobotState, v1::DriveCommand>* Robot(
+      grpc::CallbackServerContext* ctx) override;
+  grpc::ServerWriteReactor<v1::SessionSnapshot>* Watch(grpc::CallbackServerContext* ctx,
+                                                       const v1::WatchRequest* req) override;
+
+  /// Refuses new sessions, sends every robot a zero twist and ends every stream with
+  /// UNAVAILABLE. Call before grpc::Server::Shutdown.
+  void begin_shutdown();
+  /// Streams open now.
+  std::size_t open_streams() const;
+
+  // For the reactors.
+  void add_stream(StoppableStream* s);
+  void remove_stream(StoppableStream* s);
+  bool shutting_down() const { return shutting_down_; }
+  session::SessionManager& manager() { return manager_; }
+  const ServiceHooks& hooks() const { return hooks_; }
+  /// Reports an error status to the hooks and returns it.
+  grpc::Status failed(const grpc::Status& s) const;
+
+ private:
+  session::SessionManager& manager_;
+  ServiceHooks hooks_;
+  std::atomic<bool> shutting_down_{false};
+  mutable std::mutex streams_mutex_;
+  std::set<StoppableStream*> streams_;
+};
+
+}  // namespace conav::service

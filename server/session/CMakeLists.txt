@@ -1,0 +1,13 @@
+# Sessions, maps, the tree cache and the planner pool: the service's logic, free of gRPC.
+add_library(conav_session
+  map_store.cc
+  planner_pool.cc
+  session.cc
+  session_manager.cc
+  tree_cache.cc
+)
+add_library(conav::session ALIAS conav_session)
+target_include_directories(conav_session PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(Threads REQUIRED)
+target_link_libraries(conav_session PUBLIC conav::guidance conav::planning conav::config
+                      Threads::Threads PRIVATE conav::warnings)

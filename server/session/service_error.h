@@ -1,0 +1,30 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace conav::session {
+
+/// Why a request failed, in the terms the API promises (proto/conav/v1/conav.proto); the
+/// service maps each to its gRPC status code. The session layer knows nothing of gRPC.
+enum class ErrorCode {
+  kInvalidArgument,
+  kNotFound,
+  kUnauthenticated,
+  kFailedPrecondition,
+  kResourceExhausted,
+  kUnavailable,
+};
+
+/// A failed request: its code and a message that says what to fix.
+class ServiceError : public std::runtime_error {
+ public:
+  ServiceError(ErrorCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
+  ErrorCode code() const { return code_; }
+
+ private:
+  ErrorCode code_;
+};
+
+}  // namespace conav::session

@@ -1,0 +1,203 @@
+#include "server/session/session.h"
+
+#include <cmath>
+
+#include "server/core/geometry/angle.h"
+#include "server/core/guidance/tree_path.h"
+#include "server/core/planning/entry_node.h"
+
+namespace conav::session {
+
+Session::Session(std::string id, std::string token, std::string map_id, geometry::Scenario scenario,
+                 Settings settings, const Clock& clock)
+    : id_(std::move(id)),
+      token_(std::move(token)),
+      map_id_(std::move(map_id)),
+      scenario_(std::move(scenario)),
+      settings_(std::move(settings)),
+      clock_(clock),
+      robot_pose_(scenario_.start) {
+  rebuild_obstacles();
+}
+
+bool Session::token_matches(const std::string& token) const {
+  if (token.size() != token_.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < token.size(); ++i) diff |= token[i] ^ token_[i];
+  return diff == 0;
+}
+
+void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool shared) {
+  // Everything that allocates happens here, before the lock, not in the guidance loop.
+  std::optional<guidance::Guidance> g;
+  std::string failure = outcome->failure;
+  if (outcome->solved) {
+    planning::NodeId entry = outcome->tree->start_node();
+    if (!(outcome->tree->tree().node(entry).pose == scenario_.start)) {
+      entry = planning::find_entry_node(*outcome->tree, scenario_.map, scenario_.start,
+                                        settings_.planner);
+    }
+    if (entry == planning::kNoNode) {
+      failure = "the start cannot reach the shared tree for this goal; move the start or " +
+                std::string("plan a tree of its own with another planner seed");
+    } else {
+      g.emplace(settings_.guidance, outcome->tree, scenario_.goal, 64, entry);
+    }
+  }
+  const std::lock_guard lock(mutex_);
+  outcome_ = outcome;
+  shared_tree_ = shared;
+  if (g) {
+    guidance_ = std::move(g);
+    state_ = SessionState::kReady;
+    events_.push_back("ready");
+  } else {
+    failure_ = failure;
+    state_ = SessionState::kFailed;
+    events_.push_back("failed: " + failure);
+  }
+}
+
+SessionInfo Session::info() const {
+  const std::lock_guard lock(mutex_);
+  SessionInfo i;
+  i.id = id_;
+  i.map_id = map_id_;
+  i.state = state_;
+  i.start = scenario_.start;
+  i.goal = scenario_.goal;
+  i.robot_pose = robot_pose_;
+  if (outcome_ && outcome_->tree) i.tree_nodes = outcome_->tree->tree().size();
+  if (outcome_) i.plan_time_s = outcome_->plan_time_s;
+  if (guidance_ && guidance_->tracker()) i.path_id = guidance_->tracker()->path().first_node();
+  i.shared_tree = shared_tree_;
+  i.failure = failure_;
+  i.pilot_connected = pilot_attached_;
+  i.robot_connected = robot_attached_;
+  i.watchers = watchers_;
+  return i;
+}
+
+PilotResult Session::guide(const PilotInput& in) {
+  const TimePoint now = clock_.now();
+  const std::lock_guard lock(mutex_);
+  last_pilot_ = now;
+  last_command_ = in;
+  const Eigen::Vector2d u_ref =
+      in.planar ? in.velocity_mps : Eigen::Vector2d(in.speed_mps * robot_pose_.heading());
+  last_u_ref_ = u_ref;
+  PilotResult r;
+  if (!guidance_) {
+    r.planning = true;
+    return r;
+  }
+  r.out = guidance_->step({robot_pose_.position(), robot_pose_.theta, u_ref}, cbf_obstacles_);
+  last_output_ = r.out;
+  if (r.out.new_path) events_.push_back("new path " + std::to_string(r.out.path_id));
+  if (r.out.at_goal && state_ != SessionState::kAtGoal) {
+    state_ = SessionState::kAtGoal;
+    events_.push_back("at goal");
+  }
+  return r;
+}
+
+DriveResult Session::drive(const RobotInput& in) {
+  const TimePoint now = clock_.now();
+  const std::lock_guard lock(mutex_);
+  robot_pose_ = in.pose;
+  DriveResult d;
+  const double silence =
+      last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;
+  if (silence > settings_.pilot_timeout_s) return d;  // Zero twist, stale.
+  d.pilot_stale = false;
+  const PilotInput& c = last_command_;
+  if (c.planar) {
+    d.velocity_mps = c.velocity_mps;
+    d.speed_mps = c.velocity_mps.dot(in.pose.heading());
+    if (c.velocity_mps.norm() > 1e-6) {
+      const double bearing = std::atan2(c.velocity_mps.y(), c.velocity_mps.x());
+      d.yaw_rate_radps = settings_.heading_gain_1ps * geometry::wrap_angle(bearing - in.pose.theta);
+    }
+  } else {
+    d.speed_mps = c.speed_mps;
+    d.yaw_rate_radps = c.yaw_rate_radps;
+    d.velocity_mps = c.speed_mps * in.pose.heading();
+  }
+  return d;
+}
+
+void Session::rebuild_obstacles() {
+  cbf_obstacles_.clear();
+  for (const geometry::Circle& c : scenario_.map.obstacles) {
+    cbf_obstacles_.push_back({c.center, c.radius_m, Eigen::Vector2d::Zero()});
+  }
+  for (const auto& [id, o] : dynamic_) cbf_obstacles_.push_back(o);
+}
+
+void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
+  const std::lock_guard lock(mutex_);
+  dynamic_ = std::move(obs);
+  rebuild_obstacles();
+}
+
+Snapshot Session::snapshot() {
+  Snapshot s;
+  s.info = info();
+  const std::lock_guard lock(mutex_);
+  s.force_n = last_output_.force_n;
+  s.u_ref_mps = last_u_ref_;
+  s.temp_goal_m = last_output_.temp_goal_m;
+  s.obstacles = dynamic_;
+  s.events.swap(events_);
+  return s;
+}
+
+std::shared_ptr<const planning::PlannedTree> Session::tree() const {
+  const std::lock_guard lock(mutex_);
+  return outcome_ && outcome_->solved ? outcome_->tree : nullptr;
+}
+
+std::vector<geometry::Pose2> Session::current_path() const {
+  const std::lock_guard lock(mutex_);
+  if (!guidance_ || !guidance_->tracker()) return {};
+  return guidance_->tracker()->path().poses();
+}
+
+bool Session::attach_pilot() {
+  const std::lock_guard lock(mutex_);
+  if (pilot_attached_ || closed_) return false;
+  pilot_attached_ = true;
+  return true;
+}
+void Session::detach_pilot() {
+  const std::lock_guard lock(mutex_);
+  pilot_attached_ = false;
+}
+bool Session::attach_robot() {
+  const std::lock_guard lock(mutex_);
+  if (robot_attached_ || closed_) return false;
+  robot_attached_ = true;
+  return true;
+}
+void Session::detach_robot() {
+  const std::lock_guard lock(mutex_);
+  robot_attached_ = false;
+}
+void Session::add_watcher() {
+  const std::lock_guard lock(mutex_);
+  ++watchers_;
+}
+void Session::remove_watcher() {
+  const std::lock_guard lock(mutex_);
+  if (watchers_ > 0) --watchers_;
+}
+void Session::close() {
+  const std::lock_guard lock(mutex_);
+  closed_ = true;
+}
+bool Session::closed() const {
+  const std::lock_guard lock(mutex_);
+  return closed_;
+}
+
+}  // namespace conav::session

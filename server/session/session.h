@@ -1,0 +1,151 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "server/core/geometry/scenario.h"
+#include "server/core/guidance/guidance.h"
+#include "server/core/planning/planner_params.h"
+#include "server/session/clock.h"
+#include "server/session/tree_cache.h"
+
+namespace conav::session {
+
+enum class SessionState { kPlanning, kReady, kFailed, kAtGoal };
+
+/// A session as observers see it.
+struct SessionInfo {
+  std::string id;
+  std::string map_id;
+  SessionState state = SessionState::kPlanning;
+  geometry::Pose2 start;
+  geometry::Pose2 goal;
+  geometry::Pose2 robot_pose;
+  std::size_t tree_nodes = 0;
+  planning::NodeId path_id = planning::kNoNode;
+  double plan_time_s = 0.0;
+  bool shared_tree = false;
+  std::string failure;
+  bool pilot_connected = false;
+  bool robot_connected = false;
+  std::size_t watchers = 0;
+};
+
+/// The pilot's command, already validated at the edge: a planar velocity, or a unicycle
+/// command that enters the guidance as speed [cos theta, sin theta] at the robot's heading.
+struct PilotInput {
+  bool planar = false;
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+
+struct PilotResult {
+  bool planning = false;  ///< No tree yet (or planning failed): no guidance, zero force.
+  guidance::GuidanceOutput out;
+};
+
+/// The robot's state, validated at the edge.
+struct RobotInput {
+  geometry::Pose2 pose;
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+
+/// What the robot is told to do: the pilot's latest command, or nothing once the pilot has
+/// been silent past the timeout.
+struct DriveResult {
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  ///< For point-robot simulators.
+  bool pilot_stale = true;
+};
+
+struct Snapshot {
+  SessionInfo info;
+  Eigen::Vector2d force_n = Eigen::Vector2d::Zero();
+  Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();
+  std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles;
+  std::vector<std::string> events;  ///< Since the previous snapshot() that drained them.
+};
+
+/// One robot, one pilot, any observers. Holds the guidance (Algorithm 1) over a shared tree
+/// once it is ready; every call is thread-safe (one mutex, held for a guidance step at most:
+/// planning happens elsewhere and only hands the finished tree over).
+class Session {
+ public:
+  struct Settings {
+    guidance::GuidanceParams guidance;
+    planning::PlannerParams planner;
+    double pilot_timeout_s = 0.2;   ///< Silence after which the robot gets zero twist.
+    double heading_gain_1ps = 2.0;  ///< Planar command -> yaw rate: gain on the heading error.
+  };
+
+  Session(std::string id, std::string token, std::string map_id, geometry::Scenario scenario,
+          Settings settings, const Clock& clock);
+
+  const std::string& id() const { return id_; }
+  /// Constant-time comparison.
+  bool token_matches(const std::string& token) const;
+  const geometry::Scenario& scenario() const { return scenario_; }
+
+  /// Hands the planned tree over (from the planner pool, or at once for a cached tree).
+  void on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool shared);
+
+  SessionInfo info() const;
+  PilotResult guide(const PilotInput& input);
+  DriveResult drive(const RobotInput& input);
+  void set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
+  Snapshot snapshot();
+  /// The tree and the current path (empty while planning).
+  std::shared_ptr<const planning::PlannedTree> tree() const;
+  std::vector<geometry::Pose2> current_path() const;
+
+  /// One pilot stream and one robot stream at a time; false when one is attached already.
+  bool attach_pilot();
+  void detach_pilot();
+  bool attach_robot();
+  void detach_robot();
+  void add_watcher();
+  void remove_watcher();
+
+  void close();
+  bool closed() const;
+
+ private:
+  void rebuild_obstacles();  // Requires mutex_.
+
+  const std::string id_;
+  const std::string token_;
+  const std::string map_id_;
+  const geometry::Scenario scenario_;
+  const Settings settings_;
+  const Clock& clock_;
+
+  mutable std::mutex mutex_;
+  SessionState state_ = SessionState::kPlanning;
+  std::shared_ptr<const TreeOutcome> outcome_;
+  std::optional<guidance::Guidance> guidance_;
+  bool shared_tree_ = false;
+  std::string failure_;
+  std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;
+  std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.
+  geometry::Pose2 robot_pose_;
+  std::optional<TimePoint> last_pilot_;
+  PilotInput last_command_;
+  Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();
+  guidance::GuidanceOutput last_output_;
+  std::vector<std::string> events_;
+  bool pilot_attached_ = false;
+  bool robot_attached_ = false;
+  std::size_t watchers_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace conav::session

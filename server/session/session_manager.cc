@@ -1,0 +1,165 @@
+#include "server/session/session_manager.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "server/core/common/check.h"
+#include "server/session/service_error.h"
+
+namespace conav::session {
+namespace {
+
+[[noreturn]] void invalid(const std::string& what) {
+  throw ServiceError(ErrorCode::kInvalidArgument, what);
+}
+
+}  // namespace
+
+void validate(const ServerParams& p) {
+  planning::validate(p.planner);
+  guidance::validate(p.guidance);
+  CONAV_THROW_UNLESS(p.planner_threads >= 1 && p.planner_threads <= 64,
+                     "server: planner_threads must be in [1, 64], got " << p.planner_threads);
+  CONAV_THROW_UNLESS(std::isfinite(p.pilot_timeout_s) && p.pilot_timeout_s > 0.0,
+                     "server: pilot_timeout_s must be > 0, got " << p.pilot_timeout_s);
+  CONAV_THROW_UNLESS(p.max_sessions >= 1, "server: max_sessions must be >= 1");
+  CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
+}
+
+SessionManager::SessionManager(const ServerParams& params, const Clock& clock)
+    : params_(params),
+      clock_(clock),
+      rng_(std::random_device{}()),
+      pool_((validate(params), params.planner_threads)),
+      cache_(pool_) {}
+
+SessionManager::~SessionManager() {
+  // A plan still running would finish into cache_, which is destroyed before pool_: stop it
+  // (and drop queued ones) while everything is alive.
+  cache_.cancel();
+  pool_.stop();
+}
+
+std::string SessionManager::random_hex(std::size_t bytes) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < bytes; ++i) {
+    const auto b = static_cast<unsigned>(rng_() & 0xFF);
+    out += kHex[b >> 4];
+    out += kHex[b & 0xF];
+  }
+  return out;
+}
+
+SessionManager::Created SessionManager::create(const SessionRequest& r) {
+  const std::optional<geometry::Map> map = maps_.get(r.map_id);
+  if (!map) {
+    throw ServiceError(
+        ErrorCode::kNotFound,
+        "no map '" + r.map_id + "'; ListMaps shows the ids (built-ins: default, trap)");
+  }
+  Session::Settings s{params_.guidance, params_.planner, params_.pilot_timeout_s, 2.0};
+  if (r.max_nodes) {
+    if (*r.max_nodes < 2 || *r.max_nodes > params_.max_tree_nodes) {
+      invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
+              "], got " + std::to_string(*r.max_nodes));
+    }
+    s.planner.max_nodes = *r.max_nodes;
+  }
+  if (r.seed) s.planner.seed = *r.seed;
+  if (r.clearance_m) s.planner.clearance_m = *r.clearance_m;
+  if (r.mode) s.guidance.mode = *r.mode;
+  if (r.k_f) s.guidance.k_f = *r.k_f;
+  if (r.max_speed_mps) s.guidance.cbf.max_speed_mps = *r.max_speed_mps;
+  if (r.d_max_m) s.guidance.d_max_m = *r.d_max_m;
+  if (r.q) s.guidance.cbf.q = *r.q;
+  if (r.d_safe_m2) s.guidance.cbf.d_safe_m2 = *r.d_safe_m2;
+  if (r.use_obstacle_velocity) s.guidance.cbf.use_obstacle_velocity = *r.use_obstacle_velocity;
+  if (s.guidance.mode == guidance::GuidanceMode::kDirect) {
+    invalid("guidance mode 'direct' has no tree and is for simulation only");
+  }
+  geometry::Scenario scenario{r.map_id, *map, r.start, r.goal};
+  try {
+    planning::validate(s.planner);
+    guidance::validate(s.guidance);
+    geometry::validate_scenario(scenario, s.planner.clearance_m);
+  } catch (const std::invalid_argument& e) {
+    invalid(e.what());
+  }
+
+  std::shared_ptr<Session> session;
+  Created created;
+  {
+    const std::lock_guard lock(mutex_);
+    if (shutting_down_) throw ServiceError(ErrorCode::kUnavailable, "the server is shutting down");
+    if (sessions_.size() >= params_.max_sessions) {
+      throw ServiceError(ErrorCode::kResourceExhausted, "the server holds its limit of " +
+                                                            std::to_string(params_.max_sessions) +
+                                                            " sessions; close some first");
+    }
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a chain of + here.
+    created.id = "s";
+    created.id += std::to_string(next_id_++);
+    created.id += '-';
+    created.id += random_hex(4);
+    created.token = random_hex(16);
+    session = std::make_shared<Session>(created.id, created.token, r.map_id, scenario, s, clock_);
+    sessions_[created.id] = session;
+  }
+  created.session = session;
+  // Outside the lock: a cached tree calls back at once, on this thread.
+  std::weak_ptr<Session> weak = session;
+  auto shared = std::make_shared<bool>(false);
+  *shared = cache_.acquire(TreeCache::key(r.map_id, r.goal, s.planner), scenario, s.planner,
+                           [weak, shared](std::shared_ptr<const TreeOutcome> outcome) {
+                             if (auto live = weak.lock()) live->on_tree(outcome, *shared);
+                           });
+  return created;
+}
+
+std::shared_ptr<Session> SessionManager::find(const std::string& id) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = sessions_.find(id);
+  if (it == sessions_.end()) {
+    throw ServiceError(ErrorCode::kNotFound, "no session '" + id + "'; ListSessions shows them");
+  }
+  return it->second;
+}
+
+std::shared_ptr<Session> SessionManager::authorize(const std::string& id,
+                                                   const std::string& token) const {
+  if (id.empty()) {
+    throw ServiceError(ErrorCode::kInvalidArgument,
+                       "no session id: send it in the x-conav-session metadata");
+  }
+  std::shared_ptr<Session> s = find(id);
+  if (token.empty() || !s->token_matches(token)) {
+    throw ServiceError(ErrorCode::kUnauthenticated,
+                       "wrong or missing token for session '" + id +
+                           "': send CreateSession's token in the x-conav-token metadata");
+  }
+  return s;
+}
+
+std::vector<std::shared_ptr<Session>> SessionManager::list() const {
+  const std::lock_guard lock(mutex_);
+  std::vector<std::shared_ptr<Session>> out;
+  for (const auto& [id, s] : sessions_) out.push_back(s);
+  return out;
+}
+
+void SessionManager::close(const std::string& id, const std::string& token) {
+  std::shared_ptr<Session> s = authorize(id, token);
+  s->close();
+  const std::lock_guard lock(mutex_);
+  sessions_.erase(id);
+}
+
+void SessionManager::shutdown() {
+  cache_.cancel();
+  const std::lock_guard lock(mutex_);
+  shutting_down_ = true;
+  for (const auto& [id, s] : sessions_) s->close();
+}
+
+}  // namespace conav::session

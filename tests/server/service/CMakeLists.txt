@@ -1,0 +1,3 @@
+conav_add_test(conav_service_test
+  SOURCES conav_service_test.cc
+  LIBS conav::service)

@@ -1,0 +1,499 @@
+// The service in-process on a real gRPC server (port 0) with real clients over loopback.
+#include "server/service/conav_service.h"
+
+#include <chrono>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include "server/core/planning/plan_tree.h"
+
+namespace conav::service {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    planning::silence_planner_info_logs();
+    session::ServerParams p;
+    p.planner.max_nodes = 800;
+    p.planner_threads = 1;
+    p.pilot_timeout_s = 0.2;
+    manager_ = std::make_unique<session::SessionManager>(p, clock_);
+    service_ = std::make_unique<CoNavService>(*manager_);
+    grpc::ServerBuilder b;
+    b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
+    b.RegisterService(service_.get());
+    server_ = b.BuildAndStart();
+    ASSERT_NE(port_, 0);
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_),
+                                   grpc::InsecureChannelCredentials());
+    stub_ = v1::CoNav::NewStub(channel_);
+  }
+  void TearDown() override {
+    service_->begin_shutdown();
+    server_->Shutdown(std::chrono::system_clock::now() + 2s);
+  }
+
+  v1::CreateSessionResponse create(double start_y = 5.0, std::uint32_t nodes = 800,
+                                   grpc::Status* status = nullptr) {
+    v1::CreateSessionRequest req;
+    req.set_map_id("default");
+    req.mutable_start()->set_x_m(1.0);
+    req.mutable_start()->set_y_m(start_y);
+    req.mutable_goal()->set_x_m(9.0);
+    req.mutable_goal()->set_y_m(5.0);
+    req.mutable_planner()->set_max_nodes(nodes);
+    grpc::ClientContext ctx;
+    v1::CreateSessionResponse resp;
+    const grpc::Status s = stub_->CreateSession(&ctx, req, &resp);
+    if (status) *status = s;
+    return resp;
+  }
+
+  v1::SessionInfo wait_ready(const std::string& id) {
+    for (int i = 0; i < 600; ++i) {
+      grpc::ClientContext ctx;
+      v1::GetSessionRequest req;
+      req.set_session_id(id);
+      v1::SessionInfo info;
+      EXPECT_TRUE(stub_->GetSession(&ctx, req, &info).ok());
+      if (info.state() != v1::SESSION_STATE_PLANNING) return info;
+      std::this_thread::sleep_for(10ms);  // Waiting for the planner thread, not for timing.
+    }
+    ADD_FAILURE() << "still planning";
+    return {};
+  }
+
+  static void authorize(grpc::ClientContext* ctx, const v1::CreateSessionResponse& s) {
+    ctx->AddMetadata("x-conav-session", s.session_id());
+    ctx->AddMetadata("x-conav-token", s.token());
+  }
+
+  static v1::PilotCommand command(std::uint64_t seq, double vx, double vy) {
+    v1::PilotCommand c;
+    c.set_seq(seq);
+    c.mutable_velocity_mps()->set_x(vx);
+    c.mutable_velocity_mps()->set_y(vy);
+    return c;
+  }
+
+  session::ManualClock clock_;
+  std::unique_ptr<session::SessionManager> manager_;
+  std::unique_ptr<CoNavService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::CoNav::Stub> stub_;
+};
+
+TEST_F(ServiceTest, EveryCommandGetsOneReplyInOrder) {
+  const auto s = create();
+  ASSERT_EQ(wait_ready(s.session_id()).state(), v1::SESSION_STATE_READY);
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  for (std::uint64_t i = 1; i <= 300; ++i) {
+    ASSERT_TRUE(stream->Write(command(i, 0.3, 0.0)));
+    v1::GuidanceReply r;
+    ASSERT_TRUE(stream->Read(&r));
+    ASSERT_EQ(r.seq(), i);
+    ASSERT_FALSE(r.planning());
+    ASSERT_FALSE(r.rejected());
+  }
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(ServiceTest, PipelinedCommandsAreAnsweredInOrderToo) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  std::thread writer([&] {
+    for (std::uint64_t i = 1; i <= 500; ++i) stream->Write(command(i, 0.2, 0.1));
+    stream->WritesDone();
+  });
+  std::uint64_t expected = 1;
+  for (v1::GuidanceReply r; stream->Read(&r); ++expected) ASSERT_EQ(r.seq(), expected);
+  writer.join();
+  EXPECT_EQ(expected, 501u);
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(ServiceTest, ZeroCommandZeroForceAndTheForceIsTheCores) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  // What the core computes for the same first step, on the same shared tree.
+  const auto session = manager_->find(s.session_id());
+  guidance::Guidance local(session::ServerParams{}.guidance, session->tree(),
+                           session->scenario().goal, 64, session->tree()->start_node());
+  std::vector<guidance::MovingCircle> obstacles;
+  for (const auto& c : session->scenario().map.obstacles)
+    obstacles.push_back({c.center, c.radius_m, {0, 0}});
+  const guidance::GuidanceOutput expected =
+      local.step({session->scenario().start.position(), 0.0, {0.25, -0.1}}, obstacles);
+
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  v1::GuidanceReply r;
+  ASSERT_TRUE(stream->Write(command(1, 0.25, -0.1)));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_DOUBLE_EQ(r.force_n().x(), expected.force_n.x());
+  EXPECT_DOUBLE_EQ(r.force_n().y(), expected.force_n.y());
+  EXPECT_DOUBLE_EQ(r.u_cbf_mps().x(), expected.u_cbf_mps.x());
+  EXPECT_DOUBLE_EQ(r.force_linear_n(), expected.haptic.linear_n);
+  EXPECT_EQ(r.path_id(), expected.path_id);
+  ASSERT_TRUE(stream->Write(command(2, 0.0, 0.0)));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_TRUE(r.zero_command());
+  EXPECT_EQ(r.force_n().x(), 0.0);
+  EXPECT_EQ(r.force_n().y(), 0.0);
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(ServiceTest, PlanningSessionsAnswerZeroForceWithThePlanningFlag) {
+  const auto s = create(5.0, 20000);  // Takes seconds on this machine.
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  v1::GuidanceReply r;
+  ASSERT_TRUE(stream->Write(command(1, 0.3, 0.0)));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_TRUE(r.planning());
+  EXPECT_EQ(r.force_n().x(), 0.0);
+  grpc::ClientContext tree_ctx;
+  v1::GetTreeRequest req;
+  req.set_session_id(s.session_id());
+  v1::TreeResponse tree;
+  EXPECT_EQ(stub_->GetTree(&tree_ctx, req, &tree).error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
+  ctx.TryCancel();
+}
+
+TEST_F(ServiceTest, PlanningDoesNotHoldUpOtherSessions) {
+  const auto ready = create(5.0);
+  wait_ready(ready.session_id());
+  const auto big = create(3.0, 20000);  // Now planning on the pool.
+  grpc::ClientContext ctx;
+  authorize(&ctx, ready);
+  auto stream = stub_->Pilot(&ctx);
+  for (std::uint64_t i = 1; i <= 200; ++i) {
+    ASSERT_TRUE(stream->Write(command(i, 0.3, 0.0)));
+    v1::GuidanceReply r;
+    ASSERT_TRUE(stream->Read(&r));
+    ASSERT_FALSE(r.planning()) << "the ready session kept its guidance";
+  }
+  EXPECT_EQ(manager_->find(big.session_id())->info().state, session::SessionState::kPlanning)
+      << "200 guidance replies came back while the other tree was still growing";
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(ServiceTest, SessionsWithTheSameMapGoalAndParamsShareOneTree) {
+  const auto a = create(5.0);
+  const auto b = create(4.0);  // Another start: the same tree serves it.
+  const auto ia = wait_ready(a.session_id());
+  const auto ib = wait_ready(b.session_id());
+  EXPECT_EQ(ib.state(), v1::SESSION_STATE_READY);
+  EXPECT_TRUE(ib.shared_tree());
+  EXPECT_EQ(manager_->find(a.session_id())->tree(), manager_->find(b.session_id())->tree());
+  EXPECT_EQ(manager_->trees(), 1u);
+  EXPECT_EQ(ia.tree_nodes(), ib.tree_nodes());
+  create(5.0, 900);  // Other parameters: another tree.
+  EXPECT_EQ(manager_->trees(), 2u);
+}
+
+TEST_F(ServiceTest, BadRequestsGetTheRightStatusAndAMessage) {
+  grpc::Status st;
+  v1::CreateSessionRequest req;
+  req.set_map_id("atlantis");
+  {
+    grpc::ClientContext ctx;
+    v1::CreateSessionResponse resp;
+    st = stub_->CreateSession(&ctx, req, &resp);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_THAT(st.error_message(), HasSubstr("atlantis"));
+  }
+  create(5.2, 800, &st);  // Start fine; now one inside obstacle 0.
+  EXPECT_TRUE(st.ok());
+  {
+    v1::CreateSessionRequest bad;
+    bad.set_map_id("default");
+    bad.mutable_start()->set_x_m(3.0);
+    bad.mutable_start()->set_y_m(5.2);
+    bad.mutable_goal()->set_x_m(9.0);
+    bad.mutable_goal()->set_y_m(5.0);
+    grpc::ClientContext ctx;
+    v1::CreateSessionResponse resp;
+    st = stub_->CreateSession(&ctx, bad, &resp);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(st.error_message(), HasSubstr("start pose"));
+    bad.mutable_start()->set_x_m(NAN);
+    grpc::ClientContext ctx2;
+    EXPECT_EQ(stub_->CreateSession(&ctx2, bad, &resp).error_code(),
+              grpc::StatusCode::INVALID_ARGUMENT);
+    bad.mutable_start()->set_x_m(1.0);
+    bad.mutable_planner()->set_max_nodes(1);
+    grpc::ClientContext ctx3;
+    st = stub_->CreateSession(&ctx3, bad, &resp);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(st.error_message(), HasSubstr("max_nodes"));
+  }
+  {
+    v1::UploadMapRequest up;
+    up.mutable_map()->set_x_max_m(-1);  // Inverted bounds.
+    grpc::ClientContext ctx;
+    v1::MapInfo info;
+    st = stub_->UploadMap(&ctx, up, &info);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(st.error_message(), HasSubstr("bounds"));
+  }
+  {
+    v1::GetSessionRequest g;
+    g.set_session_id("nope");
+    grpc::ClientContext ctx;
+    v1::SessionInfo info;
+    EXPECT_EQ(stub_->GetSession(&ctx, g, &info).error_code(), grpc::StatusCode::NOT_FOUND);
+  }
+}
+
+TEST_F(ServiceTest, StreamsNeedTheRightToken) {
+  const auto s = create();
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", s.session_id());
+    ctx.AddMetadata("x-conav-token", "not-the-token");
+    auto stream = stub_->Pilot(&ctx);
+    v1::GuidanceReply r;
+    EXPECT_FALSE(stream->Read(&r));
+    const grpc::Status st = stream->Finish();
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    EXPECT_THAT(st.error_message(), HasSubstr("x-conav-token"));
+  }
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", "s999-ffff");
+    ctx.AddMetadata("x-conav-token", s.token());
+    auto stream = stub_->Robot(&ctx);
+    v1::DriveCommand d;
+    EXPECT_FALSE(stream->Read(&d));
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
+  }
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", s.session_id());
+    v1::CloseSessionResponse resp;
+    EXPECT_EQ(stub_->CloseSession(&ctx, {}, &resp).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+}
+
+TEST_F(ServiceTest, ASecondPilotStreamIsRefused) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext first_ctx;
+  authorize(&first_ctx, s);
+  auto first = stub_->Pilot(&first_ctx);
+  v1::GuidanceReply r;
+  ASSERT_TRUE(first->Write(command(1, 0.1, 0)));
+  ASSERT_TRUE(first->Read(&r));
+  grpc::ClientContext second_ctx;
+  authorize(&second_ctx, s);
+  auto second = stub_->Pilot(&second_ctx);
+  EXPECT_FALSE(second->Read(&r));
+  const grpc::Status st = second->Finish();
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(st.error_message(), HasSubstr("pilot stream already"));
+  // The first is unharmed.
+  ASSERT_TRUE(first->Write(command(2, 0.1, 0)));
+  ASSERT_TRUE(first->Read(&r));
+  EXPECT_EQ(r.seq(), 2u);
+  first->WritesDone();
+  EXPECT_TRUE(first->Finish().ok());
+}
+
+TEST_F(ServiceTest, MalformedCommandsAreRejectedAndTheStreamStaysOpen) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  v1::GuidanceReply r;
+  for (const v1::PilotCommand& bad :
+       {command(1, NAN, 0), command(2, INFINITY, 0), command(3, 50.0, 0)}) {
+    ASSERT_TRUE(stream->Write(bad));
+    ASSERT_TRUE(stream->Read(&r));
+    EXPECT_TRUE(r.rejected());
+    EXPECT_FALSE(r.reject_reason().empty());
+    EXPECT_EQ(r.force_n().x(), 0.0);
+  }
+  v1::PilotCommand spin;
+  spin.set_seq(4);
+  spin.set_yaw_rate_radps(-1e9);
+  ASSERT_TRUE(stream->Write(spin));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_THAT(r.reject_reason(), HasSubstr("yaw_rate_radps"));
+  ASSERT_TRUE(stream->Write(command(5, 0.3, 0)));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_FALSE(r.rejected());
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(ServiceTest, ADroppedClientCostsTheOthersNothing) {
+  const auto a = create(5.0);
+  const auto b = create(4.0);
+  wait_ready(a.session_id());
+  wait_ready(b.session_id());
+  {
+    auto ctx = std::make_unique<grpc::ClientContext>();
+    authorize(ctx.get(), a);
+    auto stream = stub_->Pilot(ctx.get());
+    v1::GuidanceReply r;
+    ASSERT_TRUE(stream->Write(command(1, 0.2, 0)));
+    ASSERT_TRUE(stream->Read(&r));
+    ctx->TryCancel();  // Vanishes mid-stream.
+    stream->Finish();
+  }
+  grpc::ClientContext ctx;
+  authorize(&ctx, b);
+  auto stream = stub_->Pilot(&ctx);
+  v1::GuidanceReply r;
+  ASSERT_TRUE(stream->Write(command(1, 0.2, 0)));
+  ASSERT_TRUE(stream->Read(&r));
+  EXPECT_FALSE(r.rejected());
+  // The dropped session takes a new pilot stream once the server has seen the drop.
+  for (int i = 0; i < 200 && manager_->find(a.session_id())->info().pilot_connected; ++i) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_FALSE(manager_->find(a.session_id())->info().pilot_connected);
+  grpc::ClientContext again_ctx;
+  authorize(&again_ctx, a);
+  auto again = stub_->Pilot(&again_ctx);
+  ASSERT_TRUE(again->Write(command(9, 0.2, 0)));
+  ASSERT_TRUE(again->Read(&r));
+  EXPECT_EQ(r.seq(), 9u);
+  again->WritesDone();
+  again->Finish();
+  stream->WritesDone();
+  stream->Finish();
+}
+
+TEST_F(ServiceTest, TheRobotGetsThePilotsCommandUntilThePilotGoesSilent) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext pctx, rctx;
+  authorize(&pctx, s);
+  authorize(&rctx, s);
+  auto pilot = stub_->Pilot(&pctx);
+  auto robot = stub_->Robot(&rctx);
+  v1::GuidanceReply reply;
+  ASSERT_TRUE(pilot->Write(command(1, 0.4, 0.0)));
+  ASSERT_TRUE(pilot->Read(&reply));
+  v1::RobotState state;
+  state.set_seq(7);
+  state.mutable_pose()->set_x_m(1.0);
+  state.mutable_pose()->set_y_m(5.0);
+  v1::DriveCommand drive;
+  ASSERT_TRUE(robot->Write(state));
+  ASSERT_TRUE(robot->Read(&drive));
+  EXPECT_EQ(drive.seq(), 7u);
+  EXPECT_FALSE(drive.pilot_stale());
+  EXPECT_DOUBLE_EQ(drive.velocity_mps().x(), 0.4);
+  EXPECT_DOUBLE_EQ(drive.speed_mps(), 0.4);  // Heading 0: all of it forward.
+  clock_.advance(250ms);                     // Past the 200 ms pilot timeout.
+  ASSERT_TRUE(robot->Write(state));
+  ASSERT_TRUE(robot->Read(&drive));
+  EXPECT_TRUE(drive.pilot_stale());
+  EXPECT_EQ(drive.speed_mps(), 0.0);
+  EXPECT_EQ(drive.yaw_rate_radps(), 0.0);
+  state.mutable_pose()->set_theta_rad(NAN);
+  ASSERT_TRUE(robot->Write(state));
+  ASSERT_TRUE(robot->Read(&drive));
+  EXPECT_TRUE(drive.rejected());
+  EXPECT_EQ(drive.speed_mps(), 0.0);
+  pilot->WritesDone();
+  pilot->Finish();
+  robot->WritesDone();
+  robot->Finish();
+}
+
+TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  {
+    v1::UpdateObstaclesRequest up;
+    v1::DynamicObstacle* o = up.add_obstacles();
+    o->set_id(3);
+    o->mutable_circle()->set_x_m(5.0);
+    o->mutable_circle()->set_y_m(6.0);
+    o->mutable_circle()->set_radius_m(0.3);
+    o->mutable_velocity_mps()->set_x(0.5);
+    grpc::ClientContext ctx;
+    authorize(&ctx, s);
+    v1::UpdateObstaclesResponse resp;
+    ASSERT_TRUE(stub_->UpdateObstacles(&ctx, up, &resp).ok());
+    EXPECT_EQ(resp.count(), 1u);
+    o->mutable_circle()->set_radius_m(NAN);
+    grpc::ClientContext bad_ctx;
+    authorize(&bad_ctx, s);
+    EXPECT_EQ(stub_->UpdateObstacles(&bad_ctx, up, &resp).error_code(),
+              grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  grpc::ClientContext ctx;
+  v1::WatchRequest req;
+  req.set_session_id(s.session_id());
+  req.set_rate_hz(50);
+  auto reader = stub_->Watch(&ctx, req);
+  v1::SessionSnapshot snap;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(reader->Read(&snap));
+  EXPECT_EQ(snap.info().session_id(), s.session_id());
+  EXPECT_EQ(snap.info().state(), v1::SESSION_STATE_READY);
+  ASSERT_EQ(snap.obstacles_size(), 1);
+  EXPECT_EQ(snap.obstacles(0).id(), 3u);
+  EXPECT_EQ(manager_->find(s.session_id())->info().watchers, 1u);
+  ctx.TryCancel();
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+}
+
+TEST_F(ServiceTest, ShutdownStopsRobotsFirstThenEndsStreamsUnavailable) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext pctx, rctx;
+  authorize(&pctx, s);
+  authorize(&rctx, s);
+  auto pilot = stub_->Pilot(&pctx);
+  auto robot = stub_->Robot(&rctx);
+  v1::GuidanceReply reply;
+  ASSERT_TRUE(pilot->Write(command(1, 0.5, 0.0)));
+  ASSERT_TRUE(pilot->Read(&reply));
+  v1::RobotState state;
+  state.mutable_pose()->set_x_m(1.0);
+  state.mutable_pose()->set_y_m(5.0);
+  v1::DriveCommand drive;
+  ASSERT_TRUE(robot->Write(state));
+  ASSERT_TRUE(robot->Read(&drive));
+  ASSERT_GT(drive.speed_mps(), 0.0);
+  service_->begin_shutdown();
+  ASSERT_TRUE(robot->Read(&drive)) << "a last command before the end";
+  EXPECT_EQ(drive.speed_mps(), 0.0);
+  EXPECT_EQ(drive.yaw_rate_radps(), 0.0);
+  EXPECT_FALSE(robot->Read(&drive));
+  EXPECT_EQ(robot->Finish().error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_FALSE(pilot->Read(&reply));
+  EXPECT_EQ(pilot->Finish().error_code(), grpc::StatusCode::UNAVAILABLE);
+  grpc::Status st;
+  create(5.0, 800, &st);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+}  // namespace
+}  // namespace conav::service
