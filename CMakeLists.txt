@@ -26,6 +26,11 @@ find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
 
 # OMPL's config gives variables only, and OMPL_LIBRARIES names Boost libraries that exist
 # only with extra -dev packages; libompl.so (its first entry) is all we link.
@@ -38,6 +43,7 @@ target_link_libraries(conav_ompl INTERFACE ${CONAV_OMPL_LIBRARY} Eigen3::Eigen)
 
 add_subdirectory(proto)
 add_subdirectory(server)
+add_subdirectory(clients)
 
 if(CONAV_BUILD_TESTS OR CONAV_BUILD_BENCHMARKS)
   enable_testing()

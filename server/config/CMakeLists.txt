@@ -3,6 +3,7 @@ add_library(conav_config
   map_yaml.cc
   pose_text.cc
   study_config.cc
+  yaml_fields.cc
 )
 add_library(conav::config ALIAS conav_config)
 target_include_directories(conav_config PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace conav::testing {
 
@@ -19,5 +20,37 @@ std::string temp_path(const std::string& name);
 
 /// Reads a whole file ("" when missing).
 std::string read_text(const std::string& path);
+
+}  // namespace conav::testing
+
+namespace conav::testing {
+
+/// A process running beside the test (a server): started with its stdout on a pipe, ended
+/// with a signal. The destructor kills it if it is still running.
+class ChildProcess {
+ public:
+  /// Starts `argv[0]` with `argv`.
+  /// @throws std::runtime_error when it cannot be started.
+  explicit ChildProcess(const std::vector<std::string>& argv);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  /// The next line of its stdout, waiting up to `timeout_ms`; "" on timeout or end.
+  std::string read_line(int timeout_ms = 10000);
+  void signal(int sig);
+  /// Waits up to `timeout_ms` for it to exit; its exit code, or -1 (killed, or still running:
+  /// then it is killed).
+  int wait(int timeout_ms = 10000);
+
+ private:
+  int pid_ = -1;
+  int out_fd_ = -1;
+  std::string buffer_;
+  bool exited_ = false;
+};
+
+/// Starts conav-server on a free loopback port and returns "127.0.0.1:PORT".
+std::string start_server(ChildProcess& server);
 
 }  // namespace conav::testing

@@ -1,0 +1,44 @@
+#include "clients/common/connection.h"
+
+#include <stdexcept>
+
+namespace conav::clients {
+
+std::shared_ptr<grpc::Channel> connect(const std::string& address,
+                                       std::chrono::milliseconds timeout) {
+  auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  if (!channel->WaitForConnected(std::chrono::system_clock::now() + timeout)) {
+    throw std::runtime_error("no conav-server answers at " + address + " (is it running?)");
+  }
+  return channel;
+}
+
+void authorize(grpc::ClientContext& ctx, const std::string& session_id, const std::string& token) {
+  ctx.AddMetadata("x-conav-session", session_id);
+  ctx.AddMetadata("x-conav-token", token);
+}
+
+std::string describe(const grpc::Status& status) {
+  static const char* kNames[] = {"OK",
+                                 "CANCELLED",
+                                 "UNKNOWN",
+                                 "INVALID_ARGUMENT",
+                                 "DEADLINE_EXCEEDED",
+                                 "NOT_FOUND",
+                                 "ALREADY_EXISTS",
+                                 "PERMISSION_DENIED",
+                                 "RESOURCE_EXHAUSTED",
+                                 "FAILED_PRECONDITION",
+                                 "ABORTED",
+                                 "OUT_OF_RANGE",
+                                 "UNIMPLEMENTED",
+                                 "INTERNAL",
+                                 "UNAVAILABLE",
+                                 "DATA_LOSS",
+                                 "UNAUTHENTICATED"};
+  const int code = static_cast<int>(status.error_code());
+  const char* name = code >= 0 && code < 17 ? kNames[code] : "?";
+  return std::string(name) + ": " + status.error_message();
+}
+
+}  // namespace conav::clients

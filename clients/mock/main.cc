@@ -1,0 +1,155 @@
+// conav-mock: N virtual pilots with simulated robots, driving sessions to the goal through a
+// real conav-server.
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "clients/common/connection.h"
+#include "clients/mock/mock_session.h"
+#include "server/report/svg_canvas.h"
+
+namespace {
+
+using conav::mock::MockResult;
+
+std::string figure(const conav::geometry::Scenario& s, const MockResult& r) {
+  conav::report::SvgCanvas svg(s.map.bounds, 70.0);
+  svg.rect(s.map.bounds, R"(fill="none" stroke="black" stroke-width="1.5")");
+  for (const auto& c : s.map.obstacles) svg.circle(c.center, c.radius_m, R"(fill="#9a9a9a")");
+  const auto poses = [](const auto& list) {
+    std::vector<conav::geometry::Pose2> out;
+    for (const auto& p : list) out.push_back({p.x_m(), p.y_m(), p.theta_rad()});
+    return out;
+  };
+  for (const auto& n : r.tree.nodes()) {
+    svg.polyline(poses(n.edge()), R"(stroke="#1f77b4" stroke-width="0.4" stroke-opacity="0.5")");
+  }
+  svg.polyline(poses(r.tree.path()), R"(stroke="black" stroke-width="2.5" stroke-dasharray="9,5")");
+  std::vector<conav::geometry::Pose2> robot;
+  for (const auto& p : r.trajectory) robot.push_back({p.x(), p.y(), 0.0});
+  svg.polyline(robot, R"(stroke="#2ca02c" stroke-width="2.5")");
+  svg.dot(s.start.position(), 6.0, "#1f3fb4");
+  svg.cross(s.goal.position(), 8.0, "#d62728");
+  return svg.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav-mock: virtual pilots and simulated robots on a conav-server"};
+  std::string server = "127.0.0.1:50051", scenario_name = "default", svg;
+  std::size_t sessions = 1;
+  bool json = false;
+  conav::mock::MockOptions options;
+  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  app.add_option("--sessions", sessions, "Sessions at once")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{256}));
+  app.add_option("--seed", options.seed, "Planner seed")->capture_default_str();
+  app.add_option("--scenario", scenario_name, "Built-in scenario: default, trap")
+      ->capture_default_str();
+  app.add_option("--nodes", options.nodes, "Tree size (0: the server's)");
+  app.add_option("--svg", svg, "Write a figure of session 0's run");
+  app.add_flag("--json", json, "Print JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-mock: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  conav::geometry::Scenario scenario;
+  std::shared_ptr<grpc::Channel> channel;
+  try {
+    scenario = conav::geometry::builtin_scenario(scenario_name);
+    channel = conav::clients::connect(server);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-mock: error: %s\n", e.what());
+    return 2;
+  }
+  auto stub = conav::v1::CoNav::NewStub(channel);
+
+  std::vector<MockResult> results(sessions);
+  std::atomic<std::size_t> done{0};
+  std::mutex print;
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < sessions; ++i) {
+    threads.emplace_back([&, i] {
+      results[i] = conav::mock::run_mock_session(*stub, scenario, options, i == 0 && !svg.empty());
+      const std::lock_guard lock(print);
+      if (!json) {
+        std::fprintf(stderr, "\r%zu/%zu sessions done", ++done, sessions);
+        if (done == sessions) std::fputc('\n', stderr);
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+
+  std::size_t reached = 0, collisions = 0, failed = 0;
+  double time_sum = 0.0, min_clearance = 1e300, rtt_sum = 0.0;
+  nlohmann::json per = nlohmann::json::array();
+  for (const MockResult& r : results) {
+    reached += r.reached_goal;
+    collisions += r.collided;
+    failed += r.failed;
+    if (r.reached_goal) time_sum += r.time_s;
+    min_clearance = std::min(min_clearance, r.min_clearance_m);
+    rtt_sum += r.mean_round_trip_us;
+    per.push_back({{"session_id", r.session_id},
+                   {"reached_goal", r.reached_goal},
+                   {"collided", r.collided},
+                   {"failed", r.failed},
+                   {"error", r.error},
+                   {"time_to_goal_s", r.time_s},
+                   {"min_clearance_m", r.min_clearance_m},
+                   {"path_switches", r.path_switches},
+                   {"commands", r.commands},
+                   {"mean_round_trip_us", r.mean_round_trip_us}});
+  }
+  const double mean_time = reached ? time_sum / static_cast<double>(reached) : 0.0;
+  if (!svg.empty()) {
+    try {
+      conav::report::write_file(svg, figure(scenario, results[0]));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-mock: error: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (json) {
+    std::cout << nlohmann::json{{"sessions", sessions},
+                                {"reached_goal", reached},
+                                {"collisions", collisions},
+                                {"failed", failed},
+                                {"mean_time_to_goal_s", mean_time},
+                                {"min_clearance_m", min_clearance},
+                                {"mean_round_trip_us", rtt_sum / static_cast<double>(sessions)},
+                                {"per_session", per}}
+                     .dump()
+              << '\n';
+  } else {
+    for (const MockResult& r : results) {
+      std::printf(
+          "%-14s %-9s t %6.2f s  min clearance %.3f m  %zu commands, %.0f us a round "
+          "trip%s%s\n",
+          r.session_id.c_str(),
+          r.reached_goal ? "reached"
+          : r.collided   ? "COLLIDED"
+          : r.failed     ? "FAILED"
+                         : "timeout",
+          r.time_s, r.min_clearance_m, r.commands, r.mean_round_trip_us,
+          r.error.empty() ? "" : "  ", r.error.c_str());
+    }
+    std::printf(
+        "total: %zu/%zu reached the goal, %zu collisions, %zu failed; mean time to goal "
+        "%.2f s; min clearance %.3f m\n",
+        reached, sessions, collisions, failed, mean_time, min_clearance);
+    if (!svg.empty()) std::printf("wrote %s\n", svg.c_str());
+  }
+  return reached == sessions && collisions == 0 ? 0 : 1;
+}

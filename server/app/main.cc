@@ -1,0 +1,90 @@
+// conav-server: maps, sessions and RRT* trees; guidance over gRPC.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "server/app/metrics.h"
+#include "server/app/server_config.h"
+#include "server/core/planning/plan_tree.h"
+#include "server/service/conav_service.h"
+#include "server/session/clock.h"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"conav-server: planning and haptic guidance for human-robot co-navigation"};
+  std::string config_file, listen, metrics_listen;
+  cli.add_option("--config", config_file, "Server config (YAML); see deploy/server.yaml")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--listen", listen, "gRPC address host:port (port 0: any free port)");
+  cli.add_option("--metrics-listen", metrics_listen, "Prometheus address host:port; 'off': none");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-server: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+
+  // Signals are taken by sigwait below, on this thread only: block them before any thread.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  conav::app::ServerConfig config;
+  std::unique_ptr<conav::app::Metrics> metrics;
+  try {
+    config = config_file.empty() ? conav::app::default_server_config()
+                                 : conav::app::load_server_config(config_file);
+    if (!listen.empty()) config.listen = listen;
+    if (!metrics_listen.empty())
+      config.metrics_listen = metrics_listen == "off" ? "" : metrics_listen;
+    spdlog::set_level(spdlog::level::from_str(config.log_level));
+    if (!config.metrics_listen.empty()) {
+      metrics = std::make_unique<conav::app::Metrics>(config.metrics_listen);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-server: error: %s\n", e.what());
+    return 2;
+  }
+  conav::planning::silence_planner_info_logs();
+
+  conav::session::SteadyClock clock;
+  conav::session::SessionManager manager(config.params, clock);
+  conav::service::CoNavService service(manager,
+                                       metrics ? metrics->hooks() : conav::service::ServiceHooks{});
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    std::fprintf(stderr, "conav-server: error: cannot listen on %s\n", config.listen.c_str());
+    return 2;
+  }
+  const std::string host = config.listen.substr(0, config.listen.rfind(':'));
+  // One line for people and scripts: the address actually bound.
+  std::printf("conav-server: listening on %s:%d\n", host.c_str(), port);
+  std::fflush(stdout);
+  spdlog::info("serving gRPC on {}:{}; metrics on {}", host, port,
+               config.metrics_listen.empty() ? "(off)" : config.metrics_listen);
+
+  int sig = 0;
+  sigwait(&signals, &sig);
+  spdlog::info("signal {}: stopping robots, ending streams", sig);
+  if (auto* health = server->GetHealthCheckService()) health->SetServingStatus(false);
+  service.begin_shutdown();
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  spdlog::info("stopped");
+  return 0;
+}

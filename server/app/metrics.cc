@@ -1,0 +1,66 @@
+#include "server/app/metrics.h"
+
+#include <mutex>
+
+#include <prometheus/counter.h>
+#include <prometheus/exposer.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+namespace conav::app {
+
+struct Metrics::Impl {
+  std::shared_ptr<prometheus::Registry> registry = std::make_shared<prometheus::Registry>();
+  prometheus::Exposer exposer;
+  prometheus::Gauge& sessions;
+  prometheus::Counter& commands;
+  prometheus::Histogram& compute;
+  prometheus::Family<prometheus::Counter>& errors;
+  std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
+
+  explicit Impl(const std::string& listen)
+      : exposer(listen),
+        sessions(prometheus::BuildGauge()
+                     .Name("conav_sessions")
+                     .Help("Sessions open")
+                     .Register(*registry)
+                     .Add({})),
+        commands(prometheus::BuildCounter()
+                     .Name("conav_pilot_commands_total")
+                     .Help("Pilot commands answered")
+                     .Register(*registry)
+                     .Add({})),
+        compute(prometheus::BuildHistogram()
+                    .Name("conav_guidance_compute_microseconds")
+                    .Help("Server time per pilot command")
+                    .Register(*registry)
+                    .Add({}, prometheus::Histogram::BucketBoundaries{1, 2, 5, 10, 20, 50, 100, 200,
+                                                                     500, 1000})),
+        errors(prometheus::BuildCounter()
+                   .Name("conav_errors_total")
+                   .Help("Calls that failed, by gRPC status code")
+                   .Register(*registry)) {
+    exposer.RegisterCollectable(registry);
+  }
+};
+
+Metrics::Metrics(const std::string& listen) : impl_(std::make_unique<Impl>(listen)) {}
+Metrics::~Metrics() = default;
+
+service::ServiceHooks Metrics::hooks() {
+  Impl* m = impl_.get();
+  service::ServiceHooks h;
+  h.on_pilot_command = [m](double us) {
+    m->commands.Increment();
+    m->compute.Observe(us);
+  };
+  h.on_error = [m](grpc::StatusCode code) {
+    const std::lock_guard lock(m->mutex);
+    m->errors.Add({{"code", std::to_string(static_cast<int>(code))}}).Increment();
+  };
+  h.on_sessions = [m](std::size_t n) { m->sessions.Set(static_cast<double>(n)); };
+  return h;
+}
+
+}  // namespace conav::app

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "server/service/conav_service.h"
+
+namespace conav::app {
+
+/// Prometheus metrics over HTTP (prometheus-cpp): conav_sessions, conav_pilot_commands_total,
+/// conav_guidance_compute_microseconds (histogram), conav_errors_total{code}.
+class Metrics {
+ public:
+  /// Serves /metrics on `listen` (host:port).
+  /// @throws std::exception when the address cannot be bound.
+  explicit Metrics(const std::string& listen);
+  ~Metrics();
+
+  /// Hooks that feed the metrics from the service.
+  service::ServiceHooks hooks();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace conav::app

@@ -1,0 +1,87 @@
+// conav-server, conav-ctl and conav-mock as real processes over loopback.
+#include <signal.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+
+namespace conav::testing {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+const std::string kServer = CONAV_SERVER_PATH;
+const std::string kCtl = CONAV_CTL_PATH;
+const std::string kMock = CONAV_MOCK_PATH;
+
+class ServerProcessTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+    address_ = start_server(*server_);
+  }
+  void TearDown() override {
+    server_->signal(SIGTERM);
+    EXPECT_EQ(server_->wait(5000), 0) << "a clean exit on SIGTERM";
+  }
+  std::string ctl(const std::string& args) { return kCtl + " --server " + address_ + " " + args; }
+
+  std::unique_ptr<ChildProcess> server_;
+  std::string address_;
+};
+
+TEST_F(ServerProcessTest, EightMockSessionsReachTheGoalWithoutCollision) {
+  const ProcessResult r = run_process(kMock + " --server " + address_ + " --sessions 8 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["sessions"], 8);
+  EXPECT_EQ(j["reached_goal"], 8);
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_GT(j["min_clearance_m"].get<double>(), 0.0);
+  for (const json& s : j["per_session"]) EXPECT_GT(s["commands"].get<int>(), 100);
+}
+
+TEST_F(ServerProcessTest, CtlCreatesListsWatchesAndClosesSessions) {
+  EXPECT_THAT(run_process(ctl("health")).out, HasSubstr("SERVING"));
+  const ProcessResult created = run_process(ctl("--json create-session --scenario trap --seed 3"));
+  ASSERT_EQ(created.exit_code, 0) << created.err;
+  const json c = json::parse(created.out);
+  ASSERT_TRUE(c.contains("session_id") && c.contains("token"));
+  const std::string id = c["session_id"], token = c["token"];
+  const ProcessResult list = run_process(ctl("--json list"));
+  EXPECT_THAT(list.out, HasSubstr(id));
+  const ProcessResult watch = run_process(ctl("watch " + id + " --count 2"));
+  EXPECT_EQ(watch.exit_code, 0) << watch.err;
+  const ProcessResult get = run_process(ctl("--json get " + id));
+  EXPECT_EQ(json::parse(get.out)["map_id"], "trap");
+  const ProcessResult wrong = run_process(ctl("close " + id + " --token nope"));
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_THAT(wrong.err, HasSubstr("UNAUTHENTICATED"));
+  EXPECT_EQ(run_process(ctl("close " + id + " --token " + token)).exit_code, 0);
+  const ProcessResult gone = run_process(ctl("get " + id));
+  EXPECT_EQ(gone.exit_code, 2);
+  EXPECT_THAT(gone.err, HasSubstr("NOT_FOUND"));
+  const ProcessResult bad = run_process(ctl("create-session --start 3,5.2,0"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("INVALID_ARGUMENT"));
+}
+
+TEST(ServerProcessErrorsTest, ClientsExplainAMissingServer) {
+  const ProcessResult ctl = run_process(kCtl + " --server 127.0.0.1:1 list");
+  EXPECT_EQ(ctl.exit_code, 2);
+  EXPECT_THAT(ctl.err, HasSubstr("no conav-server answers at 127.0.0.1:1"));
+  const ProcessResult mock = run_process(kMock + " --server 127.0.0.1:1");
+  EXPECT_EQ(mock.exit_code, 2);
+  const ProcessResult server =
+      run_process(kServer + " --listen 127.0.0.1:0 --config /nonexistent.yaml");
+  EXPECT_EQ(server.exit_code, 2);
+  EXPECT_THAT(server.err, HasSubstr("--config"));
+}
+
+}  // namespace
+}  // namespace conav::testing
