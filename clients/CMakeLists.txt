@@ -1,3 +1,4 @@
 add_subdirectory(common)
 add_subdirectory(ctl)
 add_subdirectory(mock)
+add_subdirectory(load)

@@ -1,33 +1,50 @@
 #!/usr/bin/env bash
-# The main job on the built-in defaults, after a build into ./build: plan the default
-# scenario, run the seed's simulation study both ways (CLF only, eq. (11), and CLF + CBF,
-# eq. (9)), and draw one trial. Figures and per-trial results go to ./out.
-# Exits non-zero when the seed's method (clf-cbf) had a collision.
+# The main job on the built-in defaults, after a build into ./build:
+#  1. conav-server on a free loopback port, and conav-mock driving 4 sessions to the goal
+#     through it (virtual pilots and simulated robots on the real gRPC API);
+#  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
+#     (eq. 9), and one trial drawn like the seed's Fig. 5.
+# Figures and per-trial results go to ./out. Exits non-zero when a mock session missed the
+# goal or collided, or when the seed's method (clf-cbf) had a collision in the study.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-sim=build/bin/conav-sim
+bin=build/bin
 mkdir -p out
 trials=${CONAV_DEMO_TRIALS:-50}
 
-echo "== Planning the default scenario (RRT* from the goal) =="
-$sim plan --svg out/plan.svg --export-tree out/tree.json
+echo "== conav-server and conav-mock over loopback =="
+coproc SERVER { exec "$bin/conav-server" --listen 127.0.0.1:0 --metrics-listen off; }
+server_pid=$SERVER_PID
+trap 'kill -INT "$server_pid" 2>/dev/null || true' EXIT
+read -r line <&"${SERVER[0]}"
+echo "$line"
+address=${line##* }
+mock_status=0
+"$bin/conav-mock" --server "$address" --sessions 4 --svg out/mock.svg || mock_status=$?
+kill -INT "$server_pid"
+wait "$server_pid" || true
+trap - EXIT
 
 echo
 echo "== The seed's study, RRT* + CLF only (eq. 11): the baseline =="
-$sim study --mode clf --trials "$trials" --seed 1 --trials-out out/study-clf.jsonl
+"$bin/conav-sim" study --mode clf --trials "$trials" --seed 1 --trials-out out/study-clf.jsonl
 
 echo
 echo "== The seed's study, RRT* + CLF + CBF (eq. 9): the method =="
-$sim study --mode clf-cbf --trials "$trials" --seed 1 --trials-out out/study-clf-cbf.jsonl \
-  | tee out/study-clf-cbf.txt
+"$bin/conav-sim" study --mode clf-cbf --trials "$trials" --seed 1 \
+  --trials-out out/study-clf-cbf.jsonl | tee out/study-clf-cbf.txt
 collisions=$(awk '$1 == "collisions" {print $2}' out/study-clf-cbf.txt)
 
 echo
 echo "== One trial, drawn like the seed's Fig. 5 =="
-$sim trial --seed 1 --mode clf-cbf --svg out/trial.svg || true
+"$bin/conav-sim" trial --seed 1 --mode clf-cbf --svg out/trial.svg || true
 
 echo
-echo "Figures: out/plan.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
+echo "Figures: out/mock.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
+if [ "$mock_status" != "0" ]; then
+  echo "FAILED: a mock session missed the goal or collided" >&2
+  exit 1
+fi
 if [ "$collisions" != "0" ]; then
   echo "FAILED: the CBF method collided in $collisions trial(s)" >&2
   exit 1

@@ -1,5 +1,5 @@
 # The gRPC API: generated protobuf and gRPC code, in exactly one target, without our warnings.
-add_library(conav_proto conav/v1/conav.proto grpc/health/v1/health.proto)
+add_library(conav_proto conav/v1/conav.proto conav/v1/echo.proto grpc/health/v1/health.proto)
 add_library(conav::proto ALIAS conav_proto)
 target_link_libraries(conav_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(conav_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,48 @@
+# conav-server's configuration: `conav-server --config deploy/server.yaml`.
+# This file is exactly the built-in default (a test holds it so). Flags override:
+# --listen, --metrics-listen.
+listen: 127.0.0.1:50051          # gRPC; port 0 picks a free port (printed at start).
+metrics_listen: 127.0.0.1:9464   # Prometheus text at /metrics; empty for none.
+log_level: info                  # trace, debug, info, warn, error.
+
+server:
+  planner_threads: 1             # Trees grow here, never on a stream's thread.
+  pilot_timeout_s: 0.2           # Pilot silent this long: the robot is told zero twist.
+  max_sessions: 256
+  max_tree_nodes: 50000          # The most a session may ask for.
+
+planner:                         # Defaults for every session (keys as in deploy/study.yaml).
+  k_phi: 1.2
+  k_delta: 3.0
+  speed_beta: 0.4
+  speed_lambda: 2
+  edge_step_m: 0.05
+  edge_tolerance_m: 0.05
+  edge_heading_tolerance_rad: 0.35
+  max_turn_per_step_rad: 0.1
+  max_curvature_1pm: 10
+  max_length_factor: 2
+  clearance_m: 0.45
+  max_extend_m: 1.0
+  rewire_gamma: 12
+  max_rewire_radius: 2.5
+  nearest_candidates: 10
+  max_nodes: 2000
+  max_time_s: 30
+  start_bias: 0.05
+  seed: 1
+
+guidance:
+  k_f: 10
+  p: 1.6
+  q: 4
+  d_safe_m2: 0.5
+  max_speed_mps: 1.0
+  speed_polygon_sides: 16
+  use_obstacle_velocity: false
+  lookahead_points: 20
+  d_max_m: 0.6
+  goal_tolerance_m: 0.15
+  zero_command_mps: 1e-6
+  k_v: 1
+  k_omega: 1
