@@ -17,6 +17,7 @@ struct Metrics::Impl {
   prometheus::Counter& commands;
   prometheus::Histogram& compute;
   prometheus::Family<prometheus::Counter>& errors;
+  prometheus::Histogram& planning;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
   explicit Impl(const std::string& listen)
@@ -40,7 +41,13 @@ struct Metrics::Impl {
         errors(prometheus::BuildCounter()
                    .Name("conav_errors_total")
                    .Help("Calls that failed, by gRPC status code")
-                   .Register(*registry)) {
+                   .Register(*registry)),
+        planning(prometheus::BuildHistogram()
+                     .Name("conav_planning_seconds")
+                     .Help("Wall time to grow a tree")
+                     .Register(*registry)
+                     .Add({}, prometheus::Histogram::BucketBoundaries{0.05, 0.1, 0.2, 0.5, 1, 2, 5,
+                                                                      10, 30})) {
     exposer.RegisterCollectable(registry);
   }
 };
@@ -60,6 +67,7 @@ service::ServiceHooks Metrics::hooks() {
     m->errors.Add({{"code", std::to_string(static_cast<int>(code))}}).Increment();
   };
   h.on_sessions = [m](std::size_t n) { m->sessions.Set(static_cast<double>(n)); };
+  h.on_plan = [m](double seconds, bool) { m->planning.Observe(seconds); };
   return h;
 }
 

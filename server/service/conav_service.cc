@@ -397,6 +397,10 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
       *d->mutable_velocity_mps() = to_proto(o.velocity_mps);
     }
     for (const std::string& e : s.events) snapshot_.add_events(e);
+    if (s.info.path_id != sent_path_) {  // The path itself only when it changed.
+      for (const geometry::Pose2& p : session_->current_path()) *snapshot_.add_path() = to_proto(p);
+      sent_path_ = s.info.path_id;
+    }
     const std::lock_guard lock(state_.mutex);
     state_.writing = true;
     StartWrite(&snapshot_);
@@ -408,6 +412,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   bool cancelled_ = false;
   StreamState state_;
   std::chrono::nanoseconds period_{100'000'000};
+  planning::NodeId sent_path_ = planning::kNoNode;
   grpc::Alarm alarm_;
   v1::SessionSnapshot snapshot_;
 };
@@ -415,7 +420,9 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
 }  // namespace
 
 CoNavService::CoNavService(session::SessionManager& manager, ServiceHooks hooks)
-    : manager_(manager), hooks_(std::move(hooks)) {}
+    : manager_(manager), hooks_(std::move(hooks)) {
+  if (hooks_.on_plan) manager_.set_plan_observer(hooks_.on_plan);
+}
 
 CoNavService::~CoNavService() = default;
 

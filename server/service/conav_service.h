@@ -17,6 +17,7 @@ struct ServiceHooks {
   std::function<void(double compute_us)> on_pilot_command;
   std::function<void(grpc::StatusCode)> on_error;
   std::function<void(std::size_t sessions)> on_sessions;
+  std::function<void(double plan_time_s, bool solved)> on_plan;
 };
 
 /// A stream the service can end from outside its own callbacks (at shutdown).

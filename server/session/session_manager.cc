@@ -109,11 +109,10 @@ SessionManager::Created SessionManager::create(const SessionRequest& r) {
   created.session = session;
   // Outside the lock: a cached tree calls back at once, on this thread.
   std::weak_ptr<Session> weak = session;
-  auto shared = std::make_shared<bool>(false);
-  *shared = cache_.acquire(TreeCache::key(r.map_id, r.goal, s.planner), scenario, s.planner,
-                           [weak, shared](std::shared_ptr<const TreeOutcome> outcome) {
-                             if (auto live = weak.lock()) live->on_tree(outcome, *shared);
-                           });
+  cache_.acquire(TreeCache::key(r.map_id, r.goal, s.planner), scenario, s.planner,
+                 [weak](std::shared_ptr<const TreeOutcome> outcome, bool shared) {
+                   if (auto live = weak.lock()) live->on_tree(outcome, shared);
+                 });
   return created;
 }
 

@@ -74,6 +74,10 @@ class SessionManager {
   void close(const std::string& id, const std::string& token);
 
   MapStore& maps() { return maps_; }
+  /// Told about every plan (for metrics); set before the first create().
+  void set_plan_observer(TreeCache::PlanObserver observer) {
+    cache_.set_observer(std::move(observer));
+  }
   std::size_t trees() const { return cache_.size(); }
   std::size_t planning_queue() const { return pool_.queued(); }
   /// Refuses new sessions from now on and closes every session.

@@ -18,26 +18,25 @@ std::string TreeCache::key(const std::string& map_id, const geometry::Pose2& goa
   return k.str();
 }
 
-bool TreeCache::acquire(const std::string& key, const geometry::Scenario& scenario,
+void TreeCache::acquire(const std::string& key, const geometry::Scenario& scenario,
                         const planning::PlannerParams& params, Callback done) {
   std::shared_ptr<const TreeOutcome> ready;
   {
     const std::lock_guard lock(mutex_);
     auto it = entries_.find(key);
     if (it != entries_.end()) {
-      if (it->second.outcome) {
-        ready = it->second.outcome;
-      } else {
+      if (!it->second.outcome) {
         it->second.waiting.push_back(std::move(done));
-        return true;
+        return;
       }
+      ready = it->second.outcome;
     } else {
       entries_[key].waiting.push_back(std::move(done));
     }
   }
   if (ready) {
-    done(ready);
-    return true;
+    done(ready, true);
+    return;
   }
   pool_.submit([this, key, scenario, params] {
     auto outcome = std::make_shared<TreeOutcome>();
@@ -53,9 +52,9 @@ bool TreeCache::acquire(const std::string& key, const geometry::Scenario& scenar
     } catch (const std::exception& e) {
       outcome->failure = e.what();
     }
+    if (observer_) observer_(outcome->plan_time_s, outcome->solved);
     finish(key, std::move(outcome));
   });
-  return false;
 }
 
 void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome> outcome) {
@@ -70,7 +69,7 @@ void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome
       entries_.erase(key);
     }
   }
-  for (Callback& cb : waiting) cb(outcome);
+  for (std::size_t i = 0; i < waiting.size(); ++i) waiting[i](outcome, i > 0);
 }
 
 std::size_t TreeCache::size() const {

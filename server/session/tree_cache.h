@@ -28,18 +28,23 @@ struct TreeOutcome {
 /// Failed plans are not kept (a later session may try again). Thread-safe.
 class TreeCache {
  public:
-  using Callback = std::function<void(std::shared_ptr<const TreeOutcome>)>;
+  /// The outcome, and whether another session asked for the same tree first (it is shared).
+  using Callback = std::function<void(std::shared_ptr<const TreeOutcome>, bool shared)>;
+
+  /// Told the wall time and outcome of every plan, from the pool thread that ran it.
+  using PlanObserver = std::function<void(double plan_time_s, bool solved)>;
 
   explicit TreeCache(PlannerPool& pool) : pool_(pool) {}
+  /// Set before the first acquire().
+  void set_observer(PlanObserver observer) { observer_ = std::move(observer); }
 
   /// The cache key for a map id, goal and planner parameters.
   static std::string key(const std::string& map_id, const geometry::Pose2& goal,
                          const planning::PlannerParams& params);
 
   /// Calls `done` once with the tree for `key`: at once, on this thread, when it is ready;
-  /// otherwise from the pool thread that plans it (growing toward `scenario.start`). Returns
-  /// true when another session had asked for the same tree (it is shared).
-  bool acquire(const std::string& key, const geometry::Scenario& scenario,
+  /// otherwise from the pool thread that plans it (growing toward `scenario.start`).
+  void acquire(const std::string& key, const geometry::Scenario& scenario,
                const planning::PlannerParams& params, Callback done);
 
   /// Trees held (ready or planning).
@@ -50,11 +55,12 @@ class TreeCache {
  private:
   struct Entry {
     std::shared_ptr<const TreeOutcome> outcome;  ///< Null while planning.
-    std::vector<Callback> waiting;
+    std::vector<Callback> waiting;  ///< The first is the session that started the plan.
   };
   void finish(const std::string& key, std::shared_ptr<const TreeOutcome> outcome);
 
   PlannerPool& pool_;
+  PlanObserver observer_;
   std::atomic<bool> cancel_{false};
   mutable std::mutex mutex_;
   std::map<std::string, Entry> entries_;

@@ -208,6 +208,11 @@ TEST_F(ServiceTest, SessionsWithTheSameMapGoalAndParamsShareOneTree) {
   EXPECT_EQ(manager_->find(a.session_id())->tree(), manager_->find(b.session_id())->tree());
   EXPECT_EQ(manager_->trees(), 1u);
   EXPECT_EQ(ia.tree_nodes(), ib.tree_nodes());
+  // A third, asking once the tree is ready, gets it at once, marked shared.
+  const auto c = create(4.5);
+  EXPECT_EQ(c.info().state(), v1::SESSION_STATE_READY);
+  EXPECT_TRUE(c.info().shared_tree());
+  EXPECT_FALSE(ia.shared_tree()) << "the first planned it";
   create(5.0, 900);  // Other parameters: another tree.
   EXPECT_EQ(manager_->trees(), 2u);
 }
@@ -454,9 +459,14 @@ TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
   req.set_rate_hz(50);
   auto reader = stub_->Watch(&ctx, req);
   v1::SessionSnapshot snap;
-  for (int i = 0; i < 3; ++i) ASSERT_TRUE(reader->Read(&snap));
+  ASSERT_TRUE(reader->Read(&snap));
+  EXPECT_GT(snap.path_size(), 10);
+  EXPECT_DOUBLE_EQ(snap.path(0).x_m(), 1.0);                     // From the start...
+  EXPECT_DOUBLE_EQ(snap.path(snap.path_size() - 1).x_m(), 9.0);  // ...to the goal.
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(reader->Read(&snap));
   EXPECT_EQ(snap.info().session_id(), s.session_id());
   EXPECT_EQ(snap.info().state(), v1::SESSION_STATE_READY);
+  EXPECT_EQ(snap.path_size(), 0) << "the path comes once, in the first snapshot";
   ASSERT_EQ(snap.obstacles_size(), 1);
   EXPECT_EQ(snap.obstacles(0).id(), 3u);
   EXPECT_EQ(manager_->find(s.session_id())->info().watchers, 1u);
