@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <grpcpp/alarm.h>
 
@@ -43,14 +44,70 @@ grpc::ServerUnaryReactor* unary(CoNavService& svc, grpc::CallbackServerContext* 
 }
 
 /// The shared part of the three stream reactors: finishing once, from any thread, and never
-/// while a write is in flight.
+/// while a write is in flight. Decisions are taken under the mutex and acted on outside it:
+/// gRPC may run OnDone (which deletes the reactor) as soon as Finish is called, so nothing of
+/// the reactor, its mutex included, may be touched after Finish, and no gRPC call is made
+/// with the mutex held.
 class StreamState {
  public:
-  std::mutex mutex;
-  bool writing = false;
-  bool finished = false;
-  bool stop_pending = false;
-  Status pending;
+  /// True when the caller must now call Finish (exactly once across all callers).
+  bool claim_finish() {
+    const std::lock_guard lock(mutex_);
+    if (finished_) return false;
+    finished_ = true;
+    return true;
+  }
+  /// Before a write: false when the stream is finished (do not write).
+  bool begin_write() {
+    const std::lock_guard lock(mutex_);
+    if (finished_) return false;
+    writing_ = true;
+    return true;
+  }
+  /// After a write: the status to finish with now if a stop came during it.
+  std::optional<Status> end_write() {
+    const std::lock_guard lock(mutex_);
+    writing_ = false;
+    if (!stop_pending_ || finished_) return std::nullopt;
+    finished_ = true;
+    return pending_;
+  }
+  /// From another thread: the status to finish with now, or nothing (a write is in flight
+  /// and end_write() will return it, or it is finished already).
+  std::optional<Status> request_stop(const Status& status) {
+    const std::lock_guard lock(mutex_);
+    if (finished_ || stop_pending_) return std::nullopt;
+    if (writing_) {
+      stop_pending_ = true;
+      pending_ = status;
+      return std::nullopt;
+    }
+    finished_ = true;
+    return status;
+  }
+  /// Records a stop for the owner to act on at its next step (never finishes here).
+  bool request_stop_later(const Status& status) {
+    const std::lock_guard lock(mutex_);
+    if (finished_ || stop_pending_) return false;
+    stop_pending_ = true;
+    pending_ = status;
+    return true;
+  }
+  bool stop_requested() {
+    const std::lock_guard lock(mutex_);
+    return stop_pending_;
+  }
+  Status pending() {
+    const std::lock_guard lock(mutex_);
+    return pending_;
+  }
+
+ private:
+  std::mutex mutex_;
+  bool writing_ = false;
+  bool finished_ = false;
+  bool stop_pending_ = false;
+  Status pending_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -69,10 +126,11 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
       return;
     }
     if (!session_->attach_pilot()) {
-      finish(svc_.failed(Status(StatusCode::FAILED_PRECONDITION,
-                                "session '" + session_->id() +
-                                    "' has a pilot stream already (or is closed); one at a time")));
+      const Status refused(StatusCode::FAILED_PRECONDITION,
+                           "session '" + session_->id() +
+                               "' has a pilot stream already (or is closed); one at a time");
       session_.reset();
+      finish(svc_.failed(refused));
       return;
     }
     attached_ = true;
@@ -123,23 +181,13 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     reply_.set_compute_time_us(us);
     if (svc_.hooks().on_pilot_command) svc_.hooks().on_pilot_command(us);
-    {
-      const std::lock_guard lock(state_.mutex);
-      if (state_.finished) return;
-      state_.writing = true;
-    }
-    StartWrite(&reply_);
+    if (state_.begin_write()) StartWrite(&reply_);
   }
 
   void OnWriteDone(bool ok) override {
-    {
-      const std::lock_guard lock(state_.mutex);
-      state_.writing = false;
-      if (state_.stop_pending) {
-        state_.finished = true;
-        Finish(state_.pending);
-        return;
-      }
+    if (const std::optional<Status> stop = state_.end_write()) {
+      Finish(*stop);
+      return;
     }
     if (!ok) {
       finish(Status(StatusCode::CANCELLED, "the station went away"));
@@ -149,15 +197,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
   }
 
   void stop(const Status& status) override {
-    const std::lock_guard lock(state_.mutex);
-    if (state_.finished || state_.stop_pending) return;
-    if (state_.writing) {
-      state_.stop_pending = true;
-      state_.pending = status;
-      return;
-    }
-    state_.finished = true;
-    Finish(status);
+    if (const std::optional<Status> now = state_.request_stop(status)) Finish(*now);
   }
 
   void OnDone() override {
@@ -168,10 +208,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
 
  private:
   void finish(const Status& status) {
-    const std::lock_guard lock(state_.mutex);
-    if (state_.finished) return;
-    state_.finished = true;
-    Finish(status);
+    if (state_.claim_finish()) Finish(status);
   }
 
   CoNavService& svc_;
@@ -199,10 +236,11 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       return;
     }
     if (!session_->attach_robot()) {
-      finish(svc_.failed(Status(StatusCode::FAILED_PRECONDITION,
-                                "session '" + session_->id() +
-                                    "' has a robot stream already (or is closed); one at a time")));
+      const Status refused(StatusCode::FAILED_PRECONDITION,
+                           "session '" + session_->id() +
+                               "' has a robot stream already (or is closed); one at a time");
       session_.reset();
+      finish(svc_.failed(refused));
       return;
     }
     attached_ = true;
@@ -217,7 +255,8 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       return;
     }
     if (session_->closed()) {
-      stop(Status(StatusCode::CANCELLED, "session '" + session_->id() + "' was closed"));
+      const Status closed(StatusCode::CANCELLED, "session '" + session_->id() + "' was closed");
+      if (state_.claim_finish()) finish_with_zero_twist(closed);
       return;
     }
     command_.Clear();
@@ -235,22 +274,13 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       *command_.mutable_velocity_mps() = to_proto(d.velocity_mps);
       command_.set_pilot_stale(d.pilot_stale);
     }
-    {
-      const std::lock_guard lock(state_.mutex);
-      if (state_.finished) return;
-      state_.writing = true;
-    }
-    StartWrite(&command_);
+    if (state_.begin_write()) StartWrite(&command_);
   }
 
   void OnWriteDone(bool ok) override {
-    {
-      const std::lock_guard lock(state_.mutex);
-      state_.writing = false;
-      if (state_.stop_pending) {
-        finish_with_zero_twist(state_.pending);
-        return;
-      }
+    if (const std::optional<Status> stop = state_.end_write()) {
+      finish_with_zero_twist(*stop);
+      return;
     }
     if (!ok) {
       finish(Status(StatusCode::CANCELLED, "the robot went away"));
@@ -261,14 +291,7 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
 
   /// A zero twist first, so the base stops even if it ignores the stream's end.
   void stop(const Status& status) override {
-    const std::lock_guard lock(state_.mutex);
-    if (state_.finished || state_.stop_pending) return;
-    if (state_.writing) {
-      state_.stop_pending = true;
-      state_.pending = status;
-      return;
-    }
-    finish_with_zero_twist(status);
+    if (const std::optional<Status> now = state_.request_stop(status)) finish_with_zero_twist(*now);
   }
 
   void OnDone() override {
@@ -278,17 +301,14 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
   }
 
  private:
-  void finish_with_zero_twist(const Status& status) {  // Requires state_.mutex.
-    state_.finished = true;
+  /// After claiming the finish (the caller holds the right to it).
+  void finish_with_zero_twist(const Status& status) {
     stop_command_.Clear();
     stop_command_.set_pilot_stale(true);
     StartWriteAndFinish(&stop_command_, grpc::WriteOptions(), status);
   }
   void finish(const Status& status) {
-    const std::lock_guard lock(state_.mutex);
-    if (state_.finished) return;
-    state_.finished = true;
-    Finish(status);
+    if (state_.claim_finish()) Finish(status);
   }
 
   CoNavService& svc_;
@@ -311,15 +331,16 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
     try {
       session_ = svc_.manager().find(req->session_id());
     } catch (const ServiceError& e) {
-      Finish(svc_.failed(to_status(e)));
+      finish(svc_.failed(to_status(e)));
       return;
     }
     const double rate = req->rate_hz() == 0.0 ? 10.0 : req->rate_hz();
     if (!std::isfinite(rate) || rate <= 0.0 || rate > 50.0) {
-      Finish(svc_.failed(Status(
+      const Status bad(
           StatusCode::INVALID_ARGUMENT,
-          "rate_hz must be in (0, 50] (0 means 10), got " + std::to_string(req->rate_hz()))));
+          "rate_hz must be in (0, 50] (0 means 10), got " + std::to_string(req->rate_hz()));
       session_.reset();
+      finish(svc_.failed(bad));
       return;
     }
     period_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -331,28 +352,22 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   }
 
   void OnWriteDone(bool ok) override {
-    const std::lock_guard lock(state_.mutex);
-    state_.writing = false;
-    if (!ok || state_.stop_pending || cancelled_) {
-      state_.finished = true;
-      Finish(state_.stop_pending ? state_.pending : Status::OK);
+    if (const std::optional<Status> stop = state_.end_write()) {
+      Finish(*stop);
+      return;
+    }
+    if (!ok || cancelled_) {
+      finish(Status::OK);
       return;
     }
     alarm_.Set(std::chrono::system_clock::now() + period_, [this](bool) { on_alarm(); });
   }
 
-  void OnCancel() override {
-    const std::lock_guard lock(state_.mutex);
-    cancelled_ = true;
-  }
+  void OnCancel() override { cancelled_ = true; }
 
-  void stop(const Status& status) override {
-    const std::lock_guard lock(state_.mutex);
-    if (!state_.finished) {
-      state_.stop_pending = true;
-      state_.pending = status;
-    }
-  }
+  /// Takes effect at the next alarm or write completion: the stream never finishes while the
+  /// alarm is set, so OnDone cannot come before the alarm's callback has run.
+  void stop(const Status& status) override { (void)state_.request_stop_later(status); }
 
   void OnDone() override {
     if (registered_) {
@@ -364,21 +379,23 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
 
  private:
   void on_alarm() {
-    {
-      const std::lock_guard lock(state_.mutex);
-      if (state_.stop_pending || cancelled_) {
-        state_.finished = true;
-        Finish(state_.stop_pending ? state_.pending : Status::OK);
-        return;
-      }
+    if (state_.stop_requested()) {
+      finish(state_.pending());
+      return;
+    }
+    if (cancelled_) {
+      finish(Status::OK);
+      return;
     }
     if (session_->closed()) {
-      const std::lock_guard lock(state_.mutex);
-      state_.finished = true;
-      Finish(Status(StatusCode::CANCELLED, "session '" + session_->id() + "' was closed"));
+      finish(Status(StatusCode::CANCELLED, "session '" + session_->id() + "' was closed"));
       return;
     }
     write_snapshot();
+  }
+
+  void finish(const Status& status) {
+    if (state_.claim_finish()) Finish(status);
   }
 
   void write_snapshot() {
@@ -401,15 +418,13 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
       for (const geometry::Pose2& p : session_->current_path()) *snapshot_.add_path() = to_proto(p);
       sent_path_ = s.info.path_id;
     }
-    const std::lock_guard lock(state_.mutex);
-    state_.writing = true;
-    StartWrite(&snapshot_);
+    if (state_.begin_write()) StartWrite(&snapshot_);
   }
 
   CoNavService& svc_;
   std::shared_ptr<session::Session> session_;
   bool registered_ = false;
-  bool cancelled_ = false;
+  std::atomic<bool> cancelled_{false};
   StreamState state_;
   std::chrono::nanoseconds period_{100'000'000};
   planning::NodeId sent_path_ = planning::kNoNode;
