@@ -43,6 +43,7 @@ target_link_libraries(conav_ompl INTERFACE ${CONAV_OMPL_LIBRARY} Eigen3::Eigen)
 
 add_subdirectory(proto)
 add_subdirectory(server)
+add_subdirectory(devices)
 add_subdirectory(clients)
 
 if(CONAV_BUILD_TESTS OR CONAV_BUILD_BENCHMARKS)

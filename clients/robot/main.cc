@@ -1,0 +1,157 @@
+// conav-robot: streams a base's odometry into a session's Robot stream and drives the base
+// with the commands it gets back. Its own deadman stops the base when no fresh command has
+// come within the timeout, or the server is gone; it reconnects with backoff and resumes.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/common/client_logic.h"
+#include "clients/common/connection.h"
+#include "devices/sim/sim_robot_base.h"
+#include "server/config/pose_text.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using conav::clients::Clock;
+
+/// Prints a line whenever the commanded twist changes between moving and stopped, or why.
+class TwistLog {
+ public:
+  void note(double v, double w, const char* why) {
+    const bool moving = v != 0.0 || w != 0.0;
+    const std::lock_guard lock(mutex_);
+    if (moving == moving_ && why == why_) return;
+    moving_ = moving;
+    why_ = why;
+    const double t = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    std::printf("conav-robot: t=%.3f twist %.3f %.3f (%s)\n", t, v, w, why);
+    std::fflush(stdout);
+  }
+
+ private:
+  std::mutex mutex_;
+  bool moving_ = true;
+  const char* why_ = "";
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav-robot: a robot base's link to a conav-server session"};
+  std::string server = "127.0.0.1:50051", session, token, base_kind = "sim", origin_text;
+  int deadman_ms = 200, rate_hz = 50;
+  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  app.add_option("--session", session, "Session id")->required();
+  app.add_option("--token", token, "Session token")->required();
+  app.add_option("--base", base_kind, "Base: sim (dds: see the device-clients issue)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sim"}));
+  app.add_option(
+      "--odom-origin", origin_text,
+      "Pose x,y,theta of the base's odom frame in the map; default: the session's start");
+  app.add_option("--deadman-ms", deadman_ms, "Zero twist when no fresh command for this long")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
+  app.add_option("--rate-hz", rate_hz, "Odometry rate")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-robot: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  std::shared_ptr<grpc::Channel> channel;
+  conav::geometry::Pose2 origin;
+  try {
+    channel = conav::clients::connect(server);
+    auto stub = conav::v1::CoNav::NewStub(channel);
+    grpc::ClientContext ctx;
+    conav::v1::GetSessionRequest req;
+    req.set_session_id(session);
+    conav::v1::SessionInfo info;
+    const grpc::Status s = stub->GetSession(&ctx, req, &info);
+    if (!s.ok()) throw std::runtime_error(conav::clients::describe(s));
+    origin = origin_text.empty() ? conav::geometry::Pose2{info.start().x_m(), info.start().y_m(),
+                                                          info.start().theta_rad()}
+                                 : conav::config::parse_pose_text(origin_text);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-robot: error: %s\n", e.what());
+    return 2;
+  }
+
+  // The simulated base's odometry starts at its odom frame's origin, as a LIMO's does.
+  conav::devices::SimRobotBase base({0, 0, 0}, {1.0, 2.5});
+  conav::clients::Deadman deadman{std::chrono::milliseconds(deadman_ms)};
+  std::mutex deadman_mutex;
+  TwistLog log;
+
+  // The base's own loop: integrate, and apply the deadman's twist, at 200 Hz.
+  std::thread base_loop([&] {
+    auto next = Clock::now();
+    while (!g_stop) {
+      next += std::chrono::milliseconds(5);
+      std::this_thread::sleep_until(next);
+      conav::clients::Deadman::Twist t;
+      {
+        const std::lock_guard lock(deadman_mutex);
+        t = deadman.current(Clock::now());
+      }
+      base.command_twist(t.speed_mps, t.yaw_rate_radps);
+      log.note(t.speed_mps, t.yaw_rate_radps, t.expired ? "deadman" : "server");
+      base.step(0.005, Clock::now());
+    }
+    base.command_twist(0.0, 0.0);
+  });
+
+  auto backoff = std::chrono::milliseconds(100);
+  std::uint64_t seq = 0;
+  while (!g_stop) {
+    auto stub = conav::v1::CoNav::NewStub(channel);
+    grpc::ClientContext ctx;
+    conav::clients::authorize(ctx, session, token);
+    auto stream = stub->Robot(&ctx);
+    bool streamed = false;
+    auto next = Clock::now();
+    while (!g_stop) {
+      next += std::chrono::microseconds(1'000'000 / rate_hz);
+      std::this_thread::sleep_until(next);
+      const auto odom = base.latest_odometry();
+      const conav::geometry::Pose2 p = conav::clients::odom_to_map(origin, odom->pose);
+      conav::v1::RobotState state;
+      state.set_seq(++seq);
+      state.mutable_pose()->set_x_m(p.x);
+      state.mutable_pose()->set_y_m(p.y);
+      state.mutable_pose()->set_theta_rad(p.theta);
+      state.set_speed_mps(odom->speed_mps);
+      state.set_yaw_rate_radps(odom->yaw_rate_radps);
+      conav::v1::DriveCommand cmd;
+      if (!stream->Write(state) || !stream->Read(&cmd)) break;
+      streamed = true;
+      backoff = std::chrono::milliseconds(100);
+      const std::lock_guard lock(deadman_mutex);
+      deadman.on_command(cmd.rejected() ? 0.0 : cmd.speed_mps(),
+                         cmd.rejected() ? 0.0 : cmd.yaw_rate_radps(), Clock::now());
+    }
+    ctx.TryCancel();
+    const grpc::Status s = stream->Finish();
+    if (g_stop) break;
+    std::fprintf(stderr, "conav-robot: stream ended (%s); reconnecting in %lld ms\n",
+                 conav::clients::describe(s).c_str(), static_cast<long long>(backoff.count()));
+    std::this_thread::sleep_for(backoff);
+    if (!streamed) backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+  }
+  base_loop.join();
+  return 0;
+}

@@ -1,0 +1,135 @@
+// conav-station: maps the stylus to u_ref (forward/back -> v, left/right -> omega), streams
+// pilot commands, and renders the returned force on the stylus in a local loop at the
+// device's rate, ramping it to zero when replies go stale.
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/common/client_logic.h"
+#include "clients/common/connection.h"
+#include "devices/sim/sim_haptic_device.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using conav::clients::Clock;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav-station: a haptic device's link to a conav-server session"};
+  std::string server = "127.0.0.1:50051", session, token, device_kind = "sim";
+  int rate_hz = 100, device_hz = 500, stale_ms = 100, ramp_ms = 200;
+  bool exit_at_goal = false;
+  conav::clients::StylusMapping mapping;
+  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  app.add_option("--session", session, "Session id")->required();
+  app.add_option("--token", token, "Session token")->required();
+  app.add_option("--device", device_kind, "Device: sim (dds, udp: see the device-clients issue)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sim"}));
+  app.add_option("--rate-hz", rate_hz, "Pilot commands per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2000));
+  app.add_option("--device-hz", device_hz, "Force-rendering rate")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 5000));
+  app.add_option("--stale-ms", stale_ms, "Replies older than this start the force's ramp to zero")
+      ->capture_default_str();
+  app.add_option("--ramp-ms", ramp_ms, "Length of that ramp")->capture_default_str();
+  app.add_option("--deadband-m", mapping.deadband_m, "Stylus deadband")->capture_default_str();
+  app.add_flag("--exit-at-goal", exit_at_goal, "Exit 0 once the session reports the goal");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-station: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::shared_ptr<grpc::Channel> channel;
+  try {
+    channel = conav::clients::connect(server);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-station: error: %s\n", e.what());
+    return 2;
+  }
+
+  conav::devices::SimHapticDevice device({});
+  std::mutex reply_mutex;
+  std::optional<Clock::time_point> last_reply;
+  double force_v = 0.0, force_w = 0.0;
+
+  // The device's loop: render the latest force, scaled down as replies go stale.
+  std::thread render([&] {
+    const auto period = std::chrono::microseconds(1'000'000 / device_hz);
+    auto next = Clock::now();
+    while (!g_stop) {
+      next += period;
+      std::this_thread::sleep_until(next);
+      double scale, v, w;
+      {
+        const std::lock_guard lock(reply_mutex);
+        scale = conav::clients::force_scale(last_reply, Clock::now(),
+                                            std::chrono::milliseconds(stale_ms),
+                                            std::chrono::milliseconds(ramp_ms));
+        v = force_v;
+        w = force_w;
+      }
+      device.command_force(scale * mapping.to_stylus_force(v, w));
+      device.step(std::chrono::duration<double>(period).count(), Clock::now());
+    }
+    device.command_force(Eigen::Vector3d::Zero());
+  });
+
+  int code = 0;
+  auto backoff = std::chrono::milliseconds(100);
+  std::uint64_t seq = 0;
+  while (!g_stop) {
+    auto stub = conav::v1::CoNav::NewStub(channel);
+    grpc::ClientContext ctx;
+    conav::clients::authorize(ctx, session, token);
+    auto stream = stub->Pilot(&ctx);
+    auto next = Clock::now();
+    while (!g_stop) {
+      next += std::chrono::microseconds(1'000'000 / rate_hz);
+      std::this_thread::sleep_until(next);
+      const auto sample = device.latest_sample();
+      const auto c = mapping.to_command(sample->position_m);
+      conav::v1::PilotCommand cmd;
+      cmd.set_seq(++seq);
+      cmd.set_stamp_s(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
+      cmd.set_speed_mps(c.speed_mps);
+      cmd.set_yaw_rate_radps(c.yaw_rate_radps);
+      conav::v1::GuidanceReply reply;
+      if (!stream->Write(cmd) || !stream->Read(&reply)) break;
+      backoff = std::chrono::milliseconds(100);
+      {
+        const std::lock_guard lock(reply_mutex);
+        last_reply = Clock::now();
+        force_v = reply.rejected() ? 0.0 : reply.force_linear_n();
+        force_w = reply.rejected() ? 0.0 : reply.force_angular_n();
+      }
+      if (reply.at_goal() && exit_at_goal) {
+        std::printf("conav-station: at goal\n");
+        std::fflush(stdout);
+        g_stop = true;
+      }
+    }
+    ctx.TryCancel();
+    const grpc::Status s = stream->Finish();
+    if (g_stop) break;
+    std::fprintf(stderr, "conav-station: stream ended (%s); reconnecting in %lld ms\n",
+                 conav::clients::describe(s).c_str(), static_cast<long long>(backoff.count()));
+    std::this_thread::sleep_for(backoff);
+    backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+  }
+  render.join();
+  return code;
+}

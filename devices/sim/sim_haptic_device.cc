@@ -1,0 +1,46 @@
+#include "devices/sim/sim_haptic_device.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace conav::devices {
+
+SimHapticDevice::SimHapticDevice(Params params) : params_(params) {
+  sample_.position_m = Eigen::Vector3d(params_.engage_m, 0.0, 0.0);
+  sample_.stamp = std::chrono::steady_clock::now();
+}
+
+std::optional<StylusSample> SimHapticDevice::latest_sample() {
+  const std::lock_guard lock(mutex_);
+  return sample_;
+}
+
+void SimHapticDevice::command_force(const Eigen::Vector3d& force_n) {
+  const std::lock_guard lock(mutex_);
+  force_ = force_n.allFinite() ? force_n : Eigen::Vector3d::Zero();
+}
+
+void SimHapticDevice::step(double dt_s, std::chrono::steady_clock::time_point now) {
+  const std::lock_guard lock(mutex_);
+  Eigen::Vector3d& p = sample_.position_m;
+  if (released_) {
+    p.setZero();
+  } else {
+    p.x() += dt_s * params_.forward_compliance * force_.x();
+    p.y() += dt_s * (params_.lateral_compliance * force_.y() - p.y() / params_.lateral_relax_s);
+    for (int i = 0; i < 2; ++i) p[i] = std::clamp(p[i], -params_.workspace_m, params_.workspace_m);
+  }
+  sample_.stamp = now;
+}
+
+Eigen::Vector3d SimHapticDevice::rendered_force() const {
+  const std::lock_guard lock(mutex_);
+  return force_;
+}
+
+void SimHapticDevice::release() {
+  const std::lock_guard lock(mutex_);
+  released_ = true;
+}
+
+}  // namespace conav::devices

@@ -1,0 +1,73 @@
+#include "clients/common/client_logic.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace conav::clients {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(StylusMappingTest, ForwardIsSpeedLeftIsYawRateWithADeadband) {
+  const StylusMapping m;
+  const auto ahead = m.to_command({0.024, 0.0, 0.0});
+  EXPECT_NEAR(ahead.speed_mps, 12.0 * 0.020, 1e-12);
+  EXPECT_EQ(ahead.yaw_rate_radps, 0.0);
+  const auto left = m.to_command({0.0, 0.014, 0.0});
+  EXPECT_NEAR(left.yaw_rate_radps, 30.0 * 0.010, 1e-12);
+  const auto back_right = m.to_command({-0.05, -0.05, 0.0});
+  EXPECT_LT(back_right.speed_mps, 0.0);
+  EXPECT_LT(back_right.yaw_rate_radps, 0.0);
+  EXPECT_GE(back_right.speed_mps, -m.max_speed_mps);
+  EXPECT_GE(back_right.yaw_rate_radps, -m.max_yaw_rate_radps);
+  // Released to its centre (within the deadband): u_ref = 0.
+  const auto centred = m.to_command({0.003, -0.002, 0.01});
+  EXPECT_EQ(centred.speed_mps, 0.0);
+  EXPECT_EQ(centred.yaw_rate_radps, 0.0);
+  const auto nan = m.to_command({NAN, 0.0, 0.0});
+  EXPECT_EQ(nan.speed_mps, 0.0);
+}
+
+TEST(StylusMappingTest, ForceGoesBackOntoTheSameAxesClamped) {
+  const StylusMapping m;
+  const Eigen::Vector3d f = m.to_stylus_force(1.0, -0.5);
+  EXPECT_DOUBLE_EQ(f.x(), 1.0);
+  EXPECT_DOUBLE_EQ(f.y(), -0.5);
+  EXPECT_NEAR(m.to_stylus_force(30.0, 40.0).norm(), m.max_force_n, 1e-12);
+  EXPECT_EQ(m.to_stylus_force(INFINITY, 0.0), Eigen::Vector3d::Zero());
+}
+
+TEST(ForceScaleTest, FullWhileFreshThenARampToZero) {
+  const auto t0 = Clock::now();
+  EXPECT_EQ(force_scale(std::nullopt, t0, 50ms, 100ms), 0.0);
+  EXPECT_EQ(force_scale(t0, t0 + 40ms, 50ms, 100ms), 1.0);
+  EXPECT_NEAR(force_scale(t0, t0 + 100ms, 50ms, 100ms), 0.5, 1e-9);
+  EXPECT_EQ(force_scale(t0, t0 + 151ms, 50ms, 100ms), 0.0);
+}
+
+TEST(DeadmanTest, TheLastCommandHoldsUntilTheTimeout) {
+  Deadman d(200ms);
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(d.current(t0).expired);
+  d.on_command(0.5, 0.1, t0);
+  EXPECT_FALSE(d.current(t0 + 150ms).expired);
+  EXPECT_EQ(d.current(t0 + 150ms).speed_mps, 0.5);
+  const auto late = d.current(t0 + 201ms);
+  EXPECT_TRUE(late.expired);
+  EXPECT_EQ(late.speed_mps, 0.0);
+  EXPECT_EQ(late.yaw_rate_radps, 0.0);
+}
+
+TEST(OdomToMapTest, AppliesTheOriginPose) {
+  const geometry::Pose2 origin{1.0, 5.0, std::numbers::pi / 2};
+  const geometry::Pose2 p = odom_to_map(origin, {2.0, 0.0, 0.1});
+  EXPECT_NEAR(p.x, 1.0, 1e-12);
+  EXPECT_NEAR(p.y, 7.0, 1e-12);
+  EXPECT_NEAR(p.theta, std::numbers::pi / 2 + 0.1, 1e-12);
+  EXPECT_EQ(odom_to_map(origin, {0, 0, 0}), origin);
+}
+
+}  // namespace
+}  // namespace conav::clients

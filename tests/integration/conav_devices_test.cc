@@ -1,0 +1,145 @@
+// conav-robot and conav-station as real processes: the fail-safes.
+#include <signal.h>
+#include <time.h>
+
+#include <cstdio>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+
+namespace conav::testing {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+const std::string kServer = CONAV_SERVER_PATH;
+const std::string kCtl = CONAV_CTL_PATH;
+const std::string kRobot = CONAV_ROBOT_PATH;
+const std::string kStation = CONAV_STATION_PATH;
+
+/// CLOCK_MONOTONIC, the clock conav-robot stamps its lines with (steady_clock).
+double monotonic_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct TwistLine {
+  double t = 0.0;
+  double v = 0.0;
+  double w = 0.0;
+  std::string why;
+};
+
+/// The next "twist" line of conav-robot, or nothing within the timeout.
+std::optional<TwistLine> next_twist(ChildProcess& robot, int timeout_ms) {
+  const std::string line = robot.read_line(timeout_ms);
+  TwistLine t;
+  char why[32] = {0};
+  if (std::sscanf(line.c_str(), "conav-robot: t=%lf twist %lf %lf (%31[^)])", &t.t, &t.v, &t.w,
+                  why) != 4) {
+    return std::nullopt;
+  }
+  t.why = why;
+  return t;
+}
+
+/// Reads twist lines until one that moves (the robot is being driven).
+bool wait_moving(ChildProcess& robot) {
+  for (int i = 0; i < 20; ++i) {
+    const auto t = next_twist(robot, 5000);
+    if (!t) return false;
+    if (t->v != 0.0 || t->w != 0.0) return true;
+  }
+  return false;
+}
+
+/// Reads twist lines until a stopped one; its time.
+std::optional<double> wait_stopped(ChildProcess& robot) {
+  for (int i = 0; i < 20; ++i) {
+    const auto t = next_twist(robot, 3000);
+    if (!t) return std::nullopt;
+    if (t->v == 0.0 && t->w == 0.0) return t->t;
+  }
+  return std::nullopt;
+}
+
+struct Session {
+  std::string id, token;
+};
+
+Session create_session(const std::string& address) {
+  const ProcessResult r = run_process(kCtl + " --server " + address + " --json create-session");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  return {j["session_id"], j["token"]};
+}
+
+TEST(DevicesProcessTest, KillingTheStationStopsTheRobotWithin300Ms) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const Session s = create_session(address);
+  ChildProcess robot({kRobot, "--server", address, "--session", s.id, "--token", s.token});
+  ChildProcess station({kStation, "--server", address, "--session", s.id, "--token", s.token});
+  ASSERT_TRUE(wait_moving(robot)) << "the station's commands reach the base";
+  const double killed = monotonic_s();
+  station.signal(SIGKILL);
+  const auto stopped = wait_stopped(robot);
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_LT(*stopped - killed, 0.300) << "zero twist " << (*stopped - killed) * 1e3 << " ms after";
+  EXPECT_GT(*stopped - killed, 0.0) << "it stopped because the station died, not before";
+  ::testing::Test::RecordProperty("station_kill_to_zero_twist_ms",
+                                  std::to_string((*stopped - killed) * 1e3));
+  std::fprintf(stderr, "station killed -> zero twist: %.0f ms\n", (*stopped - killed) * 1e3);
+  station.wait(2000);
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
+}
+
+TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const Session s = create_session(address);
+  ChildProcess robot({kRobot, "--server", address, "--session", s.id, "--token", s.token});
+  ChildProcess station({kStation, "--server", address, "--session", s.id, "--token", s.token});
+  ASSERT_TRUE(wait_moving(robot));
+  const double killed = monotonic_s();
+  server.signal(SIGKILL);
+  server.wait(2000);
+  const auto stopped = wait_stopped(robot);
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_LT(*stopped - killed, 0.300) << "zero twist " << (*stopped - killed) * 1e3 << " ms after";
+  EXPECT_GT(*stopped - killed, 0.0);
+  std::fprintf(stderr, "server killed -> zero twist: %.0f ms\n", (*stopped - killed) * 1e3);
+  // The server comes back on the same port: the robot's retries reach it (the new server
+  // has no such session: sessions are not persisted, so it is told NOT_FOUND and keeps trying).
+  ChildProcess again({kServer, "--listen", address, "--metrics-listen", "off"});
+  ASSERT_EQ(start_server(again), address);
+  const Session fresh = create_session(address);
+  EXPECT_FALSE(fresh.id.empty());
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0) << "it exits cleanly while retrying";
+  station.signal(SIGTERM);
+  station.wait(5000);
+  again.signal(SIGTERM);
+  EXPECT_EQ(again.wait(5000), 0);
+}
+
+TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {
+  const ProcessResult robot = run_process(kRobot + " --session x --token y --base lidar");
+  EXPECT_EQ(robot.exit_code, 2);
+  EXPECT_THAT(robot.err, HasSubstr("--base"));
+  const ProcessResult station =
+      run_process(kStation + " --server 127.0.0.1:1 --session x --token y");
+  EXPECT_EQ(station.exit_code, 2);
+  EXPECT_THAT(station.err, HasSubstr("no conav-server answers"));
+}
+
+}  // namespace
+}  // namespace conav::testing
