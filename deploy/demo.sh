@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the built-in defaults, after a build into ./build:
 #  1. conav-server on a free loopback port, and conav-mock driving 4 sessions to the goal
-#     through it (virtual pilots and simulated robots on the real gRPC API);
+#     through it (virtual pilots and simulated robots on the real gRPC API); then conav-robot
+#     and conav-station as processes (simulated devices) driving one more session to the goal;
 #  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
 # Figures and per-trial results go to ./out. Exits non-zero when a mock session missed the
@@ -21,6 +22,21 @@ echo "$line"
 address=${line##* }
 mock_status=0
 "$bin/conav-mock" --server "$address" --sessions 4 --svg out/mock.svg || mock_status=$?
+
+echo
+echo "== The whole system as processes: conav-robot (simulated base) and conav-station"
+echo "   (simulated stylus whose pilot yields to the force) on one session =="
+session_json=$("$bin/conav-ctl" --server "$address" --json create-session --turn-toward-safe-velocity)
+session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
+token=$(sed -E 's/.*"token":"([^"]+)".*/\1/' <<<"$session_json")
+"$bin/conav-robot" --server "$address" --session "$session_id" --token "$token" > out/robot.log &
+robot_pid=$!
+system_status=0
+timeout 90 "$bin/conav-station" --server "$address" --session "$session_id" --token "$token" \
+  --exit-at-goal || system_status=$?
+"$bin/conav-ctl" --server "$address" get "$session_id"
+kill -TERM "$robot_pid"
+wait "$robot_pid" || true
 kill -INT "$server_pid"
 wait "$server_pid" || true
 trap - EXIT
@@ -43,6 +59,10 @@ echo
 echo "Figures: out/mock.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
 if [ "$mock_status" != "0" ]; then
   echo "FAILED: a mock session missed the goal or collided" >&2
+  exit 1
+fi
+if [ "$system_status" != "0" ]; then
+  echo "FAILED: the robot and station processes did not reach the goal" >&2
   exit 1
 fi
 if [ "$collisions" != "0" ]; then

@@ -46,3 +46,4 @@ guidance:
   zero_command_mps: 1e-6
   k_v: 1
   k_omega: 1
+  turn_toward_safe_velocity: false  # true: F_omega toward u_cbf (forward-only stations).

@@ -65,3 +65,4 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   zero_command_mps: 1e-6    # Algorithm 1 line 8: no force at u_ref = 0.
   k_v: 1                    # Haptic split gains (seed §IV-B).
   k_omega: 1
+  turn_toward_safe_velocity: false  # The seed's F_omega; true turns toward u_cbf instead.

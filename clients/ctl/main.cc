@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   create->add_option("--goal", goal, "Goal pose x,y,theta; default: the scenario's");
   create->add_option("--seed", seed, "Planner seed");
   create->add_option("--nodes", nodes, "Tree size");
+  bool forward_turn = false;
+  create->add_flag("--turn-toward-safe-velocity", forward_turn,
+                   "Haptic turn cue toward u_cbf (for forward-only stations)");
   std::string id, token;
   std::size_t count = 0;
   app.add_subcommand("list", "List sessions");
@@ -163,6 +166,7 @@ int main(int argc, char** argv) {
       *req.mutable_goal() = pose(g);
       if (seed != 0) req.mutable_planner()->set_seed(seed);
       if (nodes != 0) req.mutable_planner()->set_max_nodes(nodes);
+      if (forward_turn) req.mutable_guidance()->set_turn_toward_safe_velocity(true);
       grpc::ClientContext ctx;
       v1::CreateSessionResponse resp;
       check(stub->CreateSession(&ctx, req, &resp));

@@ -52,6 +52,7 @@ void visit_guidance_params(P& p, F&& f) {
   f("zero_command_mps", p.zero_command_mps);
   f("k_v", p.k_v);
   f("k_omega", p.k_omega);
+  f("turn_toward_safe_velocity", p.turn_toward_safe_velocity);
 }
 
 template <class P, class F>

@@ -513,6 +513,9 @@ grpc::ServerUnaryReactor* CoNavService::CreateSession(grpc::CallbackServerContex
     if (g.has_q()) r.q = g.q();
     if (g.has_d_safe_m2()) r.d_safe_m2 = g.d_safe_m2();
     if (g.has_use_obstacle_velocity()) r.use_obstacle_velocity = g.use_obstacle_velocity();
+    if (g.has_turn_toward_safe_velocity()) {
+      r.turn_toward_safe_velocity = g.turn_toward_safe_velocity();
+    }
     const session::SessionManager::Created c = manager_.create(r);
     resp->set_session_id(c.id);
     resp->set_token(c.token);

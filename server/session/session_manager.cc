@@ -75,6 +75,8 @@ SessionManager::Created SessionManager::create(const SessionRequest& r) {
   if (r.q) s.guidance.cbf.q = *r.q;
   if (r.d_safe_m2) s.guidance.cbf.d_safe_m2 = *r.d_safe_m2;
   if (r.use_obstacle_velocity) s.guidance.cbf.use_obstacle_velocity = *r.use_obstacle_velocity;
+  if (r.turn_toward_safe_velocity)
+    s.guidance.turn_toward_safe_velocity = *r.turn_toward_safe_velocity;
   if (s.guidance.mode == guidance::GuidanceMode::kDirect) {
     invalid("guidance mode 'direct' has no tree and is for simulation only");
   }

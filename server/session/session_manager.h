@@ -46,6 +46,7 @@ struct SessionRequest {
   std::optional<double> q;
   std::optional<double> d_safe_m2;
   std::optional<bool> use_obstacle_velocity;
+  std::optional<bool> turn_toward_safe_velocity;
 };
 
 /// Maps, sessions, the tree cache and the planner pool. Thread-safe.

@@ -2,6 +2,8 @@
 #include <signal.h>
 #include <time.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 
 #include <gmock/gmock.h>
@@ -129,6 +131,48 @@ TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects
   station.wait(5000);
   again.signal(SIGTERM);
   EXPECT_EQ(again.wait(5000), 0);
+}
+
+TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const ProcessResult made = run_process(kCtl + " --server " + address +
+                                         " --json create-session --turn-toward-safe-velocity");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json j = json::parse(made.out);
+  const std::string id = j["session_id"], token = j["token"];
+  ChildProcess watch({kCtl, "--server", address, "--json", "watch", id});
+  ChildProcess robot({kRobot, "--server", address, "--session", id, "--token", token});
+  ChildProcess station(
+      {kStation, "--server", address, "--session", id, "--token", token, "--exit-at-goal"});
+  // The default map's obstacles: the robot (radius 0.2 m) must keep clear of them.
+  const std::vector<std::array<double, 3>> obstacles{
+      {3.0, 5.2, 0.7}, {5.0, 4.5, 0.6}, {7.0, 5.4, 0.7}, {2.5, 2.5, 0.6}, {5.0, 2.2, 0.7},
+      {7.5, 2.8, 0.6}, {2.8, 7.6, 0.6}, {5.2, 7.2, 0.7}, {7.4, 7.8, 0.6}};
+  double min_clearance = 1e9;
+  bool at_goal = false;
+  for (int i = 0; i < 900 && !at_goal; ++i) {  // 10 Hz snapshots: at most 90 s.
+    const std::string line = watch.read_line(2000);
+    if (line.empty()) break;
+    const json snap = json::parse(line);
+    const json& pose = snap["info"]["robot_pose"];
+    for (const auto& o : obstacles) {
+      min_clearance = std::min(min_clearance, std::hypot(pose["x_m"].get<double>() - o[0],
+                                                         pose["y_m"].get<double>() - o[1]) -
+                                                  o[2] - 0.2);
+    }
+    at_goal = snap["info"]["state"] == "SESSION_STATE_AT_GOAL";
+  }
+  EXPECT_TRUE(at_goal) << "the session reached its goal";
+  EXPECT_GT(min_clearance, 0.0) << "no collision on the way";
+  EXPECT_EQ(station.wait(10000), 0) << "the station saw the goal";
+  std::fprintf(stderr, "whole system: at goal, min clearance %.3f m\n", min_clearance);
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+  watch.signal(SIGTERM);
+  watch.wait(2000);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
 }
 
 TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {

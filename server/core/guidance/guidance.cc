@@ -73,6 +73,12 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   out.zero_command = in.u_ref_mps.norm() <= params_.zero_command_mps;
   if (!out.zero_command) out.force_n = out.raw_force_n;
   out.haptic = split_force(out.force_n, in.heading_rad, params_.k_v, params_.k_omega);
+  if (params_.turn_toward_safe_velocity && !out.zero_command) {
+    const double c = std::cos(in.heading_rad), s = std::sin(in.heading_rad);
+    const double lon = c * out.u_cbf_mps.x() + s * out.u_cbf_mps.y();
+    const double lat = -s * out.u_cbf_mps.x() + c * out.u_cbf_mps.y();
+    out.haptic.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : params_.k_omega * std::atan2(lat, lon);
+  }
   return out;
 }
 

@@ -39,6 +39,12 @@ struct GuidanceParams {
   /// Haptic split gains k_v (N/N) and k_omega (N/rad) of seed §IV-B. > 0.
   double k_v = 1.0;
   double k_omega = 1.0;
+  /// Where F_omega comes from. false: the seed's §IV-B, k_omega atan(lateral / longitudinal)
+  /// of F (for a force behind the robot it cues the turn of a vehicle backing up). true:
+  /// k_omega atan2 of u_cbf in the robot's frame, i.e. turn toward the safe velocity and not
+  /// at all once heading along it; for stations that only drive forward, where the seed's cue
+  /// turns a robot away from a goal behind its shoulder.
+  bool turn_toward_safe_velocity = false;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.

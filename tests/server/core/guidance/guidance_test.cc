@@ -151,6 +151,21 @@ TEST(GuidanceTest, AStepAllocatesNothing) {
   EXPECT_EQ(g_allocations.load(), 1);
 }
 
+TEST(GuidanceTest, TheForwardTurnCuePointsAtTheSafeVelocity) {
+  GuidanceParams p;
+  p.turn_toward_safe_velocity = true;
+  Guidance g(p, world().tree, world().scenario.goal);
+  // Heading north while the guidance wants east: the cue says turn right (negative), where the
+  // seed's atan of the force would say left for this force behind the robot's shoulder.
+  const GuidanceInput in{world().scenario.start.position(), M_PI / 2, {0.0, 0.4}};
+  const GuidanceOutput out = g.step(in, world().obstacles);
+  ASSERT_GT(out.u_cbf_mps.x(), 0.0);
+  EXPECT_LT(out.haptic.angular_n, 0.0);
+  const double expected = p.k_omega * std::atan2(-out.u_cbf_mps.x(), out.u_cbf_mps.y());
+  EXPECT_NEAR(out.haptic.angular_n, expected, 1e-12);
+  EXPECT_EQ(out.haptic.linear_n, split_force(out.force_n, M_PI / 2, p.k_v, p.k_omega).linear_n);
+}
+
 TEST(GuidanceTest, RejectsBadConstruction) {
   GuidanceParams p;
   p.k_f = -1;
