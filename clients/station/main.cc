@@ -10,6 +10,7 @@
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
 #include "devices/sim/sim_haptic_device.h"
+#include "devices/udp/udp_haptic_link.h"
 
 namespace {
 
@@ -29,9 +30,12 @@ int main(int argc, char** argv) {
   app.add_option("--server", server, "conav-server address")->capture_default_str();
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
-  app.add_option("--device", device_kind, "Device: sim (dds, udp: see the device-clients issue)")
+  std::string udp_listen = "127.0.0.1:47000";
+  app.add_option("--device", device_kind, "Device: sim (in-process) or udp (dds: to come)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim"}));
+      ->check(CLI::IsMember({"sim", "udp"}));
+  app.add_option("--udp-listen", udp_listen, "With --device udp: where the device's datagrams come")
+      ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Pilot commands per second")
       ->capture_default_str()
       ->check(CLI::Range(1, 2000));
@@ -61,7 +65,28 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  conav::devices::SimHapticDevice device({});
+  // Which device runs is chosen here only; everything below sees a HapticDevice.
+  std::unique_ptr<conav::devices::HapticDevice> device_owner;
+  conav::devices::SimHapticDevice* sim = nullptr;
+  conav::devices::udp::UdpHapticDevice* udp = nullptr;
+  try {
+    if (device_kind == "udp") {
+      auto u = std::make_unique<conav::devices::udp::UdpHapticDevice>(udp_listen, "");
+      udp = u.get();
+      std::printf("conav-station: udp listening on %u\n", u->local_port());
+      std::fflush(stdout);
+      device_owner = std::move(u);
+    } else {
+      auto s = std::make_unique<conav::devices::SimHapticDevice>(
+          conav::devices::SimHapticDevice::Params{});
+      sim = s.get();
+      device_owner = std::move(s);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-station: error: %s\n", e.what());
+    return 2;
+  }
+  conav::devices::HapticDevice& device = *device_owner;
   std::mutex reply_mutex;
   std::optional<Clock::time_point> last_reply;
   double force_v = 0.0, force_w = 0.0;
@@ -83,7 +108,7 @@ int main(int argc, char** argv) {
         w = force_w;
       }
       device.command_force(scale * mapping.to_stylus_force(v, w));
-      device.step(std::chrono::duration<double>(period).count(), Clock::now());
+      if (sim != nullptr) sim->step(std::chrono::duration<double>(period).count(), Clock::now());
     }
     device.command_force(Eigen::Vector3d::Zero());
   });
@@ -101,7 +126,8 @@ int main(int argc, char** argv) {
       next += std::chrono::microseconds(1'000'000 / rate_hz);
       std::this_thread::sleep_until(next);
       const auto sample = device.latest_sample();
-      const auto c = mapping.to_command(sample->position_m);
+      // No sample yet (a UDP device not heard from): a centred stylus, i.e. u_ref = 0.
+      const auto c = mapping.to_command(sample ? sample->position_m : Eigen::Vector3d::Zero());
       conav::v1::PilotCommand cmd;
       cmd.set_seq(++seq);
       cmd.set_stamp_s(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
@@ -131,5 +157,13 @@ int main(int argc, char** argv) {
     backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
   }
   render.join();
+  if (udp != nullptr) {
+    const auto n = udp->counts();
+    std::printf(
+        "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered %llu, "
+        "stale %llu\n",
+        static_cast<unsigned long long>(n.accepted), static_cast<unsigned long long>(n.malformed),
+        static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.stale));
+  }
   return code;
 }

@@ -1,6 +1,10 @@
 // conav-robot and conav-station as real processes: the fail-safes.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -22,6 +26,7 @@ const std::string kServer = CONAV_SERVER_PATH;
 const std::string kCtl = CONAV_CTL_PATH;
 const std::string kRobot = CONAV_ROBOT_PATH;
 const std::string kStation = CONAV_STATION_PATH;
+const std::string kSimHaptic = CONAV_SIM_HAPTIC_PATH;
 
 /// CLOCK_MONOTONIC, the clock conav-robot stamps its lines with (steady_clock).
 double monotonic_s() {
@@ -171,6 +176,56 @@ TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) 
   EXPECT_EQ(robot.wait(5000), 0);
   watch.signal(SIGTERM);
   watch.wait(2000);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
+}
+
+TEST(DevicesProcessTest, OverUdpTooAndMalformedDatagramsAreCountedNotActedOn) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const ProcessResult made = run_process(kCtl + " --server " + address +
+                                         " --json create-session --turn-toward-safe-velocity");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json j = json::parse(made.out);
+  const std::string id = j["session_id"], token = j["token"];
+  ChildProcess robot({kRobot, "--server", address, "--session", id, "--token", token});
+  ChildProcess station({kStation, "--server", address, "--session", id, "--token", token,
+                        "--device", "udp", "--udp-listen", "127.0.0.1:0", "--exit-at-goal"});
+  const std::string announce = station.read_line(5000);
+  unsigned port = 0;
+  ASSERT_EQ(std::sscanf(announce.c_str(), "conav-station: udp listening on %u", &port), 1)
+      << announce;
+  // Junk at the station's port before the device starts: refused, counted.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+  for (int i = 0; i < 5; ++i) {
+    const char junk[] = "junk junk junk";
+    ::sendto(fd, junk, sizeof(junk), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+  }
+  ::close(fd);
+  ChildProcess haptic({kSimHaptic, "--station", "127.0.0.1:" + std::to_string(port)});
+  std::string last;
+  for (std::string line; !(line = station.read_line(90000)).empty();) last = line;
+  // The station's last lines: "at goal", then its datagram counts.
+  EXPECT_EQ(station.wait(5000), 0) << "it reached the goal over UDP";
+  unsigned long long accepted = 0, malformed = 0, reordered = 0, stale = 0;
+  ASSERT_EQ(std::sscanf(last.c_str(),
+                        "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered "
+                        "%llu, stale %llu",
+                        &accepted, &malformed, &reordered, &stale),
+            4)
+      << last;
+  EXPECT_GE(malformed, 5u);
+  EXPECT_GT(accepted, 1000u);
+  std::fprintf(stderr, "udp: accepted %llu malformed %llu reordered %llu stale %llu\n", accepted,
+               malformed, reordered, stale);
+  haptic.signal(SIGTERM);
+  EXPECT_EQ(haptic.wait(5000), 0);
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(5000), 0);
 }
