@@ -18,8 +18,9 @@ option(CONAV_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 # Warnings as errors on our own code only: generated code links this target never.
 add_library(conav_warnings INTERFACE)
 add_library(conav::warnings ALIAS conav_warnings)
-target_compile_options(conav_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Werror)
+# C++ only: idlc's generated C is compiled inside the DDS adapters' target and is not ours.
+target_compile_options(conav_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra
+                       -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror>)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
@@ -31,6 +32,7 @@ find_package(gRPC CONFIG REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS CONFIG REQUIRED)
 
 # OMPL's config gives variables only, and OMPL_LIBRARIES names Boost libraries that exist
 # only with extra -dev packages; libompl.so (its first entry) is all we link.

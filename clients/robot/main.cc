@@ -10,6 +10,7 @@
 
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
+#include "devices/dds/dds_robot_base.h"
 #include "devices/sim/sim_robot_base.h"
 #include "server/config/pose_text.h"
 
@@ -49,9 +50,14 @@ int main(int argc, char** argv) {
   app.add_option("--server", server, "conav-server address")->capture_default_str();
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
-  app.add_option("--base", base_kind, "Base: sim (dds: see the device-clients issue)")
+  std::string odom_topic = "/odom", cmd_vel_topic = "/cmd_vel";
+  app.add_option("--base", base_kind, "Base: sim (in-process) or dds (ROS 2 topics)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim"}));
+      ->check(CLI::IsMember({"sim", "dds"}));
+  app.add_option("--odom-topic", odom_topic, "With --base dds: nav_msgs/Odometry topic")
+      ->capture_default_str();
+  app.add_option("--cmd-vel-topic", cmd_vel_topic, "With --base dds: geometry_msgs/Twist topic")
+      ->capture_default_str();
   app.add_option(
       "--odom-origin", origin_text,
       "Pose x,y,theta of the base's odom frame in the map; default: the session's start");
@@ -91,17 +97,35 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  // The simulated base's odometry starts at its odom frame's origin, as a LIMO's does.
-  conav::devices::SimRobotBase base({0, 0, 0}, {1.0, 2.5});
+  // Which base runs is chosen here only. The simulated base's odometry starts at its odom
+  // frame's origin, as a LIMO's does.
+  std::unique_ptr<conav::devices::RobotBase> base_owner;
+  conav::devices::SimRobotBase* sim = nullptr;
+  try {
+    if (base_kind == "dds") {
+      base_owner = std::make_unique<conav::devices::dds::DdsRobotBase>(odom_topic, cmd_vel_topic);
+    } else {
+      auto s = std::make_unique<conav::devices::SimRobotBase>(
+          conav::geometry::Pose2{0, 0, 0}, conav::devices::SimRobotBase::Limits{1.0, 2.5});
+      sim = s.get();
+      base_owner = std::move(s);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-robot: error: %s\n", e.what());
+    return 2;
+  }
+  conav::devices::RobotBase& base = *base_owner;
+  // A ROS base gets its twist at 50 Hz (cmd_vel's usual rate); the in-process one at 200 Hz.
+  const auto base_period = std::chrono::milliseconds(sim != nullptr ? 5 : 20);
   conav::clients::Deadman deadman{std::chrono::milliseconds(deadman_ms)};
   std::mutex deadman_mutex;
   TwistLog log;
 
-  // The base's own loop: integrate, and apply the deadman's twist, at 200 Hz.
+  // The base's own loop: apply the deadman's twist (and integrate a simulated base).
   std::thread base_loop([&] {
     auto next = Clock::now();
     while (!g_stop) {
-      next += std::chrono::milliseconds(5);
+      next += base_period;
       std::this_thread::sleep_until(next);
       conav::clients::Deadman::Twist t;
       {
@@ -110,7 +134,8 @@ int main(int argc, char** argv) {
       }
       base.command_twist(t.speed_mps, t.yaw_rate_radps);
       log.note(t.speed_mps, t.yaw_rate_radps, t.expired ? "deadman" : "server");
-      base.step(0.005, Clock::now());
+      if (sim != nullptr)
+        sim->step(std::chrono::duration<double>(base_period).count(), Clock::now());
     }
     base.command_twist(0.0, 0.0);
   });
@@ -128,6 +153,7 @@ int main(int argc, char** argv) {
       next += std::chrono::microseconds(1'000'000 / rate_hz);
       std::this_thread::sleep_until(next);
       const auto odom = base.latest_odometry();
+      if (!odom) continue;  // No odometry yet (a DDS base not heard from): nothing to report.
       const conav::geometry::Pose2 p = conav::clients::odom_to_map(origin, odom->pose);
       conav::v1::RobotState state;
       state.set_seq(++seq);

@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -27,6 +29,7 @@ const std::string kCtl = CONAV_CTL_PATH;
 const std::string kRobot = CONAV_ROBOT_PATH;
 const std::string kStation = CONAV_STATION_PATH;
 const std::string kSimHaptic = CONAV_SIM_HAPTIC_PATH;
+const std::string kSimRobot = CONAV_SIM_ROBOT_PATH;
 
 /// CLOCK_MONOTONIC, the clock conav-robot stamps its lines with (steady_clock).
 double monotonic_s() {
@@ -138,18 +141,56 @@ TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects
   EXPECT_EQ(again.wait(5000), 0);
 }
 
-TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) {
+/// How the robot and the stylus are attached in a whole-system run.
+struct Wiring {
+  bool dds_robot = false;   ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
+  bool udp_stylus = false;  ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
+  int junk_datagrams = 0;   ///< Sent to the station's UDP port before the device starts.
+};
+
+/// Runs server, robot and station (and the device processes the wiring asks for) until the
+/// station reports the goal; checks the clearance along the way from Watch snapshots. Returns
+/// the station's last line.
+std::string run_whole_system(const Wiring& w) {
   ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
   const std::string address = start_server(server);
   const ProcessResult made = run_process(kCtl + " --server " + address +
                                          " --json create-session --turn-toward-safe-velocity");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
+  EXPECT_EQ(made.exit_code, 0) << made.err;
   const json j = json::parse(made.out);
   const std::string id = j["session_id"], token = j["token"];
   ChildProcess watch({kCtl, "--server", address, "--json", "watch", id});
-  ChildProcess robot({kRobot, "--server", address, "--session", id, "--token", token});
-  ChildProcess station(
-      {kStation, "--server", address, "--session", id, "--token", token, "--exit-at-goal"});
+  std::unique_ptr<ChildProcess> sim_robot, haptic;
+  std::vector<std::string> robot_args{kRobot, "--server", address, "--session",
+                                      id,     "--token",  token};
+  if (w.dds_robot) {
+    sim_robot = std::make_unique<ChildProcess>(std::vector<std::string>{kSimRobot});
+    robot_args.insert(robot_args.end(), {"--base", "dds"});
+  }
+  ChildProcess robot(robot_args);
+  std::vector<std::string> station_args{kStation, "--server", address, "--session",
+                                        id,       "--token",  token,   "--exit-at-goal"};
+  if (w.udp_stylus)
+    station_args.insert(station_args.end(), {"--device", "udp", "--udp-listen", "127.0.0.1:0"});
+  ChildProcess station(station_args);
+  if (w.udp_stylus) {
+    const std::string announce = station.read_line(5000);
+    unsigned port = 0;
+    EXPECT_EQ(std::sscanf(announce.c_str(), "conav-station: udp listening on %u", &port), 1)
+        << announce;
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    ::inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    for (int i = 0; i < w.junk_datagrams; ++i) {
+      const char junk[] = "junk junk junk";
+      ::sendto(fd, junk, sizeof(junk), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+    }
+    ::close(fd);
+    haptic = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kSimHaptic, "--station", "127.0.0.1:" + std::to_string(port)});
+  }
   // The default map's obstacles: the robot (radius 0.2 m) must keep clear of them.
   const std::vector<std::array<double, 3>> obstacles{
       {3.0, 5.2, 0.7}, {5.0, 4.5, 0.6}, {7.0, 5.4, 0.7}, {2.5, 2.5, 0.6}, {5.0, 2.2, 0.7},
@@ -170,47 +211,35 @@ TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) 
   }
   EXPECT_TRUE(at_goal) << "the session reached its goal";
   EXPECT_GT(min_clearance, 0.0) << "no collision on the way";
-  EXPECT_EQ(station.wait(10000), 0) << "the station saw the goal";
-  std::fprintf(stderr, "whole system: at goal, min clearance %.3f m\n", min_clearance);
+  std::string last;
+  for (std::string line; !(line = station.read_line(10000)).empty();) last = line;
+  EXPECT_EQ(station.wait(5000), 0) << "the station saw the goal";
+  std::fprintf(stderr, "whole system (dds robot %d, udp stylus %d): min clearance %.3f m\n",
+               w.dds_robot, w.udp_stylus, min_clearance);
+  if (haptic) {
+    haptic->signal(SIGTERM);
+    EXPECT_EQ(haptic->wait(5000), 0);
+  }
   robot.signal(SIGTERM);
   EXPECT_EQ(robot.wait(5000), 0);
+  if (sim_robot) {
+    sim_robot->signal(SIGTERM);
+    EXPECT_EQ(sim_robot->wait(5000), 0);
+  }
   watch.signal(SIGTERM);
   watch.wait(2000);
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(5000), 0);
+  return last;
 }
 
-TEST(DevicesProcessTest, OverUdpTooAndMalformedDatagramsAreCountedNotActedOn) {
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
-  const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address +
-                                         " --json create-session --turn-toward-safe-velocity");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
-  const json j = json::parse(made.out);
-  const std::string id = j["session_id"], token = j["token"];
-  ChildProcess robot({kRobot, "--server", address, "--session", id, "--token", token});
-  ChildProcess station({kStation, "--server", address, "--session", id, "--token", token,
-                        "--device", "udp", "--udp-listen", "127.0.0.1:0", "--exit-at-goal"});
-  const std::string announce = station.read_line(5000);
-  unsigned port = 0;
-  ASSERT_EQ(std::sscanf(announce.c_str(), "conav-station: udp listening on %u", &port), 1)
-      << announce;
-  // Junk at the station's port before the device starts: refused, counted.
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(static_cast<std::uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
-  for (int i = 0; i < 5; ++i) {
-    const char junk[] = "junk junk junk";
-    ::sendto(fd, junk, sizeof(junk), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
-  }
-  ::close(fd);
-  ChildProcess haptic({kSimHaptic, "--station", "127.0.0.1:" + std::to_string(port)});
-  std::string last;
-  for (std::string line; !(line = station.read_line(90000)).empty();) last = line;
-  // The station's last lines: "at goal", then its datagram counts.
-  EXPECT_EQ(station.wait(5000), 0) << "it reached the goal over UDP";
+TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) {
+  run_whole_system({});
+}
+
+TEST(DevicesProcessTest, ThroughDdsAndUdpTooAndMalformedDatagramsAreCountedNotActedOn) {
+  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  const std::string last = run_whole_system({true, true, 5});
   unsigned long long accepted = 0, malformed = 0, reordered = 0, stale = 0;
   ASSERT_EQ(std::sscanf(last.c_str(),
                         "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered "
@@ -218,16 +247,8 @@ TEST(DevicesProcessTest, OverUdpTooAndMalformedDatagramsAreCountedNotActedOn) {
                         &accepted, &malformed, &reordered, &stale),
             4)
       << last;
-  EXPECT_GE(malformed, 5u);
+  EXPECT_GE(malformed, 5u) << "the junk was counted";
   EXPECT_GT(accepted, 1000u);
-  std::fprintf(stderr, "udp: accepted %llu malformed %llu reordered %llu stale %llu\n", accepted,
-               malformed, reordered, stale);
-  haptic.signal(SIGTERM);
-  EXPECT_EQ(haptic.wait(5000), 0);
-  robot.signal(SIGTERM);
-  EXPECT_EQ(robot.wait(5000), 0);
-  server.signal(SIGTERM);
-  EXPECT_EQ(server.wait(5000), 0);
 }
 
 TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {

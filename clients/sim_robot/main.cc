@@ -1,0 +1,106 @@
+// conav-sim-robot: a simulated base that behaves, on the wire, like a LIMO's ROS 2 driver:
+// subscribes geometry_msgs/Twist on /cmd_vel, publishes nav_msgs/Odometry on /odom (its odom
+// frame starts at 0, 0, 0). Twists with non-finite values are refused and counted.
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "devices/dds/dds_robot_base.h"
+#include "devices/dds/ros2_conversions.h"
+#include "devices/sim/sim_robot_base.h"
+#include "ros2_messages.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"conav-sim-robot: a simulated ROS 2 base on Cyclone DDS"};
+  std::string odom_topic = "/odom", cmd_topic = "/cmd_vel";
+  int rate_hz = 50;
+  app.add_option("--odom-topic", odom_topic, "Odometry topic")->capture_default_str();
+  app.add_option("--cmd-vel-topic", cmd_topic, "Twist topic")->capture_default_str();
+  app.add_option("--rate-hz", rate_hz, "Odometry rate")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "conav-sim-robot: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  using conav::devices::dds::dds_topic_name;
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  if (p < 0) {
+    std::fprintf(stderr, "conav-sim-robot: error: DDS: %s\n", dds_strretcode(p));
+    return 2;
+  }
+  const dds_entity_t odom = dds_create_topic(p, &nav_msgs_msg_dds__Odometry__desc,
+                                             dds_topic_name(odom_topic).c_str(), nullptr, nullptr);
+  const dds_entity_t cmd = dds_create_topic(p, &geometry_msgs_msg_dds__Twist__desc,
+                                            dds_topic_name(cmd_topic).c_str(), nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
+  const dds_entity_t writer = dds_create_writer(p, odom, q, nullptr);
+  const dds_entity_t reader = dds_create_reader(p, cmd, q, nullptr);
+  dds_delete_qos(q);
+  if (writer < 0 || reader < 0) {
+    std::fprintf(stderr, "conav-sim-robot: error: cannot create DDS reader/writer\n");
+    return 2;
+  }
+  std::printf("conav-sim-robot: %s -> %s\n", dds_topic_name(cmd_topic).c_str(),
+              dds_topic_name(odom_topic).c_str());
+  std::fflush(stdout);
+
+  conav::devices::SimRobotBase base({0, 0, 0}, {1.0, 2.5});
+  std::uint64_t accepted = 0, rejected = 0;
+  const auto period = std::chrono::microseconds(1'000'000 / rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  nav_msgs_msg_dds__Odometry_ out{};
+  out.header.frame_id = const_cast<char*>("odom");
+  out.child_frame_id = const_cast<char*>("base_link");
+  while (!g_stop) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* t = static_cast<const geometry_msgs_msg_dds__Twist_*>(samples[i]);
+      if (!std::isfinite(t->linear.x) || !std::isfinite(t->angular.z)) {
+        ++rejected;
+        continue;
+      }
+      ++accepted;
+      base.command_twist(t->linear.x, t->angular.z);
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
+    const auto o = base.latest_odometry();
+    out.pose.pose.position.x = o->pose.x;
+    out.pose.pose.position.y = o->pose.y;
+    out.pose.pose.orientation = conav::devices::dds::quaternion_of(o->pose.theta);
+    out.twist.twist.linear.x = o->speed_mps;
+    out.twist.twist.angular.z = o->yaw_rate_radps;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::system_clock::now().time_since_epoch())
+                        .count();
+    out.header.stamp.sec = static_cast<std::int32_t>(ns / 1'000'000'000);
+    out.header.stamp.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000);
+    dds_write(writer, &out);
+  }
+  std::printf("conav-sim-robot: twists accepted %llu, rejected %llu\n",
+              static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected));
+  dds_delete(p);
+  return 0;
+}

@@ -1,0 +1,38 @@
+#include "devices/dds/ros2_conversions.h"
+
+#include <cmath>
+
+namespace conav::devices::dds {
+
+double yaw_of(const geometry_msgs_msg_dds__Quaternion_& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+geometry_msgs_msg_dds__Quaternion_ quaternion_of(double yaw_rad) {
+  return {0.0, 0.0, std::sin(0.5 * yaw_rad), std::cos(0.5 * yaw_rad)};
+}
+
+std::optional<Odometry> from_ros(const nav_msgs_msg_dds__Odometry_& m, DeviceTime received) {
+  const auto& p = m.pose.pose.position;
+  const auto& q = m.pose.pose.orientation;
+  const auto& t = m.twist.twist;
+  for (double v : {p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  if (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w < 1e-6) return std::nullopt;
+  Odometry o;
+  o.pose = {p.x, p.y, yaw_of(q)};
+  o.speed_mps = t.linear.x;
+  o.yaw_rate_radps = t.angular.z;
+  o.stamp = received;
+  return o;
+}
+
+geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps) {
+  geometry_msgs_msg_dds__Twist_ t{};
+  t.linear.x = speed_mps;
+  t.angular.z = yaw_rate_radps;
+  return t;
+}
+
+}  // namespace conav::devices::dds

@@ -1,0 +1,104 @@
+// Real Cyclone DDS participants on loopback (deploy/cyclonedds.xml).
+#include "devices/dds/dds_robot_base.h"
+
+#include <cstdlib>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "devices/dds/ros2_conversions.h"
+#include "ros2_messages.h"
+
+namespace conav::devices::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+class DdsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  }
+};
+
+template <class F>
+bool eventually(F f) {
+  for (int i = 0; i < 600; ++i) {
+    if (f()) return true;
+    std::this_thread::sleep_for(5ms);  // Waiting for discovery and delivery.
+  }
+  return false;
+}
+
+TEST_F(DdsTest, ConversionsRoundTripYaw) {
+  for (double yaw : {-3.0, -1.0, 0.0, 0.5, 2.9})
+    EXPECT_NEAR(yaw_of(quaternion_of(yaw)), yaw, 1e-12);
+  EXPECT_EQ(dds_topic_name("/odom"), "rt/odom");
+  EXPECT_EQ(dds_topic_name("cmd_vel"), "rt/cmd_vel");
+}
+
+TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
+  DdsRobotBase base("/conav_test/odom", "/conav_test/cmd_vel");
+  // A ROS-style publisher of Odometry and subscriber of Twist, on their own participant.
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  ASSERT_GT(p, 0);
+  const dds_entity_t odom_topic = dds_create_topic(p, &nav_msgs_msg_dds__Odometry__desc,
+                                                   "rt/conav_test/odom", nullptr, nullptr);
+  const dds_entity_t cmd_topic = dds_create_topic(p, &geometry_msgs_msg_dds__Twist__desc,
+                                                  "rt/conav_test/cmd_vel", nullptr, nullptr);
+  dds_qos_t* reliable = dds_create_qos();
+  dds_qset_reliability(reliable, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(reliable, DDS_HISTORY_KEEP_LAST, 10);
+  const dds_entity_t odom_writer = dds_create_writer(p, odom_topic, reliable, nullptr);
+  const dds_entity_t cmd_reader = dds_create_reader(p, cmd_topic, reliable, nullptr);
+  dds_delete_qos(reliable);
+  ASSERT_GT(odom_writer, 0);
+  ASSERT_GT(cmd_reader, 0);
+
+  nav_msgs_msg_dds__Odometry_ m{};
+  m.header.frame_id = const_cast<char*>("odom");
+  m.child_frame_id = const_cast<char*>("base_link");
+  m.pose.pose.position.x = 1.5;
+  m.pose.pose.position.y = -0.5;
+  m.pose.pose.orientation = quaternion_of(0.7);
+  m.twist.twist.linear.x = 0.3;
+  // Publish until discovery has matched the base's reader and a sample has come through.
+  ASSERT_TRUE(eventually([&] {
+    dds_write(odom_writer, &m);
+    return base.latest_odometry().has_value();
+  }));
+  const Odometry o = *base.latest_odometry();
+  EXPECT_DOUBLE_EQ(o.pose.x, 1.5);
+  EXPECT_DOUBLE_EQ(o.pose.y, -0.5);
+  EXPECT_NEAR(o.pose.theta, 0.7, 1e-12);
+  EXPECT_DOUBLE_EQ(o.speed_mps, 0.3);
+
+  nav_msgs_msg_dds__Odometry_ bad = m;
+  bad.pose.pose.position.x = NAN;
+  const auto before = base.rejected();
+  dds_write(odom_writer, &bad);
+  ASSERT_TRUE(eventually([&] { return base.rejected() > before; }));
+  EXPECT_DOUBLE_EQ(base.latest_odometry()->pose.x, 1.5) << "the NaN sample was not acted on";
+
+  // Twists reach a ROS-style subscriber; NaN goes out as a stop.
+  geometry_msgs_msg_dds__Twist_ got{};
+  bool received = false;
+  ASSERT_TRUE(eventually([&] {
+    base.command_twist(0.4, -0.2);
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(cmd_reader, samples, info, 1, 1);
+    if (n > 0 && info[0].valid_data) {
+      got = *static_cast<geometry_msgs_msg_dds__Twist_*>(samples[0]);
+      received = true;
+    }
+    if (n > 0) dds_return_loan(cmd_reader, samples, n);
+    return received;
+  }));
+  EXPECT_DOUBLE_EQ(got.linear.x, 0.4);
+  EXPECT_DOUBLE_EQ(got.angular.z, -0.2);
+  dds_delete(p);
+}
+
+}  // namespace
+}  // namespace conav::devices::dds
