@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on the built-in defaults, after a build into ./build:
 #  1. conav-server on a free loopback port, and conav-mock driving 4 sessions to the goal
-#     through it (virtual pilots and simulated robots on the real gRPC API); then conav-robot
-#     and conav-station as processes (simulated devices) driving one more session to the goal;
+#     through it (virtual pilots and simulated robots on the real gRPC API); then the whole
+#     system as processes: conav-sim-robot + conav-robot over Cyclone DDS, conav-sim-haptic +
+#     conav-station over UDP, driving one more session to the goal (figure: out/system.svg);
 #  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
 # Figures and per-trial results go to ./out. Exits non-zero when a mock session missed the
@@ -24,19 +25,41 @@ mock_status=0
 "$bin/conav-mock" --server "$address" --sessions 4 --svg out/mock.svg || mock_status=$?
 
 echo
-echo "== The whole system as processes: conav-robot (simulated base) and conav-station"
-echo "   (simulated stylus whose pilot yields to the force) on one session =="
+echo "== The whole system as separate processes on loopback: conav-sim-robot and"
+echo "   conav-robot over Cyclone DDS (ROS 2 /odom, /cmd_vel); conav-sim-haptic and"
+echo "   conav-station over UDP; all through conav-server's gRPC API =="
+export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds.xml"
 session_json=$("$bin/conav-ctl" --server "$address" --json create-session --turn-toward-safe-velocity)
 session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
 token=$(sed -E 's/.*"token":"([^"]+)".*/\1/' <<<"$session_json")
-"$bin/conav-robot" --server "$address" --session "$session_id" --token "$token" > out/robot.log &
+"$bin/conav-ctl" --server "$address" watch "$session_id" --until-goal --svg out/system.svg > /dev/null &
+watch_pid=$!
+"$bin/conav-sim-robot" > out/sim-robot.log &
+sim_robot_pid=$!
+"$bin/conav-robot" --server "$address" --session "$session_id" --token "$token" --base dds \
+  > out/robot.log &
 robot_pid=$!
-system_status=0
 timeout 90 "$bin/conav-station" --server "$address" --session "$session_id" --token "$token" \
-  --exit-at-goal || system_status=$?
+  --device udp --udp-listen 127.0.0.1:0 --exit-at-goal > out/station.log &
+station_pid=$!
+udp_port=""
+for _ in $(seq 100); do  # The station says which UDP port it took.
+  udp_port=$(sed -nE 's/^conav-station: udp listening on ([0-9]+)$/\1/p' out/station.log)
+  [ -n "$udp_port" ] && break
+  sleep 0.05
+done
+"$bin/conav-sim-haptic" --station "127.0.0.1:$udp_port" > out/sim-haptic.log &
+haptic_pid=$!
+system_status=0
+wait "$station_pid" || system_status=$?
+cat out/station.log
 "$bin/conav-ctl" --server "$address" get "$session_id"
-kill -TERM "$robot_pid"
-wait "$robot_pid" || true
+kill -TERM "$haptic_pid" "$robot_pid" 2>/dev/null || true
+wait "$haptic_pid" "$robot_pid" || true
+kill -TERM "$sim_robot_pid" 2>/dev/null || true
+wait "$sim_robot_pid" || true
+wait "$watch_pid" || true
+grep -h "conav-robot: odometry" out/robot.log || true
 kill -INT "$server_pid"
 wait "$server_pid" || true
 trap - EXIT
@@ -56,13 +79,13 @@ echo "== One trial, drawn like the seed's Fig. 5 =="
 "$bin/conav-sim" trial --seed 1 --mode clf-cbf --svg out/trial.svg || true
 
 echo
-echo "Figures: out/mock.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
+echo "Figures: out/mock.svg, out/system.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
 if [ "$mock_status" != "0" ]; then
   echo "FAILED: a mock session missed the goal or collided" >&2
   exit 1
 fi
 if [ "$system_status" != "0" ]; then
-  echo "FAILED: the robot and station processes did not reach the goal" >&2
+  echo "FAILED: the whole system (DDS robot, UDP station) did not reach the goal" >&2
   exit 1
 fi
 if [ "$collisions" != "0" ]; then

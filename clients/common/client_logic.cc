@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "server/core/geometry/angle.h"
 
@@ -55,6 +56,18 @@ void Deadman::on_command(double speed_mps, double yaw_rate_radps, Clock::time_po
 Deadman::Twist Deadman::current(Clock::time_point now) const {
   if (!last_ || now - *last_ > timeout_) return {};
   return {v_, w_, false};
+}
+
+std::string latency_summary(std::vector<double> s) {
+  if (s.empty()) return "no samples";
+  std::sort(s.begin(), s.end());
+  const auto at = [&](double q) {
+    return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
+  };
+  char out[96];
+  std::snprintf(out, sizeof(out), "p50 %.0f us, p99 %.0f us (%zu samples)", at(0.5), at(0.99),
+                s.size());
+  return out;
 }
 
 geometry::Pose2 odom_to_map(const geometry::Pose2& origin, const geometry::Pose2& p) {

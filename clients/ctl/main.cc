@@ -10,6 +10,7 @@
 #include "server/config/map_yaml.h"
 #include "server/config/pose_text.h"
 #include "server/core/geometry/scenario.h"
+#include "server/report/svg_canvas.h"
 
 namespace {
 
@@ -99,6 +100,10 @@ int main(int argc, char** argv) {
   auto* watch = app.add_subcommand("watch", "Stream a session's snapshots (Ctrl-C to stop)");
   watch->add_option("id", id, "Session id")->required();
   watch->add_option("--count", count, "Stop after this many snapshots (0: never)");
+  bool until_goal = false;
+  std::string watch_svg;
+  watch->add_flag("--until-goal", until_goal, "Stop once the session is at its goal");
+  watch->add_option("--svg", watch_svg, "At the end, draw the map, path and robot's track here");
   app.add_subcommand("health", "Ask the server's grpc.health.v1 service");
   app.add_subcommand("maps", "List maps");
 
@@ -235,8 +240,19 @@ int main(int argc, char** argv) {
       auto reader = stub->Watch(&ctx, req);
       v1::SessionSnapshot snap;
       std::size_t seen = 0;
-      while ((count == 0 || seen < count) && reader->Read(&snap)) {
+      std::vector<conav::geometry::Pose2> track, path;
+      std::string map_id;
+      bool done = false;
+      while (!done && (count == 0 || seen < count) && reader->Read(&snap)) {
         ++seen;
+        const auto& rp = snap.info().robot_pose();
+        track.push_back({rp.x_m(), rp.y_m(), rp.theta_rad()});
+        map_id = snap.info().map_id();
+        if (snap.path_size() > 0) {
+          path.clear();
+          for (const auto& p : snap.path()) path.push_back({p.x_m(), p.y_m(), p.theta_rad()});
+        }
+        done = until_goal && snap.info().state() == v1::SESSION_STATE_AT_GOAL;
         if (json) {
           std::cout << to_json(snap) << std::endl;
         } else {
@@ -248,9 +264,29 @@ int main(int argc, char** argv) {
           std::fflush(stdout);
         }
       }
-      if (count != 0 && seen >= count) ctx.TryCancel();
+      if ((count != 0 && seen >= count) || done) ctx.TryCancel();
       const grpc::Status s = reader->Finish();
       if (!s.ok() && s.error_code() != grpc::StatusCode::CANCELLED) check(s);
+      if (!watch_svg.empty()) {
+        grpc::ClientContext maps_ctx;
+        v1::ListMapsResponse maps;
+        check(stub->ListMaps(&maps_ctx, {}, &maps));
+        for (const auto& m : maps.maps()) {
+          if (m.map_id() != map_id) continue;
+          const conav::geometry::Bounds b{m.map().x_min_m(), m.map().y_min_m(), m.map().x_max_m(),
+                                          m.map().y_max_m()};
+          conav::report::SvgCanvas svg(b, 700.0 / std::max(b.width_m(), b.height_m()));
+          svg.rect(b, R"(fill="none" stroke="black" stroke-width="1.5")");
+          for (const auto& o : m.map().obstacles()) {
+            svg.circle({o.x_m(), o.y_m()}, o.radius_m(), R"(fill="#9a9a9a")");
+          }
+          svg.polyline(path, R"(stroke="black" stroke-width="2.5" stroke-dasharray="9,5")");
+          svg.polyline(track, R"(stroke="#2ca02c" stroke-width="2.5")");
+          if (!track.empty()) svg.dot(track.front().position(), 6.0, "#1f3fb4");
+          if (!path.empty()) svg.cross(path.back().position(), 8.0, "#d62728");
+          conav::report::write_file(watch_svg, svg.str());
+        }
+      }
       return 0;
     }
   } catch (const std::exception& e) {

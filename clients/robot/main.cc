@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
 
   auto backoff = std::chrono::milliseconds(100);
   std::uint64_t seq = 0;
+  std::vector<double> round_trips_us;
   while (!g_stop) {
     auto stub = conav::v1::CoNav::NewStub(channel);
     grpc::ClientContext ctx;
@@ -163,7 +164,11 @@ int main(int argc, char** argv) {
       state.set_speed_mps(odom->speed_mps);
       state.set_yaw_rate_radps(odom->yaw_rate_radps);
       conav::v1::DriveCommand cmd;
+      const auto sent = Clock::now();
       if (!stream->Write(state) || !stream->Read(&cmd)) break;
+      // Odometry in -> drive command back: the robot's side of the chain.
+      round_trips_us.push_back(
+          std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
       streamed = true;
       backoff = std::chrono::milliseconds(100);
       const std::lock_guard lock(deadman_mutex);
@@ -179,5 +184,7 @@ int main(int argc, char** argv) {
     if (!streamed) backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
   }
   base_loop.join();
+  std::printf("conav-robot: odometry -> drive command %s\n",
+              conav::clients::latency_summary(std::move(round_trips_us)).c_str());
   return 0;
 }

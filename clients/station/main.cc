@@ -90,6 +90,10 @@ int main(int argc, char** argv) {
   std::mutex reply_mutex;
   std::optional<Clock::time_point> last_reply;
   double force_v = 0.0, force_w = 0.0;
+  // The chain stylus sample -> command -> reply -> rendered force, measured here: the sample's
+  // arrival time rides with its reply until the render loop first renders that reply.
+  std::optional<Clock::time_point> unrendered_sample;
+  std::vector<double> chain_us;
 
   // The device's loop: render the latest force, scaled down as replies go stale.
   std::thread render([&] {
@@ -106,6 +110,11 @@ int main(int argc, char** argv) {
                                             std::chrono::milliseconds(ramp_ms));
         v = force_v;
         w = force_w;
+        if (unrendered_sample) {
+          chain_us.push_back(
+              std::chrono::duration<double, std::micro>(Clock::now() - *unrendered_sample).count());
+          unrendered_sample.reset();
+        }
       }
       device.command_force(scale * mapping.to_stylus_force(v, w));
       if (sim != nullptr) sim->step(std::chrono::duration<double>(period).count(), Clock::now());
@@ -141,6 +150,7 @@ int main(int argc, char** argv) {
         last_reply = Clock::now();
         force_v = reply.rejected() ? 0.0 : reply.force_linear_n();
         force_w = reply.rejected() ? 0.0 : reply.force_angular_n();
+        if (sample) unrendered_sample = sample->stamp;
       }
       if (reply.at_goal() && exit_at_goal) {
         std::printf("conav-station: at goal\n");
@@ -157,6 +167,8 @@ int main(int argc, char** argv) {
     backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
   }
   render.join();
+  std::printf("conav-station: stylus sample -> force rendered %s\n",
+              conav::clients::latency_summary(std::move(chain_us)).c_str());
   if (udp != nullptr) {
     const auto n = udp->counts();
     std::printf(
