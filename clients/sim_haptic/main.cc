@@ -6,18 +6,91 @@
 
 #include <CLI/CLI.hpp>
 
+#include "devices/dds/dds_robot_base.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
+#include "ros2_messages.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
+/// The simulated stylus as a ROS 2 Geomagic driver would publish it.
+int run_dds(int rate_hz) {
+  using conav::devices::dds::dds_topic_name;
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  if (p < 0) {
+    std::fprintf(stderr, "conav-sim-haptic: error: DDS: %s\n", dds_strretcode(p));
+    return 2;
+  }
+  const dds_entity_t pose =
+      dds_create_topic(p, &geometry_msgs_msg_dds__PoseStamped__desc,
+                       dds_topic_name("/phantom/pose").c_str(), nullptr, nullptr);
+  const dds_entity_t force =
+      dds_create_topic(p, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                       dds_topic_name("/phantom/force_feedback").c_str(), nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
+  const dds_entity_t writer = dds_create_writer(p, pose, q, nullptr);
+  const dds_entity_t reader = dds_create_reader(p, force, q, nullptr);
+  dds_delete_qos(q);
+  std::printf("conav-sim-haptic: dds rt/phantom/force_feedback -> rt/phantom/pose\n");
+  std::fflush(stdout);
+  conav::devices::SimHapticDevice stylus({});
+  std::uint64_t rejected = 0;
+  std::optional<std::chrono::steady_clock::time_point> last_force;
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+  const auto period = std::chrono::microseconds(1'000'000 / rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  geometry_msgs_msg_dds__PoseStamped_ out{};
+  out.header.frame_id = const_cast<char*>("stylus");
+  while (!g_stop) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* w = static_cast<const geometry_msgs_msg_dds__WrenchStamped_*>(samples[i]);
+      const Eigen::Vector3d f(w->wrench.force.x, w->wrench.force.y, w->wrench.force.z);
+      if (!f.allFinite()) {
+        ++rejected;
+        continue;
+      }
+      force_n = f;
+      last_force = std::chrono::steady_clock::now();
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    const bool fresh = last_force && std::chrono::steady_clock::now() - *last_force <
+                                         std::chrono::milliseconds(200);
+    stylus.command_force(fresh ? force_n : Eigen::Vector3d::Zero());
+    stylus.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
+    const auto s = stylus.latest_sample();
+    out.pose.position.x = s->position_m.x();
+    out.pose.position.y = s->position_m.y();
+    out.pose.position.z = s->position_m.z();
+    out.pose.orientation.w = 1.0;
+    dds_write(writer, &out);
+  }
+  std::printf("conav-sim-haptic: forces rejected %llu\n",
+              static_cast<unsigned long long>(rejected));
+  dds_delete(p);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-sim-haptic: a simulated stylus on the UDP haptic link"};
   std::string station = "127.0.0.1:47000", local = "127.0.0.1:0";
   int rate_hz = 1000;
+  std::string transport = "udp";
+  app.add_option("--transport", transport,
+                 "udp, or dds (PoseStamped on /phantom/pose, "
+                 "WrenchStamped from /phantom/force_feedback)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"udp", "dds"}));
   app.add_option("--station", station, "conav-station's UDP address")->capture_default_str();
   app.add_option("--listen", local, "This device's UDP address")->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Samples per second")
@@ -33,6 +106,7 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (transport == "dds") return run_dds(rate_hz);
   try {
     conav::devices::SimHapticDevice stylus({});
     conav::devices::udp::Endpoint link(local, station, conav::devices::udp::Kind::kForce,

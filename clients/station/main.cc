@@ -9,6 +9,7 @@
 
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
+#include "devices/dds/dds_haptic_device.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
 
@@ -31,9 +32,14 @@ int main(int argc, char** argv) {
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
   std::string udp_listen = "127.0.0.1:47000";
-  app.add_option("--device", device_kind, "Device: sim (in-process) or udp (dds: to come)")
+  std::string pose_topic = "/phantom/pose", force_topic = "/phantom/force_feedback";
+  app.add_option("--device", device_kind, "Device: sim (in-process), udp, or dds (ROS 2 topics)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"sim", "udp"}));
+      ->check(CLI::IsMember({"sim", "udp", "dds"}));
+  app.add_option("--pose-topic", pose_topic, "With --device dds: the stylus's PoseStamped")
+      ->capture_default_str();
+  app.add_option("--force-topic", force_topic, "With --device dds: the WrenchStamped to render")
+      ->capture_default_str();
   app.add_option("--udp-listen", udp_listen, "With --device udp: where the device's datagrams come")
       ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Pilot commands per second")
@@ -70,7 +76,10 @@ int main(int argc, char** argv) {
   conav::devices::SimHapticDevice* sim = nullptr;
   conav::devices::udp::UdpHapticDevice* udp = nullptr;
   try {
-    if (device_kind == "udp") {
+    if (device_kind == "dds") {
+      device_owner =
+          std::make_unique<conav::devices::dds::DdsHapticDevice>(pose_topic, force_topic);
+    } else if (device_kind == "udp") {
       auto u = std::make_unique<conav::devices::udp::UdpHapticDevice>(udp_listen, "");
       udp = u.get();
       std::printf("conav-station: udp listening on %u\n", u->local_port());

@@ -1,6 +1,8 @@
 // Real Cyclone DDS participants on loopback (deploy/cyclonedds.xml).
 #include "devices/dds/dds_robot_base.h"
 
+#include "devices/dds/dds_haptic_device.h"
+
 #include <cstdlib>
 #include <thread>
 
@@ -97,6 +99,56 @@ TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
   }));
   EXPECT_DOUBLE_EQ(got.linear.x, 0.4);
   EXPECT_DOUBLE_EQ(got.angular.z, -0.2);
+  dds_delete(p);
+}
+
+TEST_F(DdsTest, HapticDeviceReadsTheStylusRefusesNaNAndWritesForces) {
+  DdsHapticDevice device("/conav_test/phantom/pose", "/conav_test/phantom/force_feedback");
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  ASSERT_GT(p, 0);
+  const dds_entity_t pose_topic = dds_create_topic(p, &geometry_msgs_msg_dds__PoseStamped__desc,
+                                                   "rt/conav_test/phantom/pose", nullptr, nullptr);
+  const dds_entity_t force_topic =
+      dds_create_topic(p, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                       "rt/conav_test/phantom/force_feedback", nullptr, nullptr);
+  dds_qos_t* reliable = dds_create_qos();
+  dds_qset_reliability(reliable, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(reliable, DDS_HISTORY_KEEP_LAST, 10);
+  const dds_entity_t pose_writer = dds_create_writer(p, pose_topic, reliable, nullptr);
+  const dds_entity_t force_reader = dds_create_reader(p, force_topic, reliable, nullptr);
+  dds_delete_qos(reliable);
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.frame_id = const_cast<char*>("stylus");
+  m.pose.position.x = 0.02;
+  m.pose.position.y = -0.01;
+  m.pose.orientation.w = 1.0;
+  ASSERT_TRUE(eventually([&] {
+    dds_write(pose_writer, &m);
+    return device.latest_sample().has_value();
+  }));
+  EXPECT_EQ(device.latest_sample()->position_m, Eigen::Vector3d(0.02, -0.01, 0.0));
+  geometry_msgs_msg_dds__PoseStamped_ bad = m;
+  bad.pose.position.y = NAN;
+  const auto before = device.rejected();
+  dds_write(pose_writer, &bad);
+  ASSERT_TRUE(eventually([&] { return device.rejected() > before; }));
+  EXPECT_EQ(device.latest_sample()->position_m.y(), -0.01) << "the NaN pose was not acted on";
+  geometry_msgs_msg_dds__WrenchStamped_ got{};
+  bool received = false;
+  ASSERT_TRUE(eventually([&] {
+    device.command_force({1.0, -2.0, 0.0});
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(force_reader, samples, info, 1, 1);
+    if (n > 0 && info[0].valid_data) {
+      got = *static_cast<geometry_msgs_msg_dds__WrenchStamped_*>(samples[0]);
+      received = true;
+    }
+    if (n > 0) dds_return_loan(force_reader, samples, n);
+    return received;
+  }));
+  EXPECT_DOUBLE_EQ(got.wrench.force.x, 1.0);
+  EXPECT_DOUBLE_EQ(got.wrench.force.y, -2.0);
   dds_delete(p);
 }
 

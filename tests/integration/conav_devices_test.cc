@@ -145,6 +145,7 @@ TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects
 struct Wiring {
   bool dds_robot = false;   ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
   bool udp_stylus = false;  ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
+  bool dds_stylus = false;  ///< conav-sim-haptic <-DDS-> conav-station.
   int junk_datagrams = 0;   ///< Sent to the station's UDP port before the device starts.
 };
 
@@ -172,7 +173,12 @@ std::string run_whole_system(const Wiring& w) {
                                         id,       "--token",  token,   "--exit-at-goal"};
   if (w.udp_stylus)
     station_args.insert(station_args.end(), {"--device", "udp", "--udp-listen", "127.0.0.1:0"});
+  if (w.dds_stylus) station_args.insert(station_args.end(), {"--device", "dds"});
   ChildProcess station(station_args);
+  if (w.dds_stylus) {
+    haptic =
+        std::make_unique<ChildProcess>(std::vector<std::string>{kSimHaptic, "--transport", "dds"});
+  }
   if (w.udp_stylus) {
     const std::string announce = station.read_line(5000);
     unsigned port = 0;
@@ -239,7 +245,11 @@ TEST(DevicesProcessTest, TheWholeSystemDrivesTheRobotToTheGoalWithoutCollision) 
 
 TEST(DevicesProcessTest, ThroughDdsAndUdpTooAndMalformedDatagramsAreCountedNotActedOn) {
   ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
-  const std::string last = run_whole_system({true, true, 5});
+  Wiring w;
+  w.dds_robot = true;
+  w.udp_stylus = true;
+  w.junk_datagrams = 5;
+  const std::string last = run_whole_system(w);
   unsigned long long accepted = 0, malformed = 0, reordered = 0, stale = 0;
   ASSERT_EQ(std::sscanf(last.c_str(),
                         "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered "
@@ -249,6 +259,14 @@ TEST(DevicesProcessTest, ThroughDdsAndUdpTooAndMalformedDatagramsAreCountedNotAc
       << last;
   EXPECT_GE(malformed, 5u) << "the junk was counted";
   EXPECT_GT(accepted, 1000u);
+}
+
+TEST(DevicesProcessTest, WithBothDevicesOnDds) {
+  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  Wiring w;
+  w.dds_robot = true;
+  w.dds_stylus = true;
+  run_whole_system(w);
 }
 
 TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {
