@@ -6,7 +6,13 @@ namespace conav::clients {
 
 std::shared_ptr<grpc::Channel> connect(const std::string& address,
                                        std::chrono::milliseconds timeout) {
-  auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  // gRPC's own reconnect backoff starts at 1 s and grows past a minute; a robot or station
+  // must be back within a second of its link, so keep it short.
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + timeout)) {
     throw std::runtime_error("no conav-server answers at " + address + " (is it running?)");
   }

@@ -269,6 +269,29 @@ TEST(DevicesProcessTest, WithBothDevicesOnDds) {
   run_whole_system(w);
 }
 
+TEST(DevicesProcessTest, ARobotCutOffFromALiveServerStopsReconnectsAndResumes) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const Session s = create_session(address);
+  TcpProxy proxy(address);  // The robot's network path; the station talks to the server directly.
+  ChildProcess robot({kRobot, "--server", proxy.address(), "--session", s.id, "--token", s.token});
+  ChildProcess station({kStation, "--server", address, "--session", s.id, "--token", s.token});
+  ASSERT_TRUE(wait_moving(robot));
+  const double cut = monotonic_s();
+  proxy.cut(std::chrono::milliseconds(1000));  // Down for a second, then back.
+  const auto stopped = wait_stopped(robot);
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_LT(*stopped - cut, 0.300) << "the deadman, with the server still up";
+  ASSERT_TRUE(wait_moving(robot)) << "it reconnected to the same session and drives again";
+  std::fprintf(stderr, "link cut -> zero twist %.0f ms; resumed\n", (*stopped - cut) * 1e3);
+  station.signal(SIGTERM);
+  station.wait(5000);
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
+}
+
 TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {
   const ProcessResult robot = run_process(kRobot + " --session x --token y --base lidar");
   EXPECT_EQ(robot.exit_code, 2);

@@ -129,3 +129,95 @@ std::string start_server(ChildProcess& server) {
 }
 
 }  // namespace conav::testing
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <algorithm>
+
+namespace conav::testing {
+
+TcpProxy::TcpProxy(const std::string& target) {
+  target_port_ = std::stoi(target.substr(target.rfind(':') + 1));
+  listen_fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+  int one = 1;
+  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
+      ::listen(listen_fd_, 16) != 0) {
+    throw std::runtime_error("proxy: cannot listen");
+  }
+  socklen_t len = sizeof(a);
+  ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
+  port_ = ntohs(a.sin_port);
+  acceptor_ = std::thread([this] { accept_loop(); });
+}
+
+TcpProxy::~TcpProxy() {
+  stop_ = true;
+  ::shutdown(listen_fd_, SHUT_RDWR);
+  ::close(listen_fd_);
+  cut(std::chrono::milliseconds(0));
+  acceptor_.join();
+  for (std::thread& t : threads_) t.join();
+}
+
+std::string TcpProxy::address() const { return "127.0.0.1:" + std::to_string(port_); }
+
+void TcpProxy::cut(std::chrono::milliseconds down) {
+  const std::lock_guard lock(mutex_);
+  down_until_ = std::chrono::steady_clock::now() + down;
+  for (int fd : open_) ::shutdown(fd, SHUT_RDWR);
+  open_.clear();
+}
+
+void TcpProxy::accept_loop() {
+  while (!stop_) {
+    const int client = ::accept(listen_fd_, nullptr, nullptr);
+    if (client < 0) return;
+    {
+      const std::lock_guard lock(mutex_);
+      if (std::chrono::steady_clock::now() < down_until_) {  // The link is down: refuse.
+        ::close(client);
+        continue;
+      }
+    }
+    const int server = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(target_port_));
+    ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+    if (::connect(server, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
+      ::close(client);
+      ::close(server);
+      continue;
+    }
+    const std::lock_guard lock(mutex_);
+    open_.push_back(client);
+    open_.push_back(server);
+    threads_.emplace_back([this, client, server] { pipe(client, server); });
+  }
+}
+
+void TcpProxy::pipe(int a, int b) {
+  char buf[16384];
+  pollfd fds[2] = {{a, POLLIN, 0}, {b, POLLIN, 0}};
+  while (!stop_) {
+    if (::poll(fds, 2, 100) < 0) break;
+    bool closed = false;
+    for (int i = 0; i < 2 && !closed; ++i) {
+      if (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) {
+        const ssize_t n = ::read(fds[i].fd, buf, sizeof(buf));
+        if (n <= 0 || ::write(fds[1 - i].fd, buf, static_cast<std::size_t>(n)) != n) closed = true;
+      }
+    }
+    if (closed) break;
+  }
+  ::close(a);
+  ::close(b);
+}
+
+}  // namespace conav::testing

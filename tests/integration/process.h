@@ -1,6 +1,10 @@
 #pragma once
 
+#include <atomic>
+#include <chrono>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace conav::testing {
@@ -52,5 +56,36 @@ class ChildProcess {
 
 /// Starts conav-server on a free loopback port and returns "127.0.0.1:PORT".
 std::string start_server(ChildProcess& server);
+
+}  // namespace conav::testing
+
+namespace conav::testing {
+
+/// A TCP proxy on loopback that can cut every connection through it at once: a network
+/// failure between a client and a server that both stay up.
+class TcpProxy {
+ public:
+  /// Listens on 127.0.0.1:0 and forwards to `target` ("127.0.0.1:PORT").
+  explicit TcpProxy(const std::string& target);
+  ~TcpProxy();
+  std::string address() const;
+  /// Closes every connection open now, and refuses new ones for `down` (a link that stays
+  /// down that long); then accepts them again.
+  void cut(std::chrono::milliseconds down = std::chrono::milliseconds(0));
+
+ private:
+  void accept_loop();
+  void pipe(int a, int b);
+
+  int listen_fd_ = -1;
+  int target_port_ = 0;
+  int port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point down_until_{};
+  std::vector<int> open_;
+  std::vector<std::thread> threads_;
+  std::thread acceptor_;
+};
 
 }  // namespace conav::testing
