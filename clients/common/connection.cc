@@ -19,6 +19,16 @@ std::shared_ptr<grpc::Channel> connect(const std::string& address,
   return channel;
 }
 
+bool wait_for_link(grpc::Channel& channel, const std::atomic<bool>& stop) {
+  while (!stop) {
+    if (channel.WaitForConnected(std::chrono::system_clock::now() +
+                                 std::chrono::milliseconds(200))) {
+      return true;
+    }
+  }
+  return false;
+}
+
 void authorize(grpc::ClientContext& ctx, const std::string& session_id, const std::string& token) {
   ctx.AddMetadata("x-conav-session", session_id);
   ctx.AddMetadata("x-conav-token", token);

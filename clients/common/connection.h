@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -15,6 +16,11 @@ namespace conav::clients {
 /// @throws std::runtime_error naming the address when it does not connect in time.
 std::shared_ptr<grpc::Channel> connect(const std::string& address,
                                        std::chrono::milliseconds timeout = std::chrono::seconds(5));
+
+/// Waits until `channel` is connected or `stop` reads true (checked every 200 ms, so a
+/// signal still ends the caller). Streams opened on a channel that is not connected fail at
+/// once and disturb its reconnection: wait here first. Returns false when stopped.
+bool wait_for_link(grpc::Channel& channel, const std::atomic<bool>& stop);
 
 /// Adds a session's id and token to a call, as the API wants them.
 void authorize(grpc::ClientContext& ctx, const std::string& session_id, const std::string& token);

@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "devices/dds/dds_robot_base.h"
+#include "devices/dds/ros2_entities.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
 #include "ros2_messages.h"
@@ -16,24 +16,21 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 /// The simulated stylus as a ROS 2 Geomagic driver would publish it.
 int run_dds(int rate_hz) {
-  using conav::devices::dds::dds_topic_name;
-  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
-  if (p < 0) {
-    std::fprintf(stderr, "conav-sim-haptic: error: DDS: %s\n", dds_strretcode(p));
+  namespace dds = conav::devices::dds;
+  dds_entity_t p = 0, writer = 0, reader = 0;
+  try {
+    p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
+    writer = dds::make_ros_writer(
+        p, dds::make_ros_topic(p, &geometry_msgs_msg_dds__PoseStamped__desc, "/phantom/pose"));
+    reader =
+        dds::make_ros_reader(p,
+                             dds::make_ros_topic(p, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                                                 "/phantom/force_feedback"),
+                             true);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-sim-haptic: error: %s\n", e.what());
     return 2;
   }
-  const dds_entity_t pose =
-      dds_create_topic(p, &geometry_msgs_msg_dds__PoseStamped__desc,
-                       dds_topic_name("/phantom/pose").c_str(), nullptr, nullptr);
-  const dds_entity_t force =
-      dds_create_topic(p, &geometry_msgs_msg_dds__WrenchStamped__desc,
-                       dds_topic_name("/phantom/force_feedback").c_str(), nullptr, nullptr);
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
-  const dds_entity_t writer = dds_create_writer(p, pose, q, nullptr);
-  const dds_entity_t reader = dds_create_reader(p, force, q, nullptr);
-  dds_delete_qos(q);
   std::printf("conav-sim-haptic: dds rt/phantom/force_feedback -> rt/phantom/pose\n");
   std::fflush(stdout);
   conav::devices::SimHapticDevice stylus({});

@@ -8,8 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "devices/dds/dds_robot_base.h"
 #include "devices/dds/ros2_conversions.h"
+#include "devices/dds/ros2_entities.h"
 #include "devices/sim/sim_robot_base.h"
 #include "ros2_messages.h"
 
@@ -37,26 +37,20 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  using conav::devices::dds::dds_topic_name;
-  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
-  if (p < 0) {
-    std::fprintf(stderr, "conav-sim-robot: error: DDS: %s\n", dds_strretcode(p));
+  namespace dds = conav::devices::dds;
+  dds_entity_t p = 0, writer = 0, reader = 0;
+  try {
+    p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
+    // As a ROS 2 driver: reliable both ways.
+    writer = dds::make_ros_writer(
+        p, dds::make_ros_topic(p, &nav_msgs_msg_dds__Odometry__desc, odom_topic));
+    reader = dds::make_ros_reader(
+        p, dds::make_ros_topic(p, &geometry_msgs_msg_dds__Twist__desc, cmd_topic), true);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-sim-robot: error: %s\n", e.what());
     return 2;
   }
-  const dds_entity_t odom = dds_create_topic(p, &nav_msgs_msg_dds__Odometry__desc,
-                                             dds_topic_name(odom_topic).c_str(), nullptr, nullptr);
-  const dds_entity_t cmd = dds_create_topic(p, &geometry_msgs_msg_dds__Twist__desc,
-                                            dds_topic_name(cmd_topic).c_str(), nullptr, nullptr);
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
-  const dds_entity_t writer = dds_create_writer(p, odom, q, nullptr);
-  const dds_entity_t reader = dds_create_reader(p, cmd, q, nullptr);
-  dds_delete_qos(q);
-  if (writer < 0 || reader < 0) {
-    std::fprintf(stderr, "conav-sim-robot: error: cannot create DDS reader/writer\n");
-    return 2;
-  }
+  using dds::dds_topic_name;
   std::printf("conav-sim-robot: %s -> %s\n", dds_topic_name(cmd_topic).c_str(),
               dds_topic_name(odom_topic).c_str());
   std::fflush(stdout);

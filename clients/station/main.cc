@@ -135,12 +135,7 @@ int main(int argc, char** argv) {
   auto backoff = std::chrono::milliseconds(100);
   std::uint64_t seq = 0;
   while (!g_stop) {
-    // Wait for the link (in short steps, so a signal still ends us) rather than firing calls
-    // at a channel that is not connected: they fail at once and disturb its reconnection.
-    while (!g_stop && !channel->WaitForConnected(std::chrono::system_clock::now() +
-                                                 std::chrono::milliseconds(200))) {
-    }
-    if (g_stop) break;
+    if (!conav::clients::wait_for_link(*channel, g_stop)) break;
     auto stub = conav::v1::CoNav::NewStub(channel);
     grpc::ClientContext ctx;
     conav::clients::authorize(ctx, session, token);

@@ -2,44 +2,21 @@
 
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 
-#include "devices/dds/dds_robot_base.h"
+#include "devices/dds/ros2_entities.h"
 #include "ros2_messages.h"
 
 namespace conav::devices::dds {
 
-namespace {
-
-dds_entity_t check(dds_entity_t e, const char* what) {
-  if (e < 0)
-    throw std::runtime_error(std::string("DDS: cannot create ") + what + ": " + dds_strretcode(e));
-  return e;
-}
-
-}  // namespace
-
 DdsHapticDevice::DdsHapticDevice(const std::string& pose_topic, const std::string& force_topic,
                                  dds_domainid_t domain) {
-  participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant");
-  const dds_entity_t pose =
-      check(dds_create_topic(participant_, &geometry_msgs_msg_dds__PoseStamped__desc,
-                             dds_topic_name(pose_topic).c_str(), nullptr, nullptr),
-            "pose topic");
-  const dds_entity_t force =
-      check(dds_create_topic(participant_, &geometry_msgs_msg_dds__WrenchStamped__desc,
-                             dds_topic_name(force_topic).c_str(), nullptr, nullptr),
-            "force topic");
-  dds_qos_t* rq = dds_create_qos();
-  dds_qset_reliability(rq, DDS_RELIABILITY_BEST_EFFORT, 0);
-  dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 5);
-  pose_reader_ = check(dds_create_reader(participant_, pose, rq, nullptr), "pose reader");
-  dds_delete_qos(rq);
-  dds_qos_t* wq = dds_create_qos();
-  dds_qset_reliability(wq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(wq, DDS_HISTORY_KEEP_LAST, 10);
-  force_writer_ = check(dds_create_writer(participant_, force, wq, nullptr), "force writer");
-  dds_delete_qos(wq);
+  participant_ = checked(dds_create_participant(domain, nullptr, nullptr), "participant");
+  pose_reader_ = make_ros_reader(
+      participant_,
+      make_ros_topic(participant_, &geometry_msgs_msg_dds__PoseStamped__desc, pose_topic), false);
+  force_writer_ = make_ros_writer(
+      participant_,
+      make_ros_topic(participant_, &geometry_msgs_msg_dds__WrenchStamped__desc, force_topic));
   thread_ = std::thread([this] { poll(); });
 }
 

@@ -2,49 +2,22 @@
 
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 
 #include "devices/dds/ros2_conversions.h"
+#include "devices/dds/ros2_entities.h"
 #include "ros2_messages.h"
 
 namespace conav::devices::dds {
 
-namespace {
-
-dds_entity_t check(dds_entity_t e, const char* what) {
-  if (e < 0)
-    throw std::runtime_error(std::string("DDS: cannot create ") + what + ": " + dds_strretcode(e));
-  return e;
-}
-
-}  // namespace
-
-std::string dds_topic_name(const std::string& ros_topic) {
-  return "rt" + (ros_topic.empty() || ros_topic[0] != '/' ? "/" + ros_topic : ros_topic);
-}
-
 DdsRobotBase::DdsRobotBase(const std::string& odom_topic, const std::string& cmd_vel_topic,
                            dds_domainid_t domain) {
-  participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant");
-  const dds_entity_t odom =
-      check(dds_create_topic(participant_, &nav_msgs_msg_dds__Odometry__desc,
-                             dds_topic_name(odom_topic).c_str(), nullptr, nullptr),
-            "odom topic");
-  const dds_entity_t cmd =
-      check(dds_create_topic(participant_, &geometry_msgs_msg_dds__Twist__desc,
-                             dds_topic_name(cmd_vel_topic).c_str(), nullptr, nullptr),
-            "cmd_vel topic");
-  dds_qos_t* rq = dds_create_qos();
-  dds_qset_reliability(rq, DDS_RELIABILITY_BEST_EFFORT, 0);
-  dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 5);
-  odom_reader_ = check(dds_create_reader(participant_, odom, rq, nullptr), "odom reader");
-  dds_delete_qos(rq);
-  dds_qos_t* wq = dds_create_qos();
-  dds_qset_reliability(wq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(wq, DDS_HISTORY_KEEP_LAST, 10);
-  dds_qset_durability(wq, DDS_DURABILITY_VOLATILE);
-  cmd_writer_ = check(dds_create_writer(participant_, cmd, wq, nullptr), "cmd_vel writer");
-  dds_delete_qos(wq);
+  participant_ = checked(dds_create_participant(domain, nullptr, nullptr), "participant");
+  odom_reader_ = make_ros_reader(
+      participant_, make_ros_topic(participant_, &nav_msgs_msg_dds__Odometry__desc, odom_topic),
+      false);
+  cmd_writer_ = make_ros_writer(
+      participant_,
+      make_ros_topic(participant_, &geometry_msgs_msg_dds__Twist__desc, cmd_vel_topic));
   thread_ = std::thread([this] { poll(); });
 }
 

@@ -49,7 +49,4 @@ class DdsRobotBase final : public RobotBase {
   std::thread thread_;
 };
 
-/// "rt" + a ROS topic name ("/odom" -> "rt/odom").
-std::string dds_topic_name(const std::string& ros_topic);
-
 }  // namespace conav::devices::dds

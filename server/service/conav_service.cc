@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <variant>
 
 #include <grpcpp/alarm.h>
 
@@ -110,29 +111,39 @@ class StreamState {
   Status pending_;
 };
 
+/// What opening a session's stream gives: the session, or the status to finish with.
+using Opened = std::variant<std::shared_ptr<session::Session>, Status>;
+
+/// The checks every session stream makes before its first read: the token, shutdown, and one
+/// stream of each kind per session (`attach` claims it).
+Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
+                   bool (session::Session::*attach)(), const char* kind) {
+  std::shared_ptr<session::Session> s;
+  try {
+    s = authorize(svc, ctx);
+  } catch (const ServiceError& e) {
+    return svc.failed(to_status(e));
+  }
+  if (svc.shutting_down()) return Status(StatusCode::UNAVAILABLE, "the server is shutting down");
+  if (!((*s).*attach)()) {
+    return svc.failed(Status(StatusCode::FAILED_PRECONDITION,
+                             "session '" + s->id() + "' has a " + kind +
+                                 " stream already (or is closed); one at a time"));
+  }
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------
 class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::GuidanceReply>,
                            public StoppableStream {
  public:
   PilotReactor(CoNavService& svc, grpc::CallbackServerContext* ctx) : svc_(svc) {
-    try {
-      session_ = authorize(svc_, ctx);
-    } catch (const ServiceError& e) {
-      finish(svc_.failed(to_status(e)));
+    Opened opened = open_stream(svc_, ctx, &session::Session::attach_pilot, "pilot");
+    if (const Status* refused = std::get_if<Status>(&opened)) {
+      finish(*refused);
       return;
     }
-    if (svc_.shutting_down()) {
-      finish(Status(StatusCode::UNAVAILABLE, "the server is shutting down"));
-      return;
-    }
-    if (!session_->attach_pilot()) {
-      const Status refused(StatusCode::FAILED_PRECONDITION,
-                           "session '" + session_->id() +
-                               "' has a pilot stream already (or is closed); one at a time");
-      session_.reset();
-      finish(svc_.failed(refused));
-      return;
-    }
+    session_ = std::get<std::shared_ptr<session::Session>>(std::move(opened));
     attached_ = true;
     svc_.add_stream(this);
     registered_ = true;
@@ -225,24 +236,12 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
                            public StoppableStream {
  public:
   RobotReactor(CoNavService& svc, grpc::CallbackServerContext* ctx) : svc_(svc) {
-    try {
-      session_ = authorize(svc_, ctx);
-    } catch (const ServiceError& e) {
-      finish(svc_.failed(to_status(e)));
+    Opened opened = open_stream(svc_, ctx, &session::Session::attach_robot, "robot");
+    if (const Status* refused = std::get_if<Status>(&opened)) {
+      finish(*refused);
       return;
     }
-    if (svc_.shutting_down()) {
-      finish(Status(StatusCode::UNAVAILABLE, "the server is shutting down"));
-      return;
-    }
-    if (!session_->attach_robot()) {
-      const Status refused(StatusCode::FAILED_PRECONDITION,
-                           "session '" + session_->id() +
-                               "' has a robot stream already (or is closed); one at a time");
-      session_.reset();
-      finish(svc_.failed(refused));
-      return;
-    }
+    session_ = std::get<std::shared_ptr<session::Session>>(std::move(opened));
     attached_ = true;
     svc_.add_stream(this);
     registered_ = true;

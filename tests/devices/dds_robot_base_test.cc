@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "devices/dds/ros2_conversions.h"
+#include "devices/dds/ros2_entities.h"
 #include "ros2_messages.h"
 
 namespace conav::devices::dds {
