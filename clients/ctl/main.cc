@@ -5,6 +5,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <CLI/CLI.hpp>
 
+#include "clients/common/command_line.h"
+
 #include "clients/common/connection.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/config/map_yaml.h"
@@ -107,13 +109,8 @@ int main(int argc, char** argv) {
   app.add_subcommand("health", "Ask the server's grpc.health.v1 service");
   app.add_subcommand("maps", "List maps");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-ctl: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-ctl")) {
+    return *code;
   }
 
   try {

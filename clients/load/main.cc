@@ -5,7 +5,9 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
+#include "clients/common/command_line.h"
 
 #include "clients/common/connection.h"
 #include "clients/load/echo_server.h"
@@ -77,13 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--plan-nodes", plan_nodes,
                  "Meanwhile, plan a tree of this many nodes for a new session (0: none)");
   app.add_flag("--json", json, "Print JSON");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-load: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-load")) {
+    return *code;
   }
 
   try {

@@ -7,7 +7,9 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
+#include "clients/common/command_line.h"
 
 #include "clients/common/connection.h"
 #include "clients/mock/mock_session.h"
@@ -56,13 +58,8 @@ int main(int argc, char** argv) {
   app.add_option("--nodes", options.nodes, "Tree size (0: the server's)");
   app.add_option("--svg", svg, "Write a figure of session 0's run");
   app.add_flag("--json", json, "Print JSON");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-mock: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-mock")) {
+    return *code;
   }
   conav::geometry::Scenario scenario;
   std::shared_ptr<grpc::Channel> channel;

@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/common/command_line.h"
+
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
 #include "devices/dds/dds_robot_base.h"
@@ -67,13 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "Odometry rate")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-robot: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-robot")) {
+    return *code;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

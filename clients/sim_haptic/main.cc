@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/common/command_line.h"
+
 #include "devices/dds/ros2_entities.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
@@ -93,13 +95,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "Samples per second")
       ->capture_default_str()
       ->check(CLI::Range(10, 5000));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-sim-haptic: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-sim-haptic")) {
+    return *code;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -1,4 +1,4 @@
 # conav-sim-robot: a simulated base as its own process, speaking ROS 2 topics over Cyclone DDS.
 add_executable(conav-sim-robot main.cc)
-target_link_libraries(conav-sim-robot PRIVATE conav::devices_sim conav::devices_dds CLI11::CLI11
+target_link_libraries(conav-sim-robot PRIVATE conav::client_common conav::devices_sim conav::devices_dds CLI11::CLI11
                       conav::warnings)

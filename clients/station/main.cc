@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/common/command_line.h"
+
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
 #include "devices/dds/dds_haptic_device.h"
@@ -53,13 +55,8 @@ int main(int argc, char** argv) {
   app.add_option("--ramp-ms", ramp_ms, "Length of that ramp")->capture_default_str();
   app.add_option("--deadband-m", mapping.deadband_m, "Stylus deadband")->capture_default_str();
   app.add_flag("--exit-at-goal", exit_at_goal, "Exit 0 once the session reports the goal");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "conav-station: error: %s (see --help)\n", e.what());
-    return 2;
+  if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-station")) {
+    return *code;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
