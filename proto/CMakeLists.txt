@@ -11,3 +11,4 @@ protobuf_generate(TARGET conav_proto LANGUAGE grpc
                   PLUGIN protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+add_subdirectory(convert)

@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "server/core/guidance/guidance_fields.h"
+#include "server/core/planning/planner_fields.h"
 #include "server/core/planning/planner_params.h"
 #include "server/core/sim/study_params.h"
 
@@ -13,47 +15,8 @@ namespace conav::config {
 /// reference to each field (double, std::size_t, std::uint32_t, int or bool). Units are in
 /// the key names.
 
-template <class P, class F>
-void visit_planner_params(P& p, F&& f) {
-  f("k_phi", p.steering.metric.k_phi);
-  f("k_delta", p.steering.metric.k_delta);
-  f("speed_beta", p.steering.beta);
-  f("speed_lambda", p.steering.lambda);
-  f("edge_step_m", p.steering.step_m);
-  f("edge_tolerance_m", p.steering.tolerance_m);
-  f("edge_heading_tolerance_rad", p.steering.heading_tolerance_rad);
-  f("max_turn_per_step_rad", p.steering.max_turn_per_step_rad);
-  f("max_curvature_1pm", p.steering.max_curvature_1pm);
-  f("max_length_factor", p.steering.max_length_factor);
-  f("clearance_m", p.clearance_m);
-  f("max_extend_m", p.max_extend_m);
-  f("rewire_gamma", p.rewire_gamma);
-  f("max_rewire_radius", p.max_rewire_radius);
-  f("nearest_candidates", p.nearest_candidates);
-  f("max_nodes", p.max_nodes);
-  f("max_time_s", p.max_time_s);
-  f("start_bias", p.start_bias);
-  f("seed", p.seed);
-}
-
-/// The guidance constants; `mode` is not among them (it is chosen per run).
-template <class P, class F>
-void visit_guidance_params(P& p, F&& f) {
-  f("k_f", p.k_f);
-  f("p", p.p);
-  f("q", p.cbf.q);
-  f("d_safe_m2", p.cbf.d_safe_m2);
-  f("max_speed_mps", p.cbf.max_speed_mps);
-  f("speed_polygon_sides", p.cbf.speed_polygon_sides);
-  f("use_obstacle_velocity", p.cbf.use_obstacle_velocity);
-  f("lookahead_points", p.lookahead_points);
-  f("d_max_m", p.d_max_m);
-  f("goal_tolerance_m", p.goal_tolerance_m);
-  f("zero_command_mps", p.zero_command_mps);
-  f("k_v", p.k_v);
-  f("k_omega", p.k_omega);
-  f("turn_toward_safe_velocity", p.turn_toward_safe_velocity);
-}
+using planning::visit_planner_params;
+using guidance::visit_guidance_params;
 
 template <class P, class F>
 void visit_arena_params(P& p, F&& f) {

@@ -1,8 +1,14 @@
-# The gRPC service: translation, validation of untrusted input, status mapping. No decisions.
+# The gRPC service: each rpc converts in (proto/convert), calls the session layer, converts
+# out, and maps errors to status codes. No decisions.
 add_library(conav_service
   conav_service.cc
-  translate.cc
+  pilot_reactor.cc
+  robot_reactor.cc
+  session_stream.cc
+  status.cc
+  watch_reactor.cc
 )
 add_library(conav::service ALIAS conav_service)
 target_include_directories(conav_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(conav_service PUBLIC conav::session conav::proto PRIVATE conav::warnings)
+target_link_libraries(conav_service PUBLIC conav::session conav::proto
+                      PRIVATE conav::proto_convert conav::warnings)

@@ -9,5 +9,5 @@ add_library(conav_session
 add_library(conav::session ALIAS conav_session)
 target_include_directories(conav_session PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(conav_session PUBLIC conav::guidance conav::planning conav::config
-                      Threads::Threads PRIVATE conav::warnings)
+target_link_libraries(conav_session PUBLIC conav::guidance conav::planning Threads::Threads
+                      PRIVATE conav::warnings)

@@ -17,10 +17,6 @@ std::string MapStore::upload(const geometry::Map& map, const std::string& name) 
   } catch (const std::invalid_argument& e) {
     throw ServiceError(ErrorCode::kInvalidArgument, e.what());
   }
-  if (map.obstacles.size() > 10'000) {
-    throw ServiceError(ErrorCode::kInvalidArgument,
-                       "map: at most 10000 obstacles, got " + std::to_string(map.obstacles.size()));
-  }
   const std::lock_guard lock(mutex_);
   if (maps_.size() >= kMaxMaps) {
     throw ServiceError(ErrorCode::kResourceExhausted,

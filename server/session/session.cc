@@ -41,7 +41,8 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
       failure = "the start cannot reach the shared tree for this goal; move the start or " +
                 std::string("plan a tree of its own with another planner seed");
     } else {
-      g.emplace(settings_.guidance, outcome->tree, scenario_.goal, 64, entry);
+      g.emplace(settings_.guidance, outcome->tree, scenario_.goal, scenario_.map.obstacles.size(),
+                entry);
     }
   }
   const std::lock_guard lock(mutex_);
@@ -49,12 +50,13 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
   shared_tree_ = shared;
   if (g) {
     guidance_ = std::move(g);
+    guidance_->reserve_obstacles(cbf_obstacles_.size());  // Dynamic ones may be here already.
     state_ = SessionState::kReady;
-    events_.push_back("ready");
+    events_.push({SessionEvent::Kind::kReady});
   } else {
     failure_ = failure;
     state_ = SessionState::kFailed;
-    events_.push_back("failed: " + failure);
+    events_.push({SessionEvent::Kind::kFailed});
   }
 }
 
@@ -93,10 +95,10 @@ PilotResult Session::guide(const PilotInput& in) {
   }
   r.out = guidance_->step({robot_pose_.position(), robot_pose_.theta, u_ref}, cbf_obstacles_);
   last_output_ = r.out;
-  if (r.out.new_path) events_.push_back("new path " + std::to_string(r.out.path_id));
+  if (r.out.new_path) events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {
     state_ = SessionState::kAtGoal;
-    events_.push_back("at goal");
+    events_.push({SessionEvent::Kind::kAtGoal});
   }
   return r;
 }
@@ -138,6 +140,7 @@ void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::Movin
   const std::lock_guard lock(mutex_);
   dynamic_ = std::move(obs);
   rebuild_obstacles();
+  if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
 }
 
 Snapshot Session::snapshot() {
@@ -148,7 +151,7 @@ Snapshot Session::snapshot() {
   s.u_ref_mps = last_u_ref_;
   s.temp_goal_m = last_output_.temp_goal_m;
   s.obstacles = dynamic_;
-  s.events.swap(events_);
+  s.events = events_.drain();
   return s;
 }
 

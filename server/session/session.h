@@ -12,6 +12,7 @@
 #include "server/core/guidance/guidance.h"
 #include "server/core/planning/planner_params.h"
 #include "server/session/clock.h"
+#include "server/session/event_log.h"
 #include "server/session/tree_cache.h"
 
 namespace conav::session {
@@ -72,7 +73,7 @@ struct Snapshot {
   Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
   Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles;
-  std::vector<std::string> events;  ///< Since the previous snapshot() that drained them.
+  std::vector<SessionEvent> events;  ///< Since the previous snapshot() that drained them.
 };
 
 /// One robot, one pilot, any observers. Holds the guidance (Algorithm 1) over a shared tree
@@ -96,11 +97,14 @@ class Session {
   const geometry::Scenario& scenario() const { return scenario_; }
 
   /// Hands the planned tree over (from the planner pool, or at once for a cached tree).
+  /// Everything the guidance needs is allocated here, sized for every obstacle it will see.
   void on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool shared);
 
   SessionInfo info() const;
+  /// One guidance step (Algorithm 1). Allocates nothing and never throws.
   PilotResult guide(const PilotInput& input);
   DriveResult drive(const RobotInput& input);
+  /// Replaces the dynamic obstacles (and grows the CBF's buffers to fit, here, not in guide()).
   void set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
   Snapshot snapshot();
   /// The tree and the current path (empty while planning).
@@ -141,7 +145,7 @@ class Session {
   PilotInput last_command_;
   Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();
   guidance::GuidanceOutput last_output_;
-  std::vector<std::string> events_;
+  EventLog events_;
   bool pilot_attached_ = false;
   bool robot_attached_ = false;
   std::size_t watchers_ = 0;

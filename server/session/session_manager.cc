@@ -24,6 +24,10 @@ void validate(const ServerParams& p) {
                      "server: pilot_timeout_s must be > 0, got " << p.pilot_timeout_s);
   CONAV_THROW_UNLESS(p.max_sessions >= 1, "server: max_sessions must be >= 1");
   CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
+  CONAV_THROW_UNLESS(p.planner.max_nodes <= p.max_tree_nodes,
+                     "server: planner.max_nodes (" << p.planner.max_nodes
+                                                   << ") must not exceed max_tree_nodes ("
+                                                   << p.max_tree_nodes << ")");
 }
 
 SessionManager::SessionManager(const ServerParams& params, const Clock& clock)
@@ -58,25 +62,14 @@ SessionManager::Created SessionManager::create(const SessionRequest& r) {
         ErrorCode::kNotFound,
         "no map '" + r.map_id + "'; ListMaps shows the ids (built-ins: default, trap)");
   }
-  Session::Settings s{params_.guidance, params_.planner, params_.pilot_timeout_s, 2.0};
-  if (r.max_nodes) {
-    if (*r.max_nodes < 2 || *r.max_nodes > params_.max_tree_nodes) {
-      invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
-              "], got " + std::to_string(*r.max_nodes));
-    }
-    s.planner.max_nodes = *r.max_nodes;
+  Session::Settings s;
+  s.guidance = r.guidance;
+  s.planner = r.planner;
+  s.pilot_timeout_s = params_.pilot_timeout_s;
+  if (s.planner.max_nodes < 2 || s.planner.max_nodes > params_.max_tree_nodes) {
+    invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
+            "], got " + std::to_string(s.planner.max_nodes));
   }
-  if (r.seed) s.planner.seed = *r.seed;
-  if (r.clearance_m) s.planner.clearance_m = *r.clearance_m;
-  if (r.mode) s.guidance.mode = *r.mode;
-  if (r.k_f) s.guidance.k_f = *r.k_f;
-  if (r.max_speed_mps) s.guidance.cbf.max_speed_mps = *r.max_speed_mps;
-  if (r.d_max_m) s.guidance.d_max_m = *r.d_max_m;
-  if (r.q) s.guidance.cbf.q = *r.q;
-  if (r.d_safe_m2) s.guidance.cbf.d_safe_m2 = *r.d_safe_m2;
-  if (r.use_obstacle_velocity) s.guidance.cbf.use_obstacle_velocity = *r.use_obstacle_velocity;
-  if (r.turn_toward_safe_velocity)
-    s.guidance.turn_toward_safe_velocity = *r.turn_toward_safe_velocity;
   if (s.guidance.mode == guidance::GuidanceMode::kDirect) {
     invalid("guidance mode 'direct' has no tree and is for simulation only");
   }

@@ -31,22 +31,14 @@ struct ServerParams {
 /// @throws std::invalid_argument naming the first value out of range.
 void validate(const ServerParams& params);
 
-/// What a client may set when it creates a session; unset fields keep the server's.
+/// A new session: where, and with which parameters (the server's, with whatever the client
+/// overrode already applied; create() checks them).
 struct SessionRequest {
   std::string map_id;
   geometry::Pose2 start;
   geometry::Pose2 goal;
-  std::optional<std::size_t> max_nodes;
-  std::optional<std::uint32_t> seed;
-  std::optional<double> clearance_m;
-  std::optional<guidance::GuidanceMode> mode;
-  std::optional<double> k_f;
-  std::optional<double> max_speed_mps;
-  std::optional<double> d_max_m;
-  std::optional<double> q;
-  std::optional<double> d_safe_m2;
-  std::optional<bool> use_obstacle_velocity;
-  std::optional<bool> turn_toward_safe_velocity;
+  planning::PlannerParams planner;
+  guidance::GuidanceParams guidance;
 };
 
 /// Maps, sessions, the tree cache and the planner pool. Thread-safe.
@@ -74,6 +66,8 @@ class SessionManager {
   /// @throws as authorize().
   void close(const std::string& id, const std::string& token);
 
+  /// The settings new sessions start from.
+  const ServerParams& params() const { return params_; }
   MapStore& maps() { return maps_; }
   /// Told about every plan (for metrics); set before the first create().
   void set_plan_observer(TreeCache::PlanObserver observer) {

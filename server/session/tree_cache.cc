@@ -3,8 +3,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "server/config/param_fields.h"
 #include "server/core/planning/plan_tree.h"
+#include "server/core/planning/planner_fields.h"
 
 namespace conav::session {
 
@@ -12,7 +12,7 @@ std::string TreeCache::key(const std::string& map_id, const geometry::Pose2& goa
                            const planning::PlannerParams& params) {
   std::ostringstream k;
   k << std::setprecision(17) << map_id << '|' << goal.x << ',' << goal.y << ',' << goal.theta;
-  config::visit_planner_params(params, [&](const char* name, const auto& v) {
+  planning::visit_planner_params(params, [&](const char* name, const auto& v) {
     if (std::string_view(name) != "max_time_s") k << '|' << name << '=' << v;
   });
   return k.str();

@@ -1,4 +1,4 @@
-# conav-sim: the offline tool (plan now; the guidance study joins it later).
+# conav-sim: the offline tool: plan, study, trial.
 add_executable(conav-sim
   main.cc
   plan_command.cc

@@ -83,7 +83,7 @@ TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
   ASSERT_TRUE(eventually([&] { return base.rejected() > before; }));
   EXPECT_DOUBLE_EQ(base.latest_odometry()->pose.x, 1.5) << "the NaN sample was not acted on";
 
-  // Twists reach a ROS-style subscriber; NaN goes out as a stop.
+  // Twists reach a ROS-style subscriber.
   geometry_msgs_msg_dds__Twist_ got{};
   bool received = false;
   ASSERT_TRUE(eventually([&] {
@@ -100,6 +100,21 @@ TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
   }));
   EXPECT_DOUBLE_EQ(got.linear.x, 0.4);
   EXPECT_DOUBLE_EQ(got.angular.z, -0.2);
+  // A non-finite part goes out as zero, the finite part as it is.
+  received = false;
+  ASSERT_TRUE(eventually([&] {
+    base.command_twist(NAN, 0.7);
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(cmd_reader, samples, info, 1, 1);
+    if (n > 0 && info[0].valid_data) {
+      got = *static_cast<geometry_msgs_msg_dds__Twist_*>(samples[0]);
+      received = got.angular.z == 0.7;  // Not a twist still in flight from above.
+    }
+    if (n > 0) dds_return_loan(cmd_reader, samples, n);
+    return received;
+  }));
+  EXPECT_EQ(got.linear.x, 0.0);
   dds_delete(p);
 }
 

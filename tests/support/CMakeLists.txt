@@ -1,5 +1,5 @@
-# Helpers shared by tests: the tree-invariant checker.
-add_library(conav_test_support tree_invariants.cc)
+# Helpers shared by tests: the tree-invariant checker, the allocation counter.
+add_library(conav_test_support tree_invariants.cc allocation_counter.cc)
 add_library(conav::test_support ALIAS conav_test_support)
 target_include_directories(conav_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_test_support PUBLIC conav::planning PRIVATE conav::warnings)

@@ -27,7 +27,11 @@ CbfFilter::CbfFilter(const CbfParams& params, std::size_t expected_obstacles) : 
     polygon_.emplace_back(std::cos(a), std::sin(a));
   }
   polygon_offset_ = params_.max_speed_mps * std::cos(std::numbers::pi / n);
-  constraints_.reserve(expected_obstacles + polygon_.size());
+  reserve(expected_obstacles);
+}
+
+void CbfFilter::reserve(std::size_t obstacles) {
+  constraints_.reserve(obstacles + polygon_.size());
 }
 
 double CbfFilter::barrier(const Eigen::Vector2d& x, const MovingCircle& o) const {

@@ -57,13 +57,16 @@ struct CbfResult {
 /// nearer than sqrt(r_i^2 + d_safe) to the robot's centre.
 /// Solved exactly by solve_qp2d; when it is infeasible the fallbacks of CbfOutcome apply, in
 /// that order. Never returns NaN for finite input. Allocates only when an obstacle list is
-/// longer than any seen before (reserve with the constructor).
+/// longer than its buffers were sized for (the constructor's count, or reserve()).
 class CbfFilter {
  public:
   /// @throws std::invalid_argument when `params` fails validate().
   explicit CbfFilter(const CbfParams& params, std::size_t expected_obstacles = 64);
 
   const CbfParams& params() const { return params_; }
+
+  /// Sizes the buffers so that filter() allocates nothing for up to `obstacles` obstacles.
+  void reserve(std::size_t obstacles);
 
   /// h_i of eq. (7) for one obstacle.
   double barrier(const Eigen::Vector2d& x, const MovingCircle& o) const;

@@ -71,6 +71,8 @@ class Guidance {
   GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles);
 
   const GuidanceParams& params() const { return params_; }
+  /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.
+  void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }
   /// The path tracker; nullptr in kDirect.
   const PathTracker* tracker() const { return tracker_ ? &*tracker_ : nullptr; }
 

@@ -24,7 +24,8 @@ namespace conav::planning {
 /// interpolation. Here an edge's cost is Dist(child -> parent) (seed eq. (3), asymmetric) and
 /// its trajectory is the Park & Kuipers steering law driven from the child's pose to the
 /// parent's. So:
-///  * nearest: argmin over tree nodes n of Dist(sample -> n);
+///  * nearest: the least Dist(sample -> n) among the `nearest_candidates` nodes nearest to the
+///    sample by position (not over the whole tree: a positional query, then the metric);
 ///  * choose parent: argmin cost(n) + Dist(new -> n) over the near set, first collision-free;
 ///  * rewire: node m takes `new` as parent when cost(new) + Dist(m -> new) < cost(m).
 /// Neighbour queries go to a GNAT over positions: Dist >= r (the positional distance), so a

@@ -7,4 +7,4 @@ conav_add_test(conav_guidance_test
     path_tracker_test.cc
     qp2d_test.cc
     tree_path_test.cc
-  LIBS conav::guidance)
+  LIBS conav::guidance conav::test_support)

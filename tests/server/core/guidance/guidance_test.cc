@@ -1,26 +1,11 @@
 #include "server/core/guidance/guidance.h"
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "server/core/planning/plan_tree.h"
-
-// Counts heap allocations while enabled, to check that a guidance step makes none.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace conav::guidance {
 namespace {
@@ -128,27 +113,33 @@ TEST(GuidanceTest, NonFiniteInputIsRejectedWithZeroForce) {
   EXPECT_FALSE(g.step(at_start({0.3, 0}), world().obstacles).invalid_input);
 }
 
-TEST(GuidanceTest, AStepAllocatesNothing) {
-  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+TEST(GuidanceTest, AStepAllocatesNothingWithAThousandObstacles) {
+  // The map's, plus 1,000 dynamic ones (the most UpdateObstacles accepts), far enough out of
+  // the way that the robot still moves, near enough to count in every QP.
   std::vector<MovingCircle> obs = world().obstacles;
-  obs.push_back({{5, 6}, 0.3, {0.2, 0}});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x_of(0.0, 10.0);
+  for (int i = 0; i < 1000; ++i) obs.push_back({{x_of(rng), 11.0 + x_of(rng)}, 0.2, {0.2, 0}});
+  Guidance g(GuidanceParams{}, world().tree, world().scenario.goal, obs.size());
   g.step(at_start({0.2, 0}), obs);  // Warm up.
-  g_allocations = 0;
-  g_counting = true;
+  testing::start_counting_allocations();
   Eigen::Vector2d x = world().scenario.start.position();
   for (int k = 0; k < 2000; ++k) {
     // Wander, so paths switch and the QP sees different active sets.
     x += Eigen::Vector2d(0.004, 0.002 * std::sin(k * 0.01));
     g.step(GuidanceInput{x, 0.0, {0.3, 0.1}}, obs);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  // The counter itself works: a direct call of operator new (never elided) is seen.
-  g_counting = true;
+  EXPECT_EQ(testing::stop_counting_allocations(), 0);
+  // The counter itself works: a direct call of operator new (never elided) is seen, and so
+  // is a guidance whose buffers were sized for fewer obstacles than it is given.
+  testing::start_counting_allocations();
   void* p = ::operator new(16);
-  g_counting = false;
   ::operator delete(p);
-  EXPECT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ(testing::stop_counting_allocations(), 1);
+  Guidance small(GuidanceParams{}, world().tree, world().scenario.goal, 10);
+  testing::start_counting_allocations();
+  small.step(at_start({0.2, 0}), obs);
+  EXPECT_GT(testing::stop_counting_allocations(), 0);
 }
 
 TEST(GuidanceTest, TheForwardTurnCuePointsAtTheSafeVelocity) {

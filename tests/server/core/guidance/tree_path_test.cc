@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "server/core/planning/plan_tree.h"
+#include "tests/support/allocation_counter.h"
 
 namespace conav::guidance {
 namespace {
@@ -51,9 +52,10 @@ TEST(TreePathTest, AssignNeverGrowsItsBuffers) {
   const auto tree = planned();
   TreePath path(tree->tree());
   path.assign(tree->start_node());
-  const auto before = path.poses().size();
-  for (NodeId n = 0; n < tree->tree().size(); ++n) path.assign(n);  // Would throw if it grew.
-  EXPECT_GT(before, 1u);
+  EXPECT_GT(path.size(), 1u);
+  testing::start_counting_allocations();
+  for (NodeId n = 0; n < tree->tree().size(); ++n) path.assign(n);
+  EXPECT_EQ(testing::stop_counting_allocations(), 0);
   EXPECT_THROW(path.assign(static_cast<NodeId>(tree->tree().size())), std::invalid_argument);
 }
 

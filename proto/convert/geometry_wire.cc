@@ -1,0 +1,74 @@
+#include "proto/convert/geometry_wire.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "proto/convert/wire_limits.h"
+#include "server/session/service_error.h"
+
+namespace conav::convert {
+
+using session::ErrorCode;
+using session::ServiceError;
+
+v1::Pose2D to_proto(const geometry::Pose2& p) {
+  v1::Pose2D out;
+  out.set_x_m(p.x);
+  out.set_y_m(p.y);
+  out.set_theta_rad(p.theta);
+  return out;
+}
+
+geometry::Pose2 from_proto(const v1::Pose2D& p) { return {p.x_m(), p.y_m(), p.theta_rad()}; }
+
+geometry::Pose2 checked_pose(const v1::Pose2D& p, const char* field) {
+  if (!std::isfinite(p.x_m()) || !std::isfinite(p.y_m()) || !std::isfinite(p.theta_rad())) {
+    std::ostringstream s;
+    s << field << " must be finite, got (" << p.x_m() << ", " << p.y_m() << ", " << p.theta_rad()
+      << ")";
+    throw ServiceError(ErrorCode::kInvalidArgument, s.str());
+  }
+  return from_proto(p);
+}
+
+v1::Vector2 to_proto(const Eigen::Vector2d& v) {
+  v1::Vector2 out;
+  out.set_x(v.x());
+  out.set_y(v.y());
+  return out;
+}
+
+Eigen::Vector2d from_proto(const v1::Vector2& v) { return {v.x(), v.y()}; }
+
+v1::Map to_proto(const geometry::Map& m, const std::string& name) {
+  v1::Map out;
+  out.set_name(name);
+  out.set_x_min_m(m.bounds.x_min);
+  out.set_y_min_m(m.bounds.y_min);
+  out.set_x_max_m(m.bounds.x_max);
+  out.set_y_max_m(m.bounds.y_max);
+  for (const geometry::Circle& c : m.obstacles) {
+    v1::Circle* o = out.add_obstacles();
+    o->set_x_m(c.center.x());
+    o->set_y_m(c.center.y());
+    o->set_radius_m(c.radius_m);
+  }
+  return out;
+}
+
+geometry::Map from_proto(const v1::Map& m) {
+  if (static_cast<std::size_t>(m.obstacles_size()) > kMaxMapObstacles) {
+    throw ServiceError(ErrorCode::kInvalidArgument,
+                       "map: at most " + std::to_string(kMaxMapObstacles) + " obstacles, got " +
+                           std::to_string(m.obstacles_size()));
+  }
+  geometry::Map out;
+  out.bounds = {m.x_min_m(), m.y_min_m(), m.x_max_m(), m.y_max_m()};
+  out.obstacles.reserve(static_cast<std::size_t>(m.obstacles_size()));
+  for (const v1::Circle& c : m.obstacles()) {
+    out.obstacles.push_back({Eigen::Vector2d(c.x_m(), c.y_m()), c.radius_m()});
+  }
+  return out;
+}
+
+}  // namespace conav::convert

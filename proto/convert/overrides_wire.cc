@@ -1,0 +1,60 @@
+#include "proto/convert/overrides_wire.h"
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "server/core/guidance/guidance_fields.h"
+#include "server/core/planning/planner_fields.h"
+
+namespace conav::convert {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+
+/// Sets every parameter `visit` names whose same-named field is present in `m`.
+template <class Params, class Visit>
+void apply_by_name(const google::protobuf::Message& m, Params& params, Visit visit) {
+  const google::protobuf::Descriptor* d = m.GetDescriptor();
+  const google::protobuf::Reflection* r = m.GetReflection();
+  visit(params, [&](const char* name, auto& field) {
+    const FieldDescriptor* fd = d->FindFieldByName(name);
+    if (fd == nullptr || !r->HasField(m, fd)) return;
+    using T = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (fd->cpp_type() == FieldDescriptor::CPPTYPE_BOOL) {
+        field = r->GetBool(m, fd);
+        return;
+      }
+    } else if constexpr (std::is_integral_v<T>) {
+      if (fd->cpp_type() == FieldDescriptor::CPPTYPE_UINT32) {
+        field = static_cast<T>(r->GetUInt32(m, fd));
+        return;
+      }
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (fd->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) {
+        field = r->GetDouble(m, fd);
+        return;
+      }
+    }
+    throw std::logic_error(std::string(d->full_name()) + "." + name +
+                           " has a type its parameter cannot take");
+  });
+}
+
+}  // namespace
+
+void apply_overrides(const v1::PlannerOverrides& overrides, planning::PlannerParams& params) {
+  apply_by_name(overrides, params, [](auto& p, auto&& f) { planning::visit_planner_params(p, f); });
+}
+
+void apply_overrides(const v1::GuidanceOverrides& overrides, guidance::GuidanceParams& params) {
+  apply_by_name(overrides, params,
+                [](auto& p, auto&& f) { guidance::visit_guidance_params(p, f); });
+  if (overrides.mode() == v1::GUIDANCE_MODE_CLF_CBF) params.mode = guidance::GuidanceMode::kClfCbf;
+  if (overrides.mode() == v1::GUIDANCE_MODE_CLF_ONLY) {
+    params.mode = guidance::GuidanceMode::kClfOnly;
+  }
+}
+
+}  // namespace conav::convert

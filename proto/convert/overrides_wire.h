@@ -1,0 +1,21 @@
+#pragma once
+
+#include "conav/v1/conav.pb.h"
+#include "server/core/guidance/guidance_params.h"
+#include "server/core/planning/planner_params.h"
+
+namespace conav::convert {
+
+/// A session's parameter overrides, mapped by name: every field of PlannerOverrides (and of
+/// GuidanceOverrides but `mode`) is named as a parameter in the core's field list
+/// (planning::visit_planner_params, guidance::visit_guidance_params) and sets that parameter
+/// when present. So a new knob is a field in its params struct, its line in the field list,
+/// and a field of the same name in the proto; nothing here changes. Values are not checked
+/// here: the session's validate() refuses those out of range.
+
+/// @throws std::logic_error when a proto field's type cannot hold its parameter's (a
+///   programming error, caught by the tests).
+void apply_overrides(const v1::PlannerOverrides& overrides, planning::PlannerParams& params);
+void apply_overrides(const v1::GuidanceOverrides& overrides, guidance::GuidanceParams& params);
+
+}  // namespace conav::convert

@@ -1,0 +1,113 @@
+#include "proto/convert/stream_wire.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "proto/convert/geometry_wire.h"
+#include "proto/convert/wire_limits.h"
+
+namespace conav::convert {
+namespace {
+
+bool finite_all(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string pilot_command_problem(const v1::PilotCommand& c) {
+  std::ostringstream s;
+  if (c.has_velocity_mps()) {
+    const double vx = c.velocity_mps().x(), vy = c.velocity_mps().y();
+    if (!finite_all({vx, vy})) {
+      s << "velocity_mps must be finite, got (" << vx << ", " << vy << ")";
+    } else if (std::hypot(vx, vy) > kMaxCommandSpeedMps) {
+      s << "velocity_mps is " << std::hypot(vx, vy) << " m/s; at most " << kMaxCommandSpeedMps;
+    }
+    return s.str();
+  }
+  if (!finite_all({c.speed_mps(), c.yaw_rate_radps()})) {
+    s << "speed_mps and yaw_rate_radps must be finite, got " << c.speed_mps() << " and "
+      << c.yaw_rate_radps();
+  } else if (std::abs(c.speed_mps()) > kMaxCommandSpeedMps) {
+    s << "speed_mps is " << c.speed_mps() << "; at most " << kMaxCommandSpeedMps << " in magnitude";
+  } else if (std::abs(c.yaw_rate_radps()) > kMaxCommandYawRateRadps) {
+    s << "yaw_rate_radps is " << c.yaw_rate_radps() << "; at most " << kMaxCommandYawRateRadps;
+  }
+  return s.str();
+}
+
+session::PilotInput from_proto(const v1::PilotCommand& c) {
+  session::PilotInput in;
+  in.planar = c.has_velocity_mps();
+  in.velocity_mps = from_proto(c.velocity_mps());
+  in.speed_mps = c.speed_mps();
+  in.yaw_rate_radps = c.yaw_rate_radps();
+  return in;
+}
+
+void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
+  out->set_planning(r.planning);
+  if (r.planning) return;
+  const guidance::GuidanceOutput& o = r.out;
+  *out->mutable_force_n() = to_proto(o.force_n);
+  *out->mutable_raw_force_n() = to_proto(o.raw_force_n);
+  out->set_force_linear_n(o.haptic.linear_n);
+  out->set_force_angular_n(o.haptic.angular_n);
+  *out->mutable_u_clf_mps() = to_proto(o.u_clf_mps);
+  *out->mutable_u_cbf_mps() = to_proto(o.u_cbf_mps);
+  *out->mutable_temp_goal_m() = to_proto(o.temp_goal_m);
+  if (o.path_id != planning::kNoNode) out->set_path_id(o.path_id);
+  out->set_new_path(o.new_path);
+  out->set_at_goal(o.at_goal);
+  out->set_qp_infeasible(o.qp_infeasible);
+  out->set_zero_command(o.zero_command);
+  if (o.invalid_input) {
+    out->set_rejected(true);
+    out->set_reject_reason("the guidance refused a non-finite state");
+  }
+}
+
+guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& r) {
+  guidance::GuidanceOutput o;
+  o.force_n = from_proto(r.force_n());
+  o.raw_force_n = from_proto(r.raw_force_n());
+  o.haptic = {r.force_linear_n(), r.force_angular_n()};
+  o.u_clf_mps = from_proto(r.u_clf_mps());
+  o.u_cbf_mps = from_proto(r.u_cbf_mps());
+  o.temp_goal_m = from_proto(r.temp_goal_m());
+  o.path_id = r.has_path_id() ? r.path_id() : planning::kNoNode;
+  o.new_path = r.new_path();
+  o.at_goal = r.at_goal();
+  o.qp_infeasible = r.qp_infeasible();
+  o.zero_command = r.zero_command();
+  o.invalid_input = r.rejected();
+  return o;
+}
+
+std::string robot_state_problem(const v1::RobotState& r) {
+  std::ostringstream s;
+  const v1::Pose2D& p = r.pose();
+  if (!finite_all({p.x_m(), p.y_m(), p.theta_rad(), r.speed_mps(), r.yaw_rate_radps()})) {
+    s << "pose, speed and yaw rate must be finite";
+  } else if (std::abs(p.x_m()) > kMaxCoordinateM || std::abs(p.y_m()) > kMaxCoordinateM) {
+    s << "pose (" << p.x_m() << ", " << p.y_m() << ") is beyond " << kMaxCoordinateM << " m";
+  }
+  return s.str();
+}
+
+session::RobotInput from_proto(const v1::RobotState& r) {
+  return {from_proto(r.pose()), r.speed_mps(), r.yaw_rate_radps()};
+}
+
+void fill(const session::DriveResult& d, v1::DriveCommand* out) {
+  out->set_speed_mps(d.speed_mps);
+  out->set_yaw_rate_radps(d.yaw_rate_radps);
+  *out->mutable_velocity_mps() = to_proto(d.velocity_mps);
+  out->set_pilot_stale(d.pilot_stale);
+}
+
+}  // namespace conav::convert

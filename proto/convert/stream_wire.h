@@ -1,0 +1,32 @@
+#pragma once
+
+#include <string>
+
+#include "conav/v1/conav.pb.h"
+#include "server/core/guidance/guidance.h"
+#include "server/session/session.h"
+
+namespace conav::convert {
+
+/// The streams' messages between conav.v1 and the session layer. Streamed input is never an
+/// error: a command or state that cannot be used is answered with `rejected` and its reason,
+/// and the stream goes on.
+
+/// Empty when the command is usable; otherwise why not (NaN, infinities, beyond the limits).
+std::string pilot_command_problem(const v1::PilotCommand& command);
+/// For a command whose pilot_command_problem() is empty.
+session::PilotInput from_proto(const v1::PilotCommand& command);
+
+/// The reply to one command (its `seq` and compute time are the caller's).
+void fill(const session::PilotResult& result, v1::GuidanceReply* out);
+/// The guidance output a reply carries, for clients that act on it as the core would (the
+/// virtual pilots of conav-mock). Fields the wire does not carry stay at their defaults.
+guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& reply);
+
+/// Empty when the state is usable; otherwise why not.
+std::string robot_state_problem(const v1::RobotState& state);
+/// For a state whose robot_state_problem() is empty.
+session::RobotInput from_proto(const v1::RobotState& state);
+void fill(const session::DriveResult& drive, v1::DriveCommand* out);
+
+}  // namespace conav::convert

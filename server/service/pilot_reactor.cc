@@ -1,0 +1,96 @@
+#include <chrono>
+
+#include "proto/convert/stream_wire.h"
+#include "server/service/reactors.h"
+#include "server/service/session_stream.h"
+
+namespace conav::service {
+namespace {
+
+using grpc::Status;
+using grpc::StatusCode;
+
+class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::GuidanceReply>,
+                           public StoppableStream {
+ public:
+  PilotReactor(CoNavService& svc, grpc::CallbackServerContext* ctx) : svc_(svc) {
+    Opened opened = open_stream(svc_, ctx, &session::Session::attach_pilot, "pilot");
+    if (const Status* refused = std::get_if<Status>(&opened)) {
+      finish(*refused);
+      return;
+    }
+    session_ = std::get<std::shared_ptr<session::Session>>(std::move(opened));
+    svc_.add_stream(this);
+    StartRead(&command_);
+  }
+
+  void OnReadDone(bool ok) override {
+    if (!ok) {
+      finish(Status::OK);  // The station closed its side.
+      return;
+    }
+    if (session_->closed()) {
+      finish(closed_status(*session_));
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    reply_.Clear();
+    reply_.set_seq(command_.seq());
+    const std::string problem = convert::pilot_command_problem(command_);
+    if (!problem.empty()) {
+      reply_.set_rejected(true);
+      reply_.set_reject_reason(problem);
+    } else {
+      convert::fill(session_->guide(convert::from_proto(command_)), &reply_);
+    }
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    reply_.set_compute_time_us(us);
+    if (svc_.hooks().on_pilot_command) svc_.hooks().on_pilot_command(us);
+    if (state_.begin_write()) StartWrite(&reply_);
+  }
+
+  void OnWriteDone(bool ok) override {
+    if (const std::optional<Status> stop = state_.end_write()) {
+      Finish(*stop);
+      return;
+    }
+    if (!ok) {
+      finish(Status(StatusCode::CANCELLED, "the station went away"));
+      return;
+    }
+    StartRead(&command_);
+  }
+
+  void stop(const Status& status) override {
+    if (const std::optional<Status> now = state_.request_stop(status)) Finish(*now);
+  }
+
+  void OnDone() override {
+    if (session_) {
+      session_->detach_pilot();
+      svc_.remove_stream(this);
+    }
+    delete this;
+  }
+
+ private:
+  void finish(const Status& status) {
+    if (state_.claim_finish()) Finish(status);
+  }
+
+  CoNavService& svc_;
+  std::shared_ptr<session::Session> session_;  ///< Set once attached (and registered).
+  StreamState state_;
+  v1::PilotCommand command_;
+  v1::GuidanceReply reply_;
+};
+
+}  // namespace
+
+grpc::ServerBidiReactor<v1::PilotCommand, v1::GuidanceReply>* make_pilot_reactor(
+    CoNavService& svc, grpc::CallbackServerContext* ctx) {
+  return new PilotReactor(svc, ctx);
+}
+
+}  // namespace conav::service

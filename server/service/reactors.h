@@ -1,0 +1,22 @@
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include "conav/v1/conav.grpc.pb.h"
+#include "server/service/conav_service.h"
+
+namespace conav::service {
+
+/// The stream handlers, each in a file of its own; every one deletes itself in OnDone.
+
+/// Pilot: one GuidanceReply per command, in order.
+grpc::ServerBidiReactor<v1::PilotCommand, v1::GuidanceReply>* make_pilot_reactor(
+    CoNavService& svc, grpc::CallbackServerContext* ctx);
+/// Robot: one DriveCommand per robot state; a zero twist before any end the server decides.
+grpc::ServerBidiReactor<v1::RobotState, v1::DriveCommand>* make_robot_reactor(
+    CoNavService& svc, grpc::CallbackServerContext* ctx);
+/// Watch: snapshots on an alarm at the requested rate.
+grpc::ServerWriteReactor<v1::SessionSnapshot>* make_watch_reactor(CoNavService& svc,
+                                                                  const v1::WatchRequest* req);
+
+}  // namespace conav::service

@@ -1,0 +1,94 @@
+#include "server/service/session_stream.h"
+
+#include "server/service/status.h"
+
+namespace conav::service {
+
+using grpc::Status;
+using grpc::StatusCode;
+
+bool StreamState::claim_finish() {
+  const std::lock_guard lock(mutex_);
+  if (finished_) return false;
+  finished_ = true;
+  return true;
+}
+
+bool StreamState::begin_write() {
+  const std::lock_guard lock(mutex_);
+  if (finished_) return false;
+  writing_ = true;
+  return true;
+}
+
+std::optional<Status> StreamState::end_write() {
+  const std::lock_guard lock(mutex_);
+  writing_ = false;
+  if (!stop_pending_ || finished_) return std::nullopt;
+  finished_ = true;
+  return pending_;
+}
+
+std::optional<Status> StreamState::request_stop(const Status& status) {
+  const std::lock_guard lock(mutex_);
+  if (finished_ || stop_pending_) return std::nullopt;
+  if (writing_) {
+    stop_pending_ = true;
+    pending_ = status;
+    return std::nullopt;
+  }
+  finished_ = true;
+  return status;
+}
+
+bool StreamState::request_stop_later(const Status& status) {
+  const std::lock_guard lock(mutex_);
+  if (finished_ || stop_pending_) return false;
+  stop_pending_ = true;
+  pending_ = status;
+  return true;
+}
+
+bool StreamState::stop_requested() {
+  const std::lock_guard lock(mutex_);
+  return stop_pending_;
+}
+
+Status StreamState::pending() {
+  const std::lock_guard lock(mutex_);
+  return pending_;
+}
+
+std::string metadata(const grpc::CallbackServerContext* ctx, const char* key) {
+  const auto& md = ctx->client_metadata();
+  const auto it = md.find(key);
+  return it == md.end() ? std::string() : std::string(it->second.data(), it->second.size());
+}
+
+std::shared_ptr<session::Session> authorize(CoNavService& svc,
+                                            const grpc::CallbackServerContext* ctx) {
+  return svc.manager().authorize(metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"));
+}
+
+Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
+                   bool (session::Session::*attach)(), const char* kind) {
+  std::shared_ptr<session::Session> s;
+  try {
+    s = authorize(svc, ctx);
+  } catch (const session::ServiceError& e) {
+    return svc.failed(to_status(e));
+  }
+  if (svc.shutting_down()) return Status(StatusCode::UNAVAILABLE, "the server is shutting down");
+  if (!((*s).*attach)()) {
+    return svc.failed(Status(StatusCode::FAILED_PRECONDITION,
+                             "session '" + s->id() + "' has a " + kind +
+                                 " stream already (or is closed); one at a time"));
+  }
+  return s;
+}
+
+Status closed_status(const session::Session& s) {
+  return Status(StatusCode::CANCELLED, "session '" + s.id() + "' was closed");
+}
+
+}  // namespace conav::service
