@@ -2,12 +2,18 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per source folder, discovered into CTest.
+# LOCK names a resource the tests share (DDS topics, process trees): ctest -j never runs two
+# tests holding the same lock at once.
 function(conav_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LOCK" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
                         conav::warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(lock "")
+  if(ARG_LOCK)
+    set(lock RESOURCE_LOCK ${ARG_LOCK})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${lock})
 endfunction()
 
 if(CONAV_BUILD_TESTS)
@@ -18,6 +24,8 @@ if(CONAV_BUILD_TESTS)
   add_subdirectory(server/core/sim)
   add_subdirectory(server/config)
   add_subdirectory(server/report)
+  add_subdirectory(proto/convert)
+  add_subdirectory(server/session)
   add_subdirectory(server/service)
   add_subdirectory(server/app)
   add_subdirectory(clients)

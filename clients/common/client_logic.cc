@@ -58,18 +58,6 @@ Deadman::Twist Deadman::current(Clock::time_point now) const {
   return {v_, w_, false};
 }
 
-std::string latency_summary(std::vector<double> s) {
-  if (s.empty()) return "no samples";
-  std::sort(s.begin(), s.end());
-  const auto at = [&](double q) {
-    return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
-  };
-  char out[96];
-  std::snprintf(out, sizeof(out), "p50 %.0f us, p99 %.0f us (%zu samples)", at(0.5), at(0.99),
-                s.size());
-  return out;
-}
-
 geometry::Pose2 odom_to_map(const geometry::Pose2& origin, const geometry::Pose2& p) {
   const double c = std::cos(origin.theta), s = std::sin(origin.theta);
   return {origin.x + c * p.x - s * p.y, origin.y + s * p.x + c * p.y,

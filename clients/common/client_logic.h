@@ -59,9 +59,6 @@ class Deadman {
   double v_ = 0.0, w_ = 0.0;
 };
 
-/// "p50 X us, p99 Y us (N samples)" of latencies in microseconds; "no samples" when empty.
-std::string latency_summary(std::vector<double> samples_us);
-
 /// A pose in the base's odom frame, seen in the map frame whose pose of the odom origin is
 /// `origin` (by default the session's start: a LIMO's odometry starts at 0, 0, 0).
 geometry::Pose2 odom_to_map(const geometry::Pose2& origin, const geometry::Pose2& in_odom);

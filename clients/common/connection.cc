@@ -1,6 +1,9 @@
 #include "clients/common/connection.h"
 
 #include <stdexcept>
+#include <thread>
+
+#include "clients/common/session_stream_loop.h"
 
 namespace conav::clients {
 
@@ -27,6 +30,14 @@ bool wait_for_link(grpc::Channel& channel, const std::atomic<bool>& stop) {
     }
   }
   return false;
+}
+
+void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>& stop) {
+  const auto until = std::chrono::steady_clock::now() + d;
+  while (!stop && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+        std::chrono::milliseconds(20), until - std::chrono::steady_clock::now()));
+  }
 }
 
 void authorize(grpc::ClientContext& ctx, const std::string& session_id, const std::string& token) {

@@ -52,15 +52,18 @@ class EchoServer::Service final : public v1::Echo::CallbackService {
   }
 };
 
-EchoServer::EchoServer() : service_(std::make_unique<Service>()) {
+EchoServer::EchoServer(const std::string& listen) : service_(std::make_unique<Service>()) {
   int port = 0;
   grpc::ServerBuilder b;
-  b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  b.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
   b.RegisterService(service_.get());
   server_ = b.BuildAndStart();
-  address_ = "127.0.0.1:" + std::to_string(port);
+  if (!server_ || port == 0) throw std::runtime_error("the echo server cannot listen on " + listen);
+  address_ = listen.substr(0, listen.rfind(':')) + ":" + std::to_string(port);
 }
 
-EchoServer::~EchoServer() { server_->Shutdown(std::chrono::system_clock::now()); }
+void EchoServer::shutdown() { server_->Shutdown(std::chrono::system_clock::now()); }
+
+EchoServer::~EchoServer() { shutdown(); }
 
 }  // namespace conav::load

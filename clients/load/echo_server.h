@@ -9,13 +9,19 @@
 
 namespace conav::load {
 
-/// conav.v1.Echo on the callback API, in this process, on a free loopback port: each command
-/// answered at once with a GuidanceReply of full size (every field set).
+/// conav.v1.Echo on the callback API: each command answered at once with a GuidanceReply of
+/// full size (every field set). `conav-load serve-echo` runs it as a process of its own, so
+/// that it is measured as conav-server is.
 class EchoServer {
  public:
-  EchoServer();
+  /// Listens on `listen` (host:port; port 0 picks a free one).
+  /// @throws std::runtime_error when it cannot listen there.
+  explicit EchoServer(const std::string& listen);
   ~EchoServer();
+  /// The address bound, with the port chosen.
   const std::string& address() const { return address_; }
+  void wait() { server_->Wait(); }
+  void shutdown();
 
  private:
   class Service;

@@ -1,43 +1,64 @@
-// conav-load: N sessions streaming paced pilot commands; each reply's round trip, against a
-// bare gRPC echo of the same messages measured in the same run.
+// conav-load: N sessions streaming paced pilot commands, each reply's round trip measured,
+// in rounds that alternate with the same load against a bare gRPC echo of the same messages,
+// itself a process of its own (conav-load serve-echo), so both are measured alike.
+#include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
-#include "clients/common/command_line.h"
 
+#include "clients/common/command_line.h"
 #include "clients/common/connection.h"
+#include "clients/common/percentiles.h"
+#include "clients/load/echo_process.h"
 #include "clients/load/echo_server.h"
 #include "clients/load/paced_stream.h"
 #include "conav/v1/conav.grpc.pb.h"
 #include "conav/v1/echo.grpc.pb.h"
+#include "proto/convert/geometry_wire.h"
 
 namespace {
 
 namespace v1 = conav::v1;
+using conav::clients::Percentiles;
 using conav::load::StreamStats;
 
-struct Totals {
+struct Settings {
+  std::string server = "127.0.0.1:50051", echo_server;
+  std::size_t sessions = 1, rounds = 1;
+  double rate_hz = 1000.0, duration_s = 5.0;
+  std::uint32_t plan_nodes = 0;
+  bool no_echo = false, json = false;
+};
+
+/// One round's figures, over all its streams.
+struct Round {
   std::uint64_t sent = 0, received = 0, late = 0;
+  Percentiles p;
+};
+
+Round summarize(std::vector<StreamStats>& stats) {
+  Round r;
   std::vector<double> rtt;
-  void add(StreamStats& s) {
-    sent += s.sent;
-    received += s.received;
-    late += s.late;
+  for (StreamStats& s : stats) {
+    r.sent += s.sent;
+    r.received += s.received;
+    r.late += s.late;
     rtt.insert(rtt.end(), s.round_trip_us.begin(), s.round_trip_us.end());
   }
-};
+  r.p = conav::clients::percentiles(std::move(rtt));
+  return r;
+}
 
 v1::CreateSessionResponse create(v1::CoNav::Stub& stub, std::uint32_t nodes, std::uint32_t seed) {
   v1::CreateSessionRequest req;
   req.set_map_id("default");
-  req.mutable_start()->set_x_m(1.0);
-  req.mutable_start()->set_y_m(5.0);
-  req.mutable_goal()->set_x_m(9.0);
-  req.mutable_goal()->set_y_m(5.0);
+  *req.mutable_start() = conav::convert::to_proto(conav::geometry::Pose2{1.0, 5.0, 0.0});
+  *req.mutable_goal() = conav::convert::to_proto(conav::geometry::Pose2{9.0, 5.0, 0.0});
   if (nodes) req.mutable_planner()->set_max_nodes(nodes);
   req.mutable_planner()->set_seed(seed);
   grpc::ClientContext ctx;
@@ -47,133 +68,220 @@ v1::CreateSessionResponse create(v1::CoNav::Stub& stub, std::uint32_t nodes, std
   return resp;
 }
 
-bool ready(v1::CoNav::Stub& stub, const std::string& id) {
+void wait_ready(v1::CoNav::Stub& stub, const std::string& id) {
+  for (;;) {
+    grpc::ClientContext ctx;
+    v1::GetSessionRequest req;
+    req.set_session_id(id);
+    v1::SessionInfo info;
+    if (!stub.GetSession(&ctx, req, &info).ok()) throw std::runtime_error("session vanished");
+    if (info.state() == v1::SESSION_STATE_FAILED) throw std::runtime_error(info.failure());
+    if (info.state() != v1::SESSION_STATE_PLANNING) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void close(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& s) {
   grpc::ClientContext ctx;
-  v1::GetSessionRequest req;
-  req.set_session_id(id);
-  v1::SessionInfo info;
-  if (!stub.GetSession(&ctx, req, &info).ok()) throw std::runtime_error("session vanished");
-  if (info.state() == v1::SESSION_STATE_FAILED) throw std::runtime_error(info.failure());
-  return info.state() != v1::SESSION_STATE_PLANNING;
+  conav::clients::authorize(ctx, s.session_id(), s.token());
+  v1::CloseSessionResponse resp;
+  (void)stub.CloseSession(&ctx, {}, &resp);
+}
+
+/// One round against conav-server: fresh sessions (sharing one cached tree), one channel per
+/// stream as separate stations would have; optionally a big tree planned meanwhile.
+Round conav_round(const Settings& s, v1::CoNav::Stub& stub, double* plan_wait_s) {
+  std::vector<v1::CreateSessionResponse> made;
+  for (std::size_t i = 0; i < s.sessions; ++i) made.push_back(create(stub, 0, 1));
+  for (const auto& m : made) wait_ready(stub, m.session_id());
+  std::vector<StreamStats> stats(s.sessions);
+  std::vector<std::thread> threads;
+  std::thread planner;
+  if (plan_wait_s != nullptr) {
+    planner = std::thread([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto big = create(stub, s.plan_nodes, 77);
+      wait_ready(stub, big.session_id());
+      *plan_wait_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      close(stub, big);
+    });
+  }
+  for (std::size_t i = 0; i < s.sessions; ++i) {
+    threads.emplace_back([&, i] {
+      auto own = v1::CoNav::NewStub(conav::clients::connect(s.server));
+      grpc::ClientContext ctx;
+      conav::clients::authorize(ctx, made[i].session_id(), made[i].token());
+      auto stream = own->Pilot(&ctx);
+      stats[i] =
+          conav::load::run_paced(*stream, s.rate_hz, std::chrono::duration<double>(s.duration_s));
+      stream->Finish();
+    });
+  }
+  for (auto& t : threads) t.join();
+  if (planner.joinable()) planner.join();
+  for (const auto& m : made) close(stub, m);
+  return summarize(stats);
+}
+
+/// The same load against the echo process.
+Round echo_round(const Settings& s, const std::string& address) {
+  std::vector<StreamStats> stats(s.sessions);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < s.sessions; ++i) {
+    threads.emplace_back([&, i] {
+      auto e = v1::Echo::NewStub(conav::clients::connect(address));
+      grpc::ClientContext ctx;
+      auto stream = e->Echo(&ctx);
+      stats[i] =
+          conav::load::run_paced(*stream, s.rate_hz, std::chrono::duration<double>(s.duration_s));
+      stream->Finish();
+    });
+  }
+  for (auto& t : threads) t.join();
+  return summarize(stats);
+}
+
+template <class F>
+double median_of(const std::vector<Round>& rounds, F f) {
+  std::vector<double> v;
+  for (const Round& r : rounds) v.push_back(static_cast<double>(f(r)));
+  return conav::clients::median(std::move(v));
+}
+
+template <class F>
+nlohmann::json each(const std::vector<Round>& rounds, F f) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Round& r : rounds) a.push_back(f(r));
+  return a;
+}
+
+int serve_echo(const std::string& listen) {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // The parent may close our stdout once it has the address.
+  conav::load::EchoServer echo(listen);
+  std::printf("%s%s\n", conav::load::kEchoListeningLine, echo.address().c_str());
+  std::fflush(stdout);
+  int sig = 0;
+  sigwait(&signals, &sig);
+  echo.shutdown();
+  return 0;
+}
+
+int measure(const Settings& s) {
+  auto stub = v1::CoNav::NewStub(conav::clients::connect(s.server));
+  std::optional<conav::load::EchoProcess> own_echo;
+  std::string echo_address = s.echo_server;
+  if (!s.no_echo && echo_address.empty()) {
+    own_echo.emplace();
+    echo_address = own_echo->address();
+  }
+  std::vector<Round> conav, echo;
+  double plan_wait_s = -1.0;
+  for (std::size_t k = 0; k < s.rounds; ++k) {  // A B A B ...: the same generator for both.
+    conav.push_back(conav_round(s, *stub, k == 0 && s.plan_nodes > 0 ? &plan_wait_s : nullptr));
+    if (!s.no_echo) echo.push_back(echo_round(s, echo_address));
+  }
+  const auto p50 = [](const Round& r) { return r.p.p50; };
+  const auto p99 = [](const Round& r) { return r.p.p99; };
+  const double conav_p99 = median_of(conav, p99);
+  const double echo_p99 = echo.empty() ? 0.0 : median_of(echo, p99);
+  const double ratio = echo_p99 > 0.0 ? conav_p99 / echo_p99 : 0.0;
+  std::uint64_t sent = 0, received = 0;
+  for (const Round& r : conav) {
+    sent += r.sent;
+    received += r.received;
+  }
+  if (s.json) {
+    nlohmann::json j{{"sessions", s.sessions},
+                     {"rate_hz", s.rate_hz},
+                     {"duration_s", s.duration_s},
+                     {"rounds", s.rounds},
+                     {"sent", median_of(conav, [](const Round& r) { return r.sent; })},
+                     {"received", median_of(conav, [](const Round& r) { return r.received; })},
+                     {"late", median_of(conav, [](const Round& r) { return r.late; })},
+                     {"p50_us", median_of(conav, p50)},
+                     {"p99_us", conav_p99},
+                     {"p999_us", median_of(conav, [](const Round& r) { return r.p.p999; })},
+                     {"max_us", median_of(conav, [](const Round& r) { return r.p.max; })},
+                     {"round_p50_us", each(conav, p50)},
+                     {"round_p99_us", each(conav, p99)},
+                     {"total_sent", sent},
+                     {"total_received", received}};
+    if (!s.no_echo) {
+      j["echo_p50_us"] = median_of(echo, p50);
+      j["echo_p99_us"] = echo_p99;
+      j["echo_sent"] = median_of(echo, [](const Round& r) { return r.sent; });
+      j["echo_received"] = median_of(echo, [](const Round& r) { return r.received; });
+      j["round_echo_p50_us"] = each(echo, p50);
+      j["round_echo_p99_us"] = each(echo, p99);
+      j["p99_ratio"] = ratio;
+    }
+    if (s.plan_nodes > 0) j["plan_wait_s"] = plan_wait_s;
+    std::cout << j.dump() << '\n';
+  } else {
+    std::printf("conav-load: %zu stream(s) at %.0f Hz for %.1f s, %zu round(s)\n", s.sessions,
+                s.rate_hz, s.duration_s, s.rounds);
+    for (std::size_t k = 0; k < s.rounds; ++k) {
+      const Round& c = conav[k];
+      std::printf(
+          "  round %zu server: sent %llu, received %llu, late %llu; p50 %.0f us, p99 %.0f us",
+          k + 1, static_cast<unsigned long long>(c.sent),
+          static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.late),
+          c.p.p50, c.p.p99);
+      if (!echo.empty())
+        std::printf("; echo p50 %.0f us, p99 %.0f us", echo[k].p.p50, echo[k].p.p99);
+      std::printf("\n");
+    }
+    std::printf("  median over rounds: server p50 %.0f us, p99 %.0f us", median_of(conav, p50),
+                conav_p99);
+    if (!echo.empty()) {
+      std::printf("; echo p50 %.0f us, p99 %.0f us; server/echo p99 ratio %.2f",
+                  median_of(echo, p50), echo_p99, ratio);
+    }
+    std::printf("\n");
+    if (s.plan_nodes > 0)
+      std::printf("  a %u-node tree was planned meanwhile in %.2f s\n", s.plan_nodes, plan_wait_s);
+  }
+  return received == sent ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"conav-load: pilot-stream round trips under load, against a bare echo"};
-  std::string server = "127.0.0.1:50051";
-  std::size_t sessions = 1;
-  double rate_hz = 1000.0, duration_s = 5.0;
-  std::uint32_t plan_nodes = 0;
-  bool json = false;
-  app.add_option("--server", server, "conav-server address")->capture_default_str();
-  app.add_option("--sessions", sessions, "Streams at once")
+  CLI::App app{"conav-load: pilot-stream round trips under load, against a bare echo process"};
+  Settings s;
+  app.add_option("--server", s.server, "conav-server address")->capture_default_str();
+  app.add_option("--echo-server", s.echo_server,
+                 "A running `conav-load serve-echo` to compare with; default: start one");
+  app.add_flag("--no-echo", s.no_echo, "Measure the server only");
+  app.add_option("--rounds", s.rounds, "Rounds of each, alternating server and echo")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100}));
+  app.add_option("--sessions", s.sessions, "Streams at once")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{256}));
-  app.add_option("--rate-hz", rate_hz, "Commands per second per stream")
+  app.add_option("--rate-hz", s.rate_hz, "Commands per second per stream")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 20000.0));
-  app.add_option("--duration-s", duration_s, "Seconds of load per measurement")
+  app.add_option("--duration-s", s.duration_s, "Seconds of load per round")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--plan-nodes", plan_nodes,
-                 "Meanwhile, plan a tree of this many nodes for a new session (0: none)");
-  app.add_flag("--json", json, "Print JSON");
+  app.add_option("--plan-nodes", s.plan_nodes,
+                 "During the first round, plan a tree of this many nodes for a new session");
+  app.add_flag("--json", s.json, "Print JSON");
+  std::string echo_listen = "127.0.0.1:0";
+  CLI::App* serve = app.add_subcommand("serve-echo", "Run the bare echo service, until a signal");
+  serve->add_option("--listen", echo_listen, "Address host:port (port 0: any free port)")
+      ->capture_default_str();
   if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-load")) {
     return *code;
   }
-
   try {
-    const auto duration = std::chrono::duration<double>(duration_s);
-    auto stub = v1::CoNav::NewStub(conav::clients::connect(server));
-    std::vector<v1::CreateSessionResponse> made;
-    for (std::size_t i = 0; i < sessions; ++i) made.push_back(create(*stub, 0, 1));
-    for (const auto& m : made) {
-      while (!ready(*stub, m.session_id()))
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-
-    // Against the server: one channel per stream, as separate stations would have.
-    std::vector<StreamStats> stats(sessions);
-    std::vector<std::thread> threads;
-    double plan_wait_s = -1.0;
-    std::thread planner;
-    if (plan_nodes > 0) {
-      planner = std::thread([&] {
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto s = create(*stub, plan_nodes, 77);
-        while (!ready(*stub, s.session_id()))
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        plan_wait_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      });
-    }
-    for (std::size_t i = 0; i < sessions; ++i) {
-      threads.emplace_back([&, i] {
-        auto own = v1::CoNav::NewStub(conav::clients::connect(server));
-        grpc::ClientContext ctx;
-        conav::clients::authorize(ctx, made[i].session_id(), made[i].token());
-        auto stream = own->Pilot(&ctx);
-        stats[i] = conav::load::run_paced(*stream, rate_hz, duration);
-        stream->Finish();
-      });
-    }
-    for (auto& t : threads) t.join();
-    if (planner.joinable()) planner.join();
-    threads.clear();
-
-    // The same load against a bare echo in this process.
-    conav::load::EchoServer echo;
-    std::vector<StreamStats> echo_stats(sessions);
-    for (std::size_t i = 0; i < sessions; ++i) {
-      threads.emplace_back([&, i] {
-        auto e = v1::Echo::NewStub(conav::clients::connect(echo.address()));
-        grpc::ClientContext ctx;
-        auto stream = e->Echo(&ctx);
-        echo_stats[i] = conav::load::run_paced(*stream, rate_hz, duration);
-        stream->Finish();
-      });
-    }
-    for (auto& t : threads) t.join();
-
-    Totals total, echo_total;
-    for (auto& s : stats) total.add(s);
-    for (auto& s : echo_stats) echo_total.add(s);
-    const auto p = conav::load::percentiles(total.rtt);
-    const auto e = conav::load::percentiles(echo_total.rtt);
-    const double ratio = e.p99 > 0.0 ? p.p99 / e.p99 : 0.0;
-    if (json) {
-      nlohmann::json j{{"sessions", sessions},
-                       {"rate_hz", rate_hz},
-                       {"duration_s", duration_s},
-                       {"sent", total.sent},
-                       {"received", total.received},
-                       {"late", total.late},
-                       {"p50_us", p.p50},
-                       {"p99_us", p.p99},
-                       {"p999_us", p.p999},
-                       {"max_us", p.max},
-                       {"echo_p50_us", e.p50},
-                       {"echo_p99_us", e.p99},
-                       {"echo_sent", echo_total.sent},
-                       {"echo_received", echo_total.received},
-                       {"p99_ratio", ratio}};
-      if (plan_nodes > 0) j["plan_wait_s"] = plan_wait_s;
-      std::cout << j.dump() << '\n';
-    } else {
-      std::printf("conav-load: %zu stream(s) at %.0f Hz for %.1f s\n", sessions, rate_hz,
-                  duration_s);
-      std::printf(
-          "  server: sent %llu, received %llu, late %llu; round trip p50 %.0f us, p99 %.0f "
-          "us, p99.9 %.0f us, max %.0f us\n",
-          static_cast<unsigned long long>(total.sent),
-          static_cast<unsigned long long>(total.received),
-          static_cast<unsigned long long>(total.late), p.p50, p.p99, p.p999, p.max);
-      std::printf("  echo:   p50 %.0f us, p99 %.0f us; server/echo p99 ratio %.2f\n", e.p50, e.p99,
-                  ratio);
-      if (plan_nodes > 0)
-        std::printf("  a %u-node tree was planned meanwhile in %.2f s\n", plan_nodes, plan_wait_s);
-    }
-    return total.received == total.sent ? 0 : 1;
+    return serve->parsed() ? serve_echo(echo_listen) : measure(s);
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "conav-load: error: %s\n", ex.what());
     return 2;

@@ -1,6 +1,5 @@
 #include "clients/load/paced_stream.h"
 
-#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <thread>
@@ -52,20 +51,6 @@ StreamStats run_paced(Stream& stream, double rate_hz, std::chrono::duration<doub
     if (v >= 0.0) stats.round_trip_us.push_back(v);
   }
   return stats;
-}
-
-Percentiles percentiles(std::vector<double> s) {
-  Percentiles p;
-  if (s.empty()) return p;
-  std::sort(s.begin(), s.end());
-  const auto at = [&](double q) {
-    return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
-  };
-  p.p50 = at(0.50);
-  p.p99 = at(0.99);
-  p.p999 = at(0.999);
-  p.max = s.back();
-  return p;
 }
 
 }  // namespace conav::load

@@ -28,9 +28,4 @@ using Stream = grpc::ClientReaderWriterInterface<v1::PilotCommand, v1::GuidanceR
 /// each round trip by its sequence number. Then closes its side and drains the replies.
 StreamStats run_paced(Stream& stream, double rate_hz, std::chrono::duration<double> duration);
 
-struct Percentiles {
-  double p50 = 0, p99 = 0, p999 = 0, max = 0;
-};
-Percentiles percentiles(std::vector<double> samples);
-
 }  // namespace conav::load

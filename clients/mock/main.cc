@@ -13,6 +13,8 @@
 
 #include "clients/common/connection.h"
 #include "clients/mock/mock_session.h"
+#include "proto/convert/geometry_wire.h"
+#include "server/report/scene_svg.h"
 #include "server/report/svg_canvas.h"
 
 namespace {
@@ -20,24 +22,14 @@ namespace {
 using conav::mock::MockResult;
 
 std::string figure(const conav::geometry::Scenario& s, const MockResult& r) {
-  conav::report::SvgCanvas svg(s.map.bounds, 70.0);
-  svg.rect(s.map.bounds, R"(fill="none" stroke="black" stroke-width="1.5")");
-  for (const auto& c : s.map.obstacles) svg.circle(c.center, c.radius_m, R"(fill="#9a9a9a")");
-  const auto poses = [](const auto& list) {
-    std::vector<conav::geometry::Pose2> out;
-    for (const auto& p : list) out.push_back({p.x_m(), p.y_m(), p.theta_rad()});
-    return out;
-  };
+  conav::report::Scene scene{s.map, 0.0, {}, {}, {}, s.start.position(), s.goal.position()};
   for (const auto& n : r.tree.nodes()) {
-    svg.polyline(poses(n.edge()), R"(stroke="#1f77b4" stroke-width="0.4" stroke-opacity="0.5")");
+    auto& edge = scene.tree_edges.emplace_back();
+    for (const auto& p : n.edge()) edge.push_back(conav::convert::from_proto(p));
   }
-  svg.polyline(poses(r.tree.path()), R"(stroke="black" stroke-width="2.5" stroke-dasharray="9,5")");
-  std::vector<conav::geometry::Pose2> robot;
-  for (const auto& p : r.trajectory) robot.push_back({p.x(), p.y(), 0.0});
-  svg.polyline(robot, R"(stroke="#2ca02c" stroke-width="2.5")");
-  svg.dot(s.start.position(), 6.0, "#1f3fb4");
-  svg.cross(s.goal.position(), 8.0, "#d62728");
-  return svg.str();
+  for (const auto& p : r.tree.path()) scene.path.push_back(conav::convert::from_proto(p));
+  for (const auto& p : r.trajectory) scene.track.push_back({p.x(), p.y(), 0.0});
+  return conav::report::scene_svg(scene);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "conav/v1/conav.grpc.pb.h"
 #include "server/core/geometry/scenario.h"
+#include "server/core/sim/study_params.h"
 
 namespace conav::mock {
 
@@ -28,17 +29,18 @@ struct MockResult {
 };
 
 struct MockOptions {
-  double dt_s = 0.02;          ///< Simulated step; k_f dt must stay below 1.
-  double time_limit_s = 90.0;  ///< Simulated.
-  double robot_radius_m = 0.2;
+  sim::SimParams sim;  ///< Step, time limit and robot radius: the study's by default.
   std::uint32_t seed = 1;
   std::uint32_t nodes = 0;  ///< 0: the server's default.
 };
 
-/// Creates a session on `scenario` and drives it to the goal: a virtual agreeable pilot
-/// (u_ref' = F, seed eq. (10); it engages along u_cbf when its command is zero, since F = 0
-/// there) on the Pilot stream, a simulated point robot (x' = the drive command's velocity) on
-/// the Robot stream. Never throws: failures are in the result.
+/// Creates a session on `scenario` and drives it to the goal: the study's virtual agreeable
+/// pilot (sim::VirtualPilot, u_ref' = F, seed eq. (10)) on the Pilot stream, fed the guidance
+/// output each reply carries, and a simulated point robot on the Robot stream that moves with
+/// the drive command it is given (the pilot's latest command, relayed by the server) and
+/// reports its pose before the next command. So its metrics mean what conav-sim's do; the
+/// robot acts on each command one step after the pilot gave it, as a real robot would, where
+/// the study's robot acts on it at once. Never throws: failures are in the result.
 MockResult run_mock_session(v1::CoNav::Stub& stub, const geometry::Scenario& scenario,
                             const MockOptions& options, bool record);
 

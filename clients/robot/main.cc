@@ -12,8 +12,11 @@
 
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
+#include "clients/common/percentiles.h"
+#include "clients/common/session_stream_loop.h"
 #include "devices/dds/dds_robot_base.h"
 #include "devices/sim/sim_robot_base.h"
+#include "proto/convert/geometry_wire.h"
 #include "server/config/pose_text.h"
 
 namespace {
@@ -86,8 +89,7 @@ int main(int argc, char** argv) {
     conav::v1::SessionInfo info;
     const grpc::Status s = stub->GetSession(&ctx, req, &info);
     if (!s.ok()) throw std::runtime_error(conav::clients::describe(s));
-    origin = origin_text.empty() ? conav::geometry::Pose2{info.start().x_m(), info.start().y_m(),
-                                                          info.start().theta_rad()}
+    origin = origin_text.empty() ? conav::convert::from_proto(info.start())
                                  : conav::config::parse_pose_text(origin_text);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-robot: error: %s\n", e.what());
@@ -137,15 +139,12 @@ int main(int argc, char** argv) {
     base.command_twist(0.0, 0.0);
   });
 
-  auto backoff = std::chrono::milliseconds(100);
   std::uint64_t seq = 0;
   std::vector<double> round_trips_us;
-  while (!g_stop) {
-    if (!conav::clients::wait_for_link(*channel, g_stop)) break;
-    auto stub = conav::v1::CoNav::NewStub(channel);
-    grpc::ClientContext ctx;
-    conav::clients::authorize(ctx, session, token);
-    auto stream = stub->Robot(&ctx);
+  const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {
+    return stub.Robot(&ctx);
+  };
+  const auto stream_odometry = [&](auto& stream) {
     bool streamed = false;
     auto next = Clock::now();
     while (!g_stop) {
@@ -153,34 +152,27 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_until(next);
       const auto odom = base.latest_odometry();
       if (!odom) continue;  // No odometry yet (a DDS base not heard from): nothing to report.
-      const conav::geometry::Pose2 p = conav::clients::odom_to_map(origin, odom->pose);
       conav::v1::RobotState state;
       state.set_seq(++seq);
-      state.mutable_pose()->set_x_m(p.x);
-      state.mutable_pose()->set_y_m(p.y);
-      state.mutable_pose()->set_theta_rad(p.theta);
+      *state.mutable_pose() =
+          conav::convert::to_proto(conav::clients::odom_to_map(origin, odom->pose));
       state.set_speed_mps(odom->speed_mps);
       state.set_yaw_rate_radps(odom->yaw_rate_radps);
       conav::v1::DriveCommand cmd;
       const auto sent = Clock::now();
-      if (!stream->Write(state) || !stream->Read(&cmd)) break;
+      if (!stream.Write(state) || !stream.Read(&cmd)) break;
       // Odometry in -> drive command back: the robot's side of the chain.
       round_trips_us.push_back(
           std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
       streamed = true;
-      backoff = std::chrono::milliseconds(100);
       const std::lock_guard lock(deadman_mutex);
       deadman.on_command(cmd.rejected() ? 0.0 : cmd.speed_mps(),
                          cmd.rejected() ? 0.0 : cmd.yaw_rate_radps(), Clock::now());
     }
-    ctx.TryCancel();
-    const grpc::Status s = stream->Finish();
-    if (g_stop) break;
-    std::fprintf(stderr, "conav-robot: stream ended (%s); reconnecting in %lld ms\n",
-                 conav::clients::describe(s).c_str(), static_cast<long long>(backoff.count()));
-    std::this_thread::sleep_for(backoff);
-    if (!streamed) backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
-  }
+    return streamed;
+  };
+  conav::clients::run_session_stream(channel, {session, token}, g_stop, "conav-robot", open,
+                                     stream_odometry);
   base_loop.join();
   std::printf("conav-robot: odometry -> drive command %s\n",
               conav::clients::latency_summary(std::move(round_trips_us)).c_str());

@@ -11,6 +11,8 @@
 
 #include "clients/common/client_logic.h"
 #include "clients/common/connection.h"
+#include "clients/common/percentiles.h"
+#include "clients/common/session_stream_loop.h"
 #include "devices/dds/dds_haptic_device.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
@@ -128,15 +130,12 @@ int main(int argc, char** argv) {
     device.command_force(Eigen::Vector3d::Zero());
   });
 
-  int code = 0;
-  auto backoff = std::chrono::milliseconds(100);
   std::uint64_t seq = 0;
-  while (!g_stop) {
-    if (!conav::clients::wait_for_link(*channel, g_stop)) break;
-    auto stub = conav::v1::CoNav::NewStub(channel);
-    grpc::ClientContext ctx;
-    conav::clients::authorize(ctx, session, token);
-    auto stream = stub->Pilot(&ctx);
+  const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {
+    return stub.Pilot(&ctx);
+  };
+  const auto stream_commands = [&](auto& stream) {
+    bool streamed = false;
     auto next = Clock::now();
     while (!g_stop) {
       next += std::chrono::microseconds(1'000'000 / rate_hz);
@@ -150,8 +149,8 @@ int main(int argc, char** argv) {
       cmd.set_speed_mps(c.speed_mps);
       cmd.set_yaw_rate_radps(c.yaw_rate_radps);
       conav::v1::GuidanceReply reply;
-      if (!stream->Write(cmd) || !stream->Read(&reply)) break;
-      backoff = std::chrono::milliseconds(100);
+      if (!stream.Write(cmd) || !stream.Read(&reply)) break;
+      streamed = true;
       {
         const std::lock_guard lock(reply_mutex);
         last_reply = Clock::now();
@@ -165,14 +164,10 @@ int main(int argc, char** argv) {
         g_stop = true;
       }
     }
-    ctx.TryCancel();
-    const grpc::Status s = stream->Finish();
-    if (g_stop) break;
-    std::fprintf(stderr, "conav-station: stream ended (%s); reconnecting in %lld ms\n",
-                 conav::clients::describe(s).c_str(), static_cast<long long>(backoff.count()));
-    std::this_thread::sleep_for(backoff);
-    backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
-  }
+    return streamed;
+  };
+  conav::clients::run_session_stream(channel, {session, token}, g_stop, "conav-station", open,
+                                     stream_commands);
   render.join();
   std::printf("conav-station: stylus sample -> force rendered %s\n",
               conav::clients::latency_summary(std::move(chain_us)).c_str());
@@ -184,5 +179,5 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(n.accepted), static_cast<unsigned long long>(n.malformed),
         static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.stale));
   }
-  return code;
+  return 0;
 }

@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "conav-server: error: cannot listen on %s\n", config.listen.c_str());
     return 2;
   }
+  // The whole server ("") and the API by name, as load balancers and Kubernetes ask for it.
+  if (auto* health = server->GetHealthCheckService()) {
+    health->SetServingStatus(conav::v1::CoNav::service_full_name(), true);
+  }
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
   // One line for people and scripts: the address actually bound.
   std::printf("conav-server: listening on %s:%d\n", host.c_str(), port);

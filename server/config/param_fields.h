@@ -15,8 +15,8 @@ namespace conav::config {
 /// reference to each field (double, std::size_t, std::uint32_t, int or bool). Units are in
 /// the key names.
 
-using planning::visit_planner_params;
 using guidance::visit_guidance_params;
+using planning::visit_planner_params;
 
 template <class P, class F>
 void visit_arena_params(P& p, F&& f) {

@@ -1,6 +1,7 @@
 # What conav shows people and scripts: SVG figures and JSON exports of plans.
 add_library(conav_report
   plan_svg.cc
+  scene_svg.cc
   study_json.cc
   svg_canvas.cc
   trial_svg.cc

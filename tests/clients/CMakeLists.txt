@@ -1,3 +1,4 @@
 conav_add_test(conav_clients_test
-  SOURCES client_logic_test.cc sim_devices_test.cc
-  LIBS conav::client_common conav::devices_sim)
+  SOURCES client_logic_test.cc mock_session_test.cc session_stream_loop_test.cc
+          sim_devices_test.cc
+  LIBS conav::client_common conav_mock_session conav::devices_sim conav::service)

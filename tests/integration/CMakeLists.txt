@@ -1,14 +1,16 @@
 # Tests that run conav's executables as real processes.
 conav_add_test(conav_integration_test
   SOURCES conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc process.cc
-  LIBS conav::test_support conav::config nlohmann_json::nlohmann_json)
-add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-robot
+  LIBS conav::test_support conav::config nlohmann_json::nlohmann_json
+  LOCK conav_processes)
+add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot
                  conav-station conav-sim-haptic conav-sim-robot)
 target_compile_definitions(conav_integration_test PRIVATE
   CONAV_SIM_PATH="$<TARGET_FILE:conav-sim>"
   CONAV_SERVER_PATH="$<TARGET_FILE:conav-server>"
   CONAV_CTL_PATH="$<TARGET_FILE:conav-ctl>"
   CONAV_MOCK_PATH="$<TARGET_FILE:conav-mock>"
+  CONAV_LOAD_PATH="$<TARGET_FILE:conav-load>"
   CONAV_ROBOT_PATH="$<TARGET_FILE:conav-robot>"
   CONAV_STATION_PATH="$<TARGET_FILE:conav-station>"
   CONAV_SIM_HAPTIC_PATH="$<TARGET_FILE:conav-sim-haptic>"

@@ -1,6 +1,8 @@
 // conav-server, conav-ctl and conav-mock as real processes over loopback.
 #include <signal.h>
 
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@ using ::testing::HasSubstr;
 const std::string kServer = CONAV_SERVER_PATH;
 const std::string kCtl = CONAV_CTL_PATH;
 const std::string kMock = CONAV_MOCK_PATH;
+const std::string kLoad = CONAV_LOAD_PATH;
 
 class ServerProcessTest : public ::testing::Test {
  protected:
@@ -48,6 +51,10 @@ TEST_F(ServerProcessTest, EightMockSessionsReachTheGoalWithoutCollision) {
 
 TEST_F(ServerProcessTest, CtlCreatesListsWatchesAndClosesSessions) {
   EXPECT_THAT(run_process(ctl("health")).out, HasSubstr("SERVING"));
+  EXPECT_THAT(run_process(ctl("health --service conav.v1.CoNav")).out, HasSubstr("SERVING"));
+  const ProcessResult unknown = run_process(ctl("health --service no.such.Service"));
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("NOT_FOUND"));
   const ProcessResult created = run_process(ctl("--json create-session --scenario trap --seed 3"));
   ASSERT_EQ(created.exit_code, 0) << created.err;
   const json c = json::parse(created.out);
@@ -69,6 +76,44 @@ TEST_F(ServerProcessTest, CtlCreatesListsWatchesAndClosesSessions) {
   const ProcessResult bad = run_process(ctl("create-session --start 3,5.2,0"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("INVALID_ARGUMENT"));
+}
+
+TEST_F(ServerProcessTest, LoadAlternatesServerAndEchoRoundsAndReportsTheirMedians) {
+  const ProcessResult r = run_process(kLoad + " --server " + address_ +
+                                      " --sessions 2 --rate-hz 200 --duration-s 0.3 --rounds 3 "
+                                      "--json");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["rounds"], 3);
+  for (const char* key :
+       {"round_p50_us", "round_p99_us", "round_echo_p50_us", "round_echo_p99_us"}) {
+    ASSERT_EQ(j[key].size(), 3u) << key;
+  }
+  // Today's keys are the medians over the rounds.
+  std::vector<double> p99 = j["round_p99_us"].get<std::vector<double>>();
+  std::sort(p99.begin(), p99.end());
+  EXPECT_DOUBLE_EQ(j["p99_us"].get<double>(), p99[1]);
+  std::vector<double> echo = j["round_echo_p99_us"].get<std::vector<double>>();
+  std::sort(echo.begin(), echo.end());
+  EXPECT_DOUBLE_EQ(j["p99_ratio"].get<double>(), p99[1] / echo[1]);
+  EXPECT_EQ(j["total_received"], j["total_sent"]);
+  EXPECT_EQ(j["total_sent"], 3 * 2 * 60);
+
+  // An echo server started on its own, and a run without any.
+  ChildProcess echo_server({kLoad, "serve-echo", "--listen", "127.0.0.1:0"});
+  const std::string line = echo_server.read_line();
+  ASSERT_THAT(line, HasSubstr("echo listening on 127.0.0.1:"));
+  const std::string echo_address = line.substr(line.rfind(' ') + 1);
+  const ProcessResult with = run_process(kLoad + " --server " + address_ + " --echo-server " +
+                                         echo_address + " --duration-s 0.2 --json");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_GT(json::parse(with.out)["echo_received"].get<double>(), 0);
+  echo_server.signal(SIGTERM);
+  EXPECT_EQ(echo_server.wait(5000), 0);
+  const ProcessResult none =
+      run_process(kLoad + " --server " + address_ + " --no-echo --duration-s 0.2 --json");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_FALSE(json::parse(none.out).contains("p99_ratio"));
 }
 
 TEST(ServerProcessErrorsTest, ClientsExplainAMissingServer) {

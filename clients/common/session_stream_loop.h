@@ -1,0 +1,73 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <grpcpp/grpcpp.h>
+
+#include "clients/common/connection.h"
+#include "conav/v1/conav.grpc.pb.h"
+
+namespace conav::clients {
+
+/// The one rule by which device clients ask for their session's stream again: 100 ms after a
+/// stream ends; after every attempt that carried nothing (the server refused it, or the link
+/// broke at once), twice the last wait, up to 2 s; back to 100 ms once a stream has carried
+/// messages. It sits on top of gRPC's own reconnect backoff for the TCP link (kept between
+/// 100 ms and 1 s by connect()): this one paces how often a refused stream is asked again, so
+/// a robot is back within 100 ms of a blip and a refused one does not hammer the server.
+class Backoff {
+ public:
+  static constexpr std::chrono::milliseconds kFirst{100};
+  static constexpr std::chrono::milliseconds kMax{2000};
+
+  /// The wait before the next attempt, given whether the last one streamed.
+  std::chrono::milliseconds next(bool streamed) {
+    if (streamed) wait_ = kFirst;
+    const std::chrono::milliseconds now = wait_;
+    wait_ = std::min(wait_ * 2, kMax);
+    return now;
+  }
+
+ private:
+  std::chrono::milliseconds wait_ = kFirst;
+};
+
+/// Sleeps `d`, or less when `stop` turns true (checked every 20 ms).
+void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>& stop);
+
+/// A session's credentials as a device client holds them.
+struct SessionLogin {
+  std::string session_id;
+  std::string token;
+};
+
+/// The device clients' loop: until `stop`, wait for the link, open the session's stream with
+/// its credentials (`open(stub, ctx)` returns the stream), run `body(stream)` until the stream
+/// breaks or `stop` (it returns whether the stream carried anything), end the stream, say why
+/// on stderr, back off (Backoff) and resume the same session.
+template <class Open, class Body>
+void run_session_stream(const std::shared_ptr<grpc::Channel>& channel, const SessionLogin& login,
+                        const std::atomic<bool>& stop, const char* program, Open open, Body body) {
+  Backoff backoff;
+  while (!stop) {
+    if (!wait_for_link(*channel, stop)) return;
+    auto stub = v1::CoNav::NewStub(channel);
+    grpc::ClientContext ctx;
+    authorize(ctx, login.session_id, login.token);
+    auto stream = open(*stub, ctx);
+    const bool streamed = body(*stream);
+    ctx.TryCancel();
+    const grpc::Status status = stream->Finish();
+    if (stop) return;
+    const std::chrono::milliseconds wait = backoff.next(streamed);
+    std::fprintf(stderr, "%s: stream ended (%s); reconnecting in %lld ms\n", program,
+                 describe(status).c_str(), static_cast<long long>(wait.count()));
+    sleep_unless_stopped(wait, stop);
+  }
+}
+
+}  // namespace conav::clients

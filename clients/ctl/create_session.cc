@@ -1,0 +1,80 @@
+#include <cstdio>
+#include <iostream>
+
+#include "clients/ctl/ctl.h"
+#include "proto/convert/geometry_wire.h"
+#include "server/config/map_yaml.h"
+#include "server/config/pose_text.h"
+#include "server/core/geometry/scenario.h"
+
+namespace conav::ctl {
+namespace {
+
+struct Options {
+  std::string scenario = "default", map_file, start, goal;
+  std::uint32_t seed = 0, nodes = 0;
+  bool forward_turn = false;
+};
+
+/// Uploads the map file; returns its id, and the file's start and goal where it has them.
+std::string upload(Ctl& ctl, const Options& o, geometry::Pose2& start, geometry::Pose2& goal) {
+  const config::MapDocument doc = config::load_map_file(o.map_file);
+  if (!doc.start && o.start.empty()) throw Failure(o.map_file + " has no start: pass --start");
+  if (!doc.goal && o.goal.empty()) throw Failure(o.map_file + " has no goal: pass --goal");
+  v1::UploadMapRequest up;
+  *up.mutable_map() = convert::to_proto(doc.map, doc.name);
+  grpc::ClientContext ctx;
+  v1::MapInfo info;
+  check(ctl.stub->UploadMap(&ctx, up, &info));
+  if (doc.start) start = *doc.start;
+  if (doc.goal) goal = *doc.goal;
+  return info.map_id();
+}
+
+int run(Ctl& ctl, const Options& o) {
+  v1::CreateSessionRequest req;
+  geometry::Pose2 start, goal;
+  if (!o.map_file.empty()) {
+    req.set_map_id(upload(ctl, o, start, goal));
+  } else {
+    const geometry::Scenario sc = geometry::builtin_scenario(o.scenario);
+    req.set_map_id(o.scenario);
+    start = sc.start;
+    goal = sc.goal;
+  }
+  if (!o.start.empty()) start = config::parse_pose_text(o.start);
+  if (!o.goal.empty()) goal = config::parse_pose_text(o.goal);
+  *req.mutable_start() = convert::to_proto(start);
+  *req.mutable_goal() = convert::to_proto(goal);
+  if (o.seed != 0) req.mutable_planner()->set_seed(o.seed);
+  if (o.nodes != 0) req.mutable_planner()->set_max_nodes(o.nodes);
+  if (o.forward_turn) req.mutable_guidance()->set_turn_toward_safe_velocity(true);
+  grpc::ClientContext ctx;
+  v1::CreateSessionResponse resp;
+  check(ctl.stub->CreateSession(&ctx, req, &resp));
+  if (ctl.json) {
+    std::cout << to_json(resp) << '\n';
+  } else {
+    std::printf("session %s\ntoken   %s\n", resp.session_id().c_str(), resp.token().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_create_session(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand("create-session", "Create a session (planning starts)");
+  c->add_option("--scenario", o->scenario, "Built-in map: default, trap")->capture_default_str();
+  c->add_option("--map", o->map_file, "Upload this map file (YAML) and use it")
+      ->check(CLI::ExistingFile);
+  c->add_option("--start", o->start, "Start pose x,y,theta; default: the scenario's");
+  c->add_option("--goal", o->goal, "Goal pose x,y,theta; default: the scenario's");
+  c->add_option("--seed", o->seed, "Planner seed");
+  c->add_option("--nodes", o->nodes, "Tree size");
+  c->add_flag("--turn-toward-safe-velocity", o->forward_turn,
+              "Haptic turn cue toward u_cbf (for forward-only stations)");
+  return {c, [o](Ctl& ctl) { return run(ctl, *o); }};
+}
+
+}  // namespace conav::ctl

@@ -1,0 +1,87 @@
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "clients/ctl/ctl.h"
+#include "proto/convert/geometry_wire.h"
+#include "server/report/scene_svg.h"
+#include "server/report/svg_canvas.h"
+
+namespace conav::ctl {
+namespace {
+
+struct Options {
+  std::string id, svg;
+  std::size_t count = 0;
+  bool until_goal = false;
+};
+
+/// The session's map, path and the robot's track as a figure.
+void draw(Ctl& ctl, const std::string& map_id, const report::Scene& seen, const std::string& file) {
+  grpc::ClientContext ctx;
+  v1::ListMapsResponse maps;
+  check(ctl.stub->ListMaps(&ctx, {}, &maps));
+  for (const auto& m : maps.maps()) {
+    if (m.map_id() != map_id) continue;
+    report::Scene scene = seen;
+    scene.map = convert::from_proto(m.map());
+    report::write_file(file, report::scene_svg(scene));
+    return;
+  }
+  throw Failure("map '" + map_id + "' is not listed; no figure drawn");
+}
+
+int run(Ctl& ctl, const Options& o) {
+  grpc::ClientContext ctx;
+  v1::WatchRequest req;
+  req.set_session_id(o.id);
+  auto reader = ctl.stub->Watch(&ctx, req);
+  v1::SessionSnapshot snap;
+  std::size_t seen = 0;
+  report::Scene scene;
+  std::string map_id;
+  bool done = false;
+  while (!done && (o.count == 0 || seen < o.count) && reader->Read(&snap)) {
+    ++seen;
+    scene.track.push_back(convert::from_proto(snap.info().robot_pose()));
+    map_id = snap.info().map_id();
+    if (snap.path_size() > 0) {
+      scene.path.clear();
+      for (const auto& p : snap.path()) scene.path.push_back(convert::from_proto(p));
+    }
+    done = o.until_goal && snap.info().state() == v1::SESSION_STATE_AT_GOAL;
+    if (ctl.json) {
+      std::cout << to_json(snap) << std::endl;
+    } else {
+      std::printf("%s  |F| %.2f N  u_ref (%.2f, %.2f)", state_name(snap.info().state()),
+                  std::hypot(snap.force_n().x(), snap.force_n().y()), snap.u_ref_mps().x(),
+                  snap.u_ref_mps().y());
+      for (const auto& e : snap.events()) std::printf("  [%s]", e.c_str());
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+  }
+  if ((o.count != 0 && seen >= o.count) || done) ctx.TryCancel();
+  const grpc::Status s = reader->Finish();
+  if (!s.ok() && s.error_code() != grpc::StatusCode::CANCELLED) check(s);
+  if (!o.svg.empty()) {
+    if (!scene.track.empty()) scene.start = scene.track.front().position();
+    if (!scene.path.empty()) scene.goal = scene.path.back().position();
+    draw(ctl, map_id, scene, o.svg);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_watch(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* w = app.add_subcommand("watch", "Stream a session's snapshots (Ctrl-C to stop)");
+  w->add_option("id", o->id, "Session id")->required();
+  w->add_option("--count", o->count, "Stop after this many snapshots (0: never)");
+  w->add_flag("--until-goal", o->until_goal, "Stop once the session is at its goal");
+  w->add_option("--svg", o->svg, "At the end, draw the map, path and robot's track here");
+  return {w, [o](Ctl& ctl) { return run(ctl, *o); }};
+}
+
+}  // namespace conav::ctl

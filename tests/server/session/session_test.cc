@@ -1,0 +1,104 @@
+#include "server/session/session.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "server/core/planning/plan_tree.h"
+#include "tests/support/allocation_counter.h"
+
+namespace conav::session {
+namespace {
+
+using Dynamic = std::vector<std::pair<std::uint32_t, guidance::MovingCircle>>;
+
+/// A ready session on the default scenario (an 800-node tree).
+struct Ready {
+  ManualClock clock;
+  geometry::Scenario scenario = geometry::builtin_scenario("default");
+  Session::Settings settings;
+  std::unique_ptr<Session> session;
+
+  Ready() {
+    planning::silence_planner_info_logs();
+    settings.planner.max_nodes = 800;
+    session = std::make_unique<Session>("s1-abcd", "token", "default", scenario, settings, clock);
+    auto outcome = std::make_shared<TreeOutcome>();
+    const planning::PlanResult r = planning::plan_tree(scenario, settings.planner);
+    outcome->tree = r.tree;
+    outcome->solved = r.status == planning::PlanStatus::kSolved;
+    session->on_tree(outcome, false);
+  }
+};
+
+Dynamic far_obstacles(std::size_t n) {
+  Dynamic d;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 10.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    d.push_back({static_cast<std::uint32_t>(i), {{u(rng), 12.0 + u(rng)}, 0.2, {0.1, 0}}});
+  }
+  return d;
+}
+
+TEST(SessionTest, GuidanceAllocatesNothingWithAThousandDynamicObstacles) {
+  Ready r;
+  ASSERT_EQ(r.session->info().state, SessionState::kReady);
+  r.session->set_obstacles(far_obstacles(1000));  // Grows the CBF's buffers here.
+  PilotInput in;
+  in.planar = true;
+  in.velocity_mps = {0.3, 0.05};
+  r.session->guide(in);  // Warm up.
+  testing::start_counting_allocations();
+  for (int k = 0; k < 500; ++k) {
+    const PilotResult res = r.session->guide(in);
+    ASSERT_FALSE(res.planning);
+  }
+  EXPECT_EQ(testing::stop_counting_allocations(), 0);
+  // Set before the tree is ready, too: on_tree sizes for them.
+  Ready late;
+  late.session->set_obstacles(far_obstacles(1000));
+  auto outcome = std::make_shared<TreeOutcome>();
+  outcome->tree = planning::plan_tree(late.scenario, late.settings.planner).tree;
+  outcome->solved = true;
+  late.session->on_tree(outcome, false);
+  late.session->guide(in);
+  testing::start_counting_allocations();
+  for (int k = 0; k < 100; ++k) late.session->guide(in);
+  EXPECT_EQ(testing::stop_counting_allocations(), 0);
+}
+
+TEST(SessionTest, EventsReachTheSnapshotOnce) {
+  Ready r;
+  Snapshot s = r.session->snapshot();
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].kind, SessionEvent::Kind::kReady);
+  EXPECT_TRUE(r.session->snapshot().events.empty());
+  // Far from the path (more than d_max): a new path, reported with its id.
+  r.session->drive({{5.0, 1.5, 0.0}, 0, 0});
+  PilotInput in;
+  in.planar = true;
+  in.velocity_mps = {0.2, 0};
+  const PilotResult res = r.session->guide(in);
+  ASSERT_TRUE(res.out.new_path);
+  s = r.session->snapshot();
+  ASSERT_FALSE(s.events.empty());
+  EXPECT_EQ(s.events.back().kind, SessionEvent::Kind::kNewPath);
+  EXPECT_EQ(s.events.back().path_id, res.out.path_id);
+}
+
+TEST(SessionTest, APlanarCommandTurnsTheRobotWithTheDefaultHeadingGain) {
+  Ready r;
+  PilotInput in;
+  in.planar = true;
+  in.velocity_mps = {0.0, 0.5};  // North, the robot faces east: 90 degrees to turn.
+  r.session->guide(in);
+  const DriveResult d = r.session->drive({{1.0, 5.0, 0.0}, 0, 0});
+  EXPECT_FALSE(d.pilot_stale);
+  EXPECT_NEAR(d.yaw_rate_radps, Session::Settings{}.heading_gain_1ps * M_PI / 2, 1e-12);
+  r.clock.advance(std::chrono::milliseconds(250));  // Past the 0.2 s pilot timeout.
+  EXPECT_TRUE(r.session->drive({{1.0, 5.0, 0.0}, 0, 0}).pilot_stale);
+}
+
+}  // namespace
+}  // namespace conav::session
