@@ -32,7 +32,9 @@ export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds.xml"
 session_json=$("$bin/conav-ctl" --server "$address" --json create-session --turn-toward-safe-velocity)
 session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
 token=$(sed -E 's/.*"token":"([^"]+)".*/\1/' <<<"$session_json")
-"$bin/conav-ctl" --server "$address" watch "$session_id" --until-goal --svg out/system.svg > /dev/null &
+watch_token=$(sed -E 's/.*"watch_token":"([^"]+)".*/\1/' <<<"$session_json")
+"$bin/conav-ctl" --server "$address" watch "$session_id" --token "$watch_token" --until-goal \
+  --svg out/system.svg > /dev/null &
 watch_pid=$!
 "$bin/conav-sim-robot" > out/sim-robot.log &
 sim_robot_pid=$!
@@ -53,7 +55,7 @@ haptic_pid=$!
 system_status=0
 wait "$station_pid" || system_status=$?
 cat out/station.log
-"$bin/conav-ctl" --server "$address" get "$session_id"
+"$bin/conav-ctl" --server "$address" get "$session_id" --token "$watch_token"
 kill -TERM "$haptic_pid" "$robot_pid" 2>/dev/null || true
 wait "$haptic_pid" "$robot_pid" || true
 kill -TERM "$sim_robot_pid" 2>/dev/null || true

@@ -4,12 +4,27 @@
 listen: 127.0.0.1:50051          # gRPC; port 0 picks a free port (printed at start).
 metrics_listen: 127.0.0.1:9464   # Prometheus text at /metrics; empty for none.
 log_level: info                  # trace, debug, info, warn, error.
+# Off a loopback address the server serves only over TLS and with API keys, unless this says
+# true (a trusted network behind its own protection). It says why in one line when it refuses.
+insecure: false
+
+tls:                             # PEM files; all empty: plaintext (loopback only, see above).
+  cert: ""                       # The server's certificate chain.
+  key: ""                        # Its private key.
+  client_ca: ""                  # Set: clients must present a certificate from this CA (mTLS).
+
+auth:
+  api_keys_file: ""              # One "NAME ROLE KEY" line per key (ROLE admin or operator);
+                                 # empty: server-wide calls need no key (loopback only).
+  trusted_proxies: []            # Peers whose x-forwarded-for names the real client (for the
+                                 # throttle on repeated authentication failures).
 
 server:
   planner_threads: 1             # Trees grow here, never on a stream's thread.
   pilot_timeout_s: 0.2           # Pilot silent this long: the robot is told zero twist.
   max_sessions: 256
   max_tree_nodes: 50000          # The most a session may ask for.
+  max_maps_per_key: 100          # Uploaded maps one API key may hold (DeleteMap frees them).
 
 planner:                         # Defaults for every session (keys as in deploy/study.yaml).
   k_phi: 1.2
@@ -47,3 +62,4 @@ guidance:
   k_v: 1
   k_omega: 1
   turn_toward_safe_velocity: false  # true: F_omega toward u_cbf (forward-only stations).
+  max_force_n: 25                # Replies carry at most this force (N); the study never bounds it.

@@ -66,3 +66,4 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   k_v: 1                    # Haptic split gains (seed §IV-B).
   k_omega: 1
   turn_toward_safe_velocity: false  # The seed's F_omega; true turns toward u_cbf instead.
+  max_force_n: 25                # Replies carry at most this force (N); the study never bounds it.

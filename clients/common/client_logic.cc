@@ -28,11 +28,15 @@ StylusMapping::Command StylusMapping::to_command(const Eigen::Vector3d& p) const
 
 Eigen::Vector3d StylusMapping::to_stylus_force(double force_linear_n,
                                                double force_angular_n) const {
-  if (!std::isfinite(force_linear_n) || !std::isfinite(force_angular_n))
+  if (!std::isfinite(force_linear_n) || !std::isfinite(force_angular_n)) {
     return Eigen::Vector3d::Zero();
-  Eigen::Vector3d f(force_gain * force_linear_n, force_gain * force_angular_n, 0.0);
+  }
+  const double v = std::clamp(force_linear_n, -guidance_max_force_n, guidance_max_force_n);
+  const double w = std::clamp(force_angular_n, -guidance_max_force_n, guidance_max_force_n);
+  Eigen::Vector3d f(force_gain * v, force_gain * w, 0.0);
   const double n = f.norm();
-  if (n > max_force_n) f *= max_force_n / n;
+  if (!std::isfinite(n)) return Eigen::Vector3d::Zero();  // A gain that overflows.
+  if (n > max_device_force_n) f *= max_device_force_n / n;
   return f;
 }
 

@@ -1,5 +1,7 @@
 #include "clients/common/connection.h"
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -7,19 +9,60 @@
 
 namespace conav::clients {
 
-std::shared_ptr<grpc::Channel> connect(const std::string& address,
+namespace {
+
+std::string read_pem(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(std::string("cannot read the ") + what + " file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::shared_ptr<grpc::Channel> connect(const ConnectionOptions& o,
                                        std::chrono::milliseconds timeout) {
+  if (o.tls_ca.empty() && (!o.tls_cert.empty() || !o.tls_key.empty())) {
+    throw std::runtime_error("--tls-cert and --tls-key need --tls-ca (TLS first)");
+  }
+  if (o.tls_cert.empty() != o.tls_key.empty()) {
+    throw std::runtime_error("--tls-cert and --tls-key go together");
+  }
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (!o.tls_ca.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = read_pem(o.tls_ca, "--tls-ca");
+    if (!o.tls_cert.empty()) {
+      ssl.pem_cert_chain = read_pem(o.tls_cert, "--tls-cert");
+      ssl.pem_private_key = read_pem(o.tls_key, "--tls-key");
+    }
+    credentials = grpc::SslCredentials(ssl);
+  }
   // gRPC's own reconnect backoff starts at 1 s and grows past a minute; a robot or station
   // must be back within a second of its link, so keep it short.
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
-  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  auto channel = grpc::CreateCustomChannel(o.server, credentials, args);
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + timeout)) {
-    throw std::runtime_error("no conav-server answers at " + address + " (is it running?)");
+    throw std::runtime_error("no conav-server answers at " + o.server +
+                             (o.tls_ca.empty() ? " (is it running? does it want TLS?)"
+                                               : " over TLS (is it running? is --tls-ca its CA?)"));
   }
   return channel;
+}
+
+std::shared_ptr<grpc::Channel> connect(const std::string& address,
+                                       std::chrono::milliseconds timeout) {
+  ConnectionOptions o;
+  o.server = address;
+  return connect(o, timeout);
+}
+
+void add_api_key(grpc::ClientContext& ctx, const std::string& api_key) {
+  if (!api_key.empty()) ctx.AddMetadata("x-conav-api-key", api_key);
 }
 
 bool wait_for_link(grpc::Channel& channel, const std::atomic<bool>& stop) {

@@ -24,6 +24,7 @@ std::string upload(Ctl& ctl, const Options& o, geometry::Pose2& start, geometry:
   v1::UploadMapRequest up;
   *up.mutable_map() = convert::to_proto(doc.map, doc.name);
   grpc::ClientContext ctx;
+  ctl.server_call(ctx);
   v1::MapInfo info;
   check(ctl.stub->UploadMap(&ctx, up, &info));
   if (doc.start) start = *doc.start;
@@ -50,12 +51,14 @@ int run(Ctl& ctl, const Options& o) {
   if (o.nodes != 0) req.mutable_planner()->set_max_nodes(o.nodes);
   if (o.forward_turn) req.mutable_guidance()->set_turn_toward_safe_velocity(true);
   grpc::ClientContext ctx;
+  ctl.server_call(ctx);
   v1::CreateSessionResponse resp;
   check(ctl.stub->CreateSession(&ctx, req, &resp));
   if (ctl.json) {
     std::cout << to_json(resp) << '\n';
   } else {
-    std::printf("session %s\ntoken   %s\n", resp.session_id().c_str(), resp.token().c_str());
+    std::printf("session %s\ntoken   %s\nwatch   %s\n", resp.session_id().c_str(),
+                resp.token().c_str(), resp.watch_token().c_str());
   }
   return 0;
 }

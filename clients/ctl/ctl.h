@@ -16,11 +16,18 @@
 
 namespace conav::ctl {
 
-/// What every subcommand gets: the server's channel and stub, and the output format.
+/// What every subcommand gets: the server's channel and stub, the API key, the output format.
 struct Ctl {
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<v1::CoNav::Stub> stub;
+  std::string api_key;
   bool json = false;
+
+  /// A server-wide call's context (the API key).
+  void server_call(grpc::ClientContext& ctx) const;
+  /// A call on session `id`: its token when given, else the API key.
+  void session_call(grpc::ClientContext& ctx, const std::string& id,
+                    const std::string& token) const;
 };
 
 /// Runs a parsed subcommand; returns the exit code.

@@ -7,6 +7,18 @@
 
 namespace conav::ctl {
 
+void Ctl::server_call(grpc::ClientContext& ctx) const { clients::add_api_key(ctx, api_key); }
+
+void Ctl::session_call(grpc::ClientContext& ctx, const std::string& id,
+                       const std::string& token) const {
+  if (token.empty()) {
+    ctx.AddMetadata("x-conav-session", id);
+    clients::add_api_key(ctx, api_key);
+  } else {
+    clients::authorize(ctx, id, token);
+  }
+}
+
 void check(const grpc::Status& s) {
   if (!s.ok()) throw Failure(clients::describe(s));
 }

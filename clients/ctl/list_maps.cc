@@ -4,22 +4,34 @@
 #include "clients/ctl/ctl.h"
 
 namespace conav::ctl {
+namespace {
+
+int run(Ctl& ctl) {
+  v1::ListMapsRequest req;
+  v1::ListMapsResponse all;
+  do {  // Every page.
+    grpc::ClientContext ctx;
+    ctl.server_call(ctx);
+    v1::ListMapsResponse page;
+    check(ctl.stub->ListMaps(&ctx, req, &page));
+    for (auto& m : *page.mutable_maps()) *all.add_maps() = std::move(m);
+    req.set_page_token(page.next_page_token());
+  } while (!req.page_token().empty());
+  if (ctl.json) {
+    std::cout << to_json(all) << '\n';
+  } else {
+    for (const auto& m : all.maps()) {
+      std::printf("%-10s %-12s %d obstacles\n", m.map_id().c_str(), m.map().name().c_str(),
+                  m.map().obstacles_size());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
 
 Command add_list_maps(CLI::App& app) {
-  return {app.add_subcommand("maps", "List maps"), [](Ctl& ctl) {
-            grpc::ClientContext ctx;
-            v1::ListMapsResponse resp;
-            check(ctl.stub->ListMaps(&ctx, {}, &resp));
-            if (ctl.json) {
-              std::cout << to_json(resp) << '\n';
-            } else {
-              for (const auto& m : resp.maps()) {
-                std::printf("%-10s %-12s %d obstacles\n", m.map_id().c_str(),
-                            m.map().name().c_str(), m.map().obstacles_size());
-              }
-            }
-            return 0;
-          }};
+  return {app.add_subcommand("maps", "List the maps the API key may use"), run};
 }
 
 }  // namespace conav::ctl

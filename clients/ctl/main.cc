@@ -11,9 +11,9 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-ctl: sessions and maps on a conav-server"};
-  std::string server = "127.0.0.1:50051";
+  conav::clients::ConnectionOptions connection;
   conav::ctl::Ctl ctl;
-  app.add_option("--server", server, "conav-server address host:port")->capture_default_str();
+  conav::clients::add_connection_flags(app, connection);
   app.add_flag("--json", ctl.json, "Print JSON");
   app.require_subcommand(1);
   std::map<const CLI::App*, conav::ctl::Run> runs;
@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
     return *code;
   }
   try {
-    ctl.channel = conav::clients::connect(server);
+    ctl.channel = conav::clients::connect(connection);
+    ctl.api_key = connection.api_key;
     ctl.stub = conav::v1::CoNav::NewStub(ctl.channel);
     return runs.at(app.get_subcommands().front())(ctl);
   } catch (const std::exception& e) {

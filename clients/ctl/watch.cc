@@ -11,28 +11,27 @@ namespace conav::ctl {
 namespace {
 
 struct Options {
-  std::string id, svg;
+  std::string id, token, svg;
   std::size_t count = 0;
   bool until_goal = false;
 };
 
 /// The session's map, path and the robot's track as a figure.
-void draw(Ctl& ctl, const std::string& map_id, const report::Scene& seen, const std::string& file) {
+void draw(Ctl& ctl, const Options& o, const std::string& map_id, const report::Scene& seen) {
   grpc::ClientContext ctx;
-  v1::ListMapsResponse maps;
-  check(ctl.stub->ListMaps(&ctx, {}, &maps));
-  for (const auto& m : maps.maps()) {
-    if (m.map_id() != map_id) continue;
-    report::Scene scene = seen;
-    scene.map = convert::from_proto(m.map());
-    report::write_file(file, report::scene_svg(scene));
-    return;
-  }
-  throw Failure("map '" + map_id + "' is not listed; no figure drawn");
+  ctl.session_call(ctx, o.id, o.token);
+  v1::GetMapRequest req;
+  req.set_map_id(map_id);
+  v1::MapInfo map;
+  check(ctl.stub->GetMap(&ctx, req, &map));
+  report::Scene scene = seen;
+  scene.map = convert::from_proto(map.map());
+  report::write_file(o.svg, report::scene_svg(scene));
 }
 
 int run(Ctl& ctl, const Options& o) {
   grpc::ClientContext ctx;
+  ctl.session_call(ctx, o.id, o.token);
   v1::WatchRequest req;
   req.set_session_id(o.id);
   auto reader = ctl.stub->Watch(&ctx, req);
@@ -67,7 +66,7 @@ int run(Ctl& ctl, const Options& o) {
   if (!o.svg.empty()) {
     if (!scene.track.empty()) scene.start = scene.track.front().position();
     if (!scene.path.empty()) scene.goal = scene.path.back().position();
-    draw(ctl, map_id, scene, o.svg);
+    draw(ctl, o, map_id, scene);
   }
   return 0;
 }
@@ -78,6 +77,7 @@ Command add_watch(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* w = app.add_subcommand("watch", "Stream a session's snapshots (Ctrl-C to stop)");
   w->add_option("id", o->id, "Session id")->required();
+  w->add_option("--token", o->token, "Its token or watch token (default: the API key)");
   w->add_option("--count", o->count, "Stop after this many snapshots (0: never)");
   w->add_flag("--until-goal", o->until_goal, "Stop once the session is at its goal");
   w->add_option("--svg", o->svg, "At the end, draw the map, path and robot's track here");

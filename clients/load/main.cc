@@ -28,7 +28,8 @@ using conav::clients::Percentiles;
 using conav::load::StreamStats;
 
 struct Settings {
-  std::string server = "127.0.0.1:50051", echo_server;
+  conav::clients::ConnectionOptions connection;
+  std::string echo_server;
   std::size_t sessions = 1, rounds = 1;
   double rate_hz = 1000.0, duration_s = 5.0;
   std::uint32_t plan_nodes = 0;
@@ -54,7 +55,8 @@ Round summarize(std::vector<StreamStats>& stats) {
   return r;
 }
 
-v1::CreateSessionResponse create(v1::CoNav::Stub& stub, std::uint32_t nodes, std::uint32_t seed) {
+v1::CreateSessionResponse create(v1::CoNav::Stub& stub, const std::string& api_key,
+                                 std::uint32_t nodes, std::uint32_t seed) {
   v1::CreateSessionRequest req;
   req.set_map_id("default");
   *req.mutable_start() = conav::convert::to_proto(conav::geometry::Pose2{1.0, 5.0, 0.0});
@@ -62,17 +64,18 @@ v1::CreateSessionResponse create(v1::CoNav::Stub& stub, std::uint32_t nodes, std
   if (nodes) req.mutable_planner()->set_max_nodes(nodes);
   req.mutable_planner()->set_seed(seed);
   grpc::ClientContext ctx;
+  conav::clients::add_api_key(ctx, api_key);
   v1::CreateSessionResponse resp;
   const grpc::Status s = stub.CreateSession(&ctx, req, &resp);
   if (!s.ok()) throw std::runtime_error(conav::clients::describe(s));
   return resp;
 }
 
-void wait_ready(v1::CoNav::Stub& stub, const std::string& id) {
+void wait_ready(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& s) {
   for (;;) {
     grpc::ClientContext ctx;
+    conav::clients::authorize(ctx, s.session_id(), s.watch_token());
     v1::GetSessionRequest req;
-    req.set_session_id(id);
     v1::SessionInfo info;
     if (!stub.GetSession(&ctx, req, &info).ok()) throw std::runtime_error("session vanished");
     if (info.state() == v1::SESSION_STATE_FAILED) throw std::runtime_error(info.failure());
@@ -92,23 +95,25 @@ void close(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& s) {
 /// stream as separate stations would have; optionally a big tree planned meanwhile.
 Round conav_round(const Settings& s, v1::CoNav::Stub& stub, double* plan_wait_s) {
   std::vector<v1::CreateSessionResponse> made;
-  for (std::size_t i = 0; i < s.sessions; ++i) made.push_back(create(stub, 0, 1));
-  for (const auto& m : made) wait_ready(stub, m.session_id());
+  for (std::size_t i = 0; i < s.sessions; ++i) {
+    made.push_back(create(stub, s.connection.api_key, 0, 1));
+  }
+  for (const auto& m : made) wait_ready(stub, m);
   std::vector<StreamStats> stats(s.sessions);
   std::vector<std::thread> threads;
   std::thread planner;
   if (plan_wait_s != nullptr) {
     planner = std::thread([&] {
       const auto t0 = std::chrono::steady_clock::now();
-      const auto big = create(stub, s.plan_nodes, 77);
-      wait_ready(stub, big.session_id());
+      const auto big = create(stub, s.connection.api_key, s.plan_nodes, 77);
+      wait_ready(stub, big);
       *plan_wait_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       close(stub, big);
     });
   }
   for (std::size_t i = 0; i < s.sessions; ++i) {
     threads.emplace_back([&, i] {
-      auto own = v1::CoNav::NewStub(conav::clients::connect(s.server));
+      auto own = v1::CoNav::NewStub(conav::clients::connect(s.connection));
       grpc::ClientContext ctx;
       conav::clients::authorize(ctx, made[i].session_id(), made[i].token());
       auto stream = own->Pilot(&ctx);
@@ -172,7 +177,7 @@ int serve_echo(const std::string& listen) {
 }
 
 int measure(const Settings& s) {
-  auto stub = v1::CoNav::NewStub(conav::clients::connect(s.server));
+  auto stub = v1::CoNav::NewStub(conav::clients::connect(s.connection));
   std::optional<conav::load::EchoProcess> own_echo;
   std::string echo_address = s.echo_server;
   if (!s.no_echo && echo_address.empty()) {
@@ -254,7 +259,7 @@ int measure(const Settings& s) {
 int main(int argc, char** argv) {
   CLI::App app{"conav-load: pilot-stream round trips under load, against a bare echo process"};
   Settings s;
-  app.add_option("--server", s.server, "conav-server address")->capture_default_str();
+  conav::clients::add_connection_flags(app, s.connection);
   app.add_option("--echo-server", s.echo_server,
                  "A running `conav-load serve-echo` to compare with; default: start one");
   app.add_flag("--no-echo", s.no_echo, "Measure the server only");

@@ -36,11 +36,12 @@ std::string figure(const conav::geometry::Scenario& s, const MockResult& r) {
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-mock: virtual pilots and simulated robots on a conav-server"};
-  std::string server = "127.0.0.1:50051", scenario_name = "default", svg;
+  std::string scenario_name = "default", svg;
+  conav::clients::ConnectionOptions connection;
   std::size_t sessions = 1;
   bool json = false;
   conav::mock::MockOptions options;
-  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  conav::clients::add_connection_flags(app, connection);
   app.add_option("--sessions", sessions, "Sessions at once")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{256}));
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
   std::shared_ptr<grpc::Channel> channel;
   try {
     scenario = conav::geometry::builtin_scenario(scenario_name);
-    channel = conav::clients::connect(server);
+    channel = conav::clients::connect(connection);
+    options.api_key = connection.api_key;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-mock: error: %s\n", e.what());
     return 2;

@@ -15,11 +15,11 @@ namespace conav::mock {
 namespace {
 
 /// Asks until planning is done; empty when the session is ready, else why it failed.
-std::string wait_until_planned(v1::CoNav::Stub& stub, const std::string& id) {
+std::string wait_until_planned(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& created) {
   for (;;) {
     grpc::ClientContext ctx;
+    clients::authorize(ctx, created.session_id(), created.watch_token());
     v1::GetSessionRequest get;
-    get.set_session_id(id);
     v1::SessionInfo info;
     const grpc::Status s = stub.GetSession(&ctx, get, &info);
     if (!s.ok()) return clients::describe(s);
@@ -44,6 +44,7 @@ MockResult run_mock_session(v1::CoNav::Stub& stub, const geometry::Scenario& sce
   v1::CreateSessionResponse created;
   {
     grpc::ClientContext ctx;
+    clients::add_api_key(ctx, o.api_key);
     const grpc::Status s = stub.CreateSession(&ctx, req, &created);
     if (!s.ok()) {
       r.failed = true;
@@ -52,15 +53,15 @@ MockResult run_mock_session(v1::CoNav::Stub& stub, const geometry::Scenario& sce
     }
   }
   r.session_id = created.session_id();
-  r.error = wait_until_planned(stub, r.session_id);
+  r.error = wait_until_planned(stub, created);
   if (!r.error.empty()) {
     r.failed = true;
     return r;
   }
   if (record) {
     grpc::ClientContext ctx;
+    clients::authorize(ctx, created.session_id(), created.watch_token());
     v1::GetTreeRequest get;
-    get.set_session_id(r.session_id);
     stub.GetTree(&ctx, get, &r.tree);
   }
 

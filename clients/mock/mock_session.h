@@ -32,6 +32,7 @@ struct MockOptions {
   sim::SimParams sim;  ///< Step, time limit and robot radius: the study's by default.
   std::uint32_t seed = 1;
   std::uint32_t nodes = 0;  ///< 0: the server's default.
+  std::string api_key;      ///< For CreateSession, when the server has API keys.
 };
 
 /// Creates a session on `scenario` and drives it to the goal: the study's virtual agreeable

@@ -50,9 +50,10 @@ class TwistLog {
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-robot: a robot base's link to a conav-server session"};
-  std::string server = "127.0.0.1:50051", session, token, base_kind = "sim", origin_text;
+  std::string session, token, base_kind = "sim", origin_text;
+  conav::clients::ConnectionOptions connection;
   int deadman_ms = 200, rate_hz = 50;
-  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  conav::clients::add_connection_flags(app, connection);
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
   std::string odom_topic = "/odom", cmd_vel_topic = "/cmd_vel";
@@ -81,9 +82,10 @@ int main(int argc, char** argv) {
   std::shared_ptr<grpc::Channel> channel;
   conav::geometry::Pose2 origin;
   try {
-    channel = conav::clients::connect(server);
+    channel = conav::clients::connect(connection);
     auto stub = conav::v1::CoNav::NewStub(channel);
     grpc::ClientContext ctx;
+    conav::clients::authorize(ctx, session, token);
     conav::v1::GetSessionRequest req;
     req.set_session_id(session);
     conav::v1::SessionInfo info;

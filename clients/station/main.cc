@@ -28,11 +28,12 @@ using conav::clients::Clock;
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-station: a haptic device's link to a conav-server session"};
-  std::string server = "127.0.0.1:50051", session, token, device_kind = "sim";
+  std::string session, token, device_kind = "sim";
+  conav::clients::ConnectionOptions connection;
   int rate_hz = 100, device_hz = 500, stale_ms = 100, ramp_ms = 200;
   bool exit_at_goal = false;
   conav::clients::StylusMapping mapping;
-  app.add_option("--server", server, "conav-server address")->capture_default_str();
+  conav::clients::add_connection_flags(app, connection);
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
   std::string udp_listen = "127.0.0.1:47000";
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--ramp-ms", ramp_ms, "Length of that ramp")->capture_default_str();
   app.add_option("--deadband-m", mapping.deadband_m, "Stylus deadband")->capture_default_str();
+  app.add_option("--max-device-force-n", mapping.max_device_force_n,
+                 "The most force the device renders (its own limit)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   app.add_flag("--exit-at-goal", exit_at_goal, "Exit 0 once the session reports the goal");
   if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-station")) {
     return *code;
@@ -64,7 +69,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::shared_ptr<grpc::Channel> channel;
   try {
-    channel = conav::clients::connect(server);
+    channel = conav::clients::connect(connection);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-station: error: %s\n", e.what());
     return 2;

@@ -1,16 +1,36 @@
 #include "proto/convert/overrides_wire.h"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
+#include "proto/convert/wire_limits.h"
 #include "server/core/guidance/guidance_fields.h"
 #include "server/core/planning/planner_fields.h"
+#include "server/session/service_error.h"
 
 namespace conav::convert {
 namespace {
 
 using google::protobuf::FieldDescriptor;
+
+/// @throws ServiceError(kInvalidArgument) outside the field's kOverrideRanges entry;
+///   std::logic_error for a numeric override that has none.
+void check_range(const google::protobuf::Descriptor* d, const char* name, double v) {
+  for (const OverrideRange& r : kOverrideRanges) {
+    if (r.name != name) continue;
+    const bool above_min = r.min_included ? v >= r.min : v > r.min;
+    if (std::isfinite(v) && above_min && v <= r.max) return;
+    std::ostringstream s;
+    s << d->name() << "." << name << " must be in " << (r.min_included ? "[" : "(") << r.min << ", "
+      << r.max << "], got " << v;
+    throw session::ServiceError(session::ErrorCode::kInvalidArgument, s.str());
+  }
+  throw std::logic_error(std::string(d->full_name()) + "." + name + " has no range in " +
+                         "kOverrideRanges");
+}
 
 /// Sets every parameter `visit` names whose same-named field is present in `m`.
 template <class Params, class Visit>
@@ -28,12 +48,16 @@ void apply_by_name(const google::protobuf::Message& m, Params& params, Visit vis
       }
     } else if constexpr (std::is_integral_v<T>) {
       if (fd->cpp_type() == FieldDescriptor::CPPTYPE_UINT32) {
-        field = static_cast<T>(r->GetUInt32(m, fd));
+        const std::uint32_t v = r->GetUInt32(m, fd);
+        check_range(d, name, static_cast<double>(v));
+        field = static_cast<T>(v);
         return;
       }
     } else if constexpr (std::is_floating_point_v<T>) {
       if (fd->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) {
-        field = r->GetDouble(m, fd);
+        const double v = r->GetDouble(m, fd);
+        check_range(d, name, v);
+        field = v;
         return;
       }
     }

@@ -65,6 +65,8 @@ void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
   out->set_at_goal(o.at_goal);
   out->set_qp_infeasible(o.qp_infeasible);
   out->set_zero_command(o.zero_command);
+  out->set_force_limited(r.force_limited);
+  out->set_output_invalid(r.output_invalid);
   if (o.invalid_input) {
     out->set_rejected(true);
     out->set_reject_reason("the guidance refused a non-finite state");

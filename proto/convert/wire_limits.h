@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string_view>
 
 namespace conav::convert {
 
@@ -24,5 +25,25 @@ inline constexpr double kMaxWatchRateHz = 50.0;
 inline constexpr double kDefaultWatchRateHz = 10.0;
 /// The map of a CreateSession that names none.
 inline constexpr const char* kDefaultMapId = "default";
+
+/// The physical range of each numeric session override (PlannerOverrides, GuidanceOverrides),
+/// by field name; a value outside it is INVALID_ARGUMENT. Wide enough for any real robot and
+/// station, narrow enough that no override can make the guidance overflow.
+struct OverrideRange {
+  std::string_view name;
+  double min;
+  double max;
+  bool min_included;  ///< [min, max] when true, (min, max] when false.
+};
+inline constexpr OverrideRange kOverrideRanges[] = {
+    {"max_nodes", 2, 1e6, true},      // And at most the server's max_tree_nodes.
+    {"seed", 0, 4294967295.0, true},  //
+    {"clearance_m", 0, 5, true},      // m
+    {"k_f", 0, 100, false},           // N per m/s
+    {"max_speed_mps", 0, 5, false},   // m/s
+    {"d_max_m", 0, 10, false},        // m
+    {"q", 0, 100, false},             // 1/s
+    {"d_safe_m2", 0, 25, true},       // m^2
+};
 
 }  // namespace conav::convert

@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
 
   conav::app::ServerConfig config;
   std::unique_ptr<conav::app::Metrics> metrics;
+  conav::session::ApiKeys keys;
+  std::shared_ptr<grpc::ServerCredentials> credentials;
   try {
     config = config_file.empty() ? conav::app::default_server_config()
                                  : conav::app::load_server_config(config_file);
@@ -48,6 +50,13 @@ int main(int argc, char** argv) {
     if (!metrics_listen.empty())
       config.metrics_listen = metrics_listen == "off" ? "" : metrics_listen;
     spdlog::set_level(spdlog::level::from_str(config.log_level));
+    if (const std::string why = conav::app::insecure_reason(config); !why.empty()) {
+      throw std::invalid_argument(why);
+    }
+    keys = config.auth.api_keys_file.empty()
+               ? conav::session::ApiKeys::open()
+               : conav::session::ApiKeys::load(config.auth.api_keys_file);
+    credentials = conav::app::server_credentials(config.tls);
     if (!config.metrics_listen.empty()) {
       metrics = std::make_unique<conav::app::Metrics>(config.metrics_listen);
     }
@@ -58,14 +67,15 @@ int main(int argc, char** argv) {
   conav::planning::silence_planner_info_logs();
 
   conav::session::SteadyClock clock;
-  conav::session::SessionManager manager(config.params, clock);
+  conav::session::SessionManager manager(config.params, clock, std::move(keys));
   conav::service::CoNavService service(manager,
-                                       metrics ? metrics->hooks() : conav::service::ServiceHooks{});
+                                       metrics ? metrics->hooks() : conav::service::ServiceHooks{},
+                                       {config.auth.trusted_proxies});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(config.listen, credentials, &port);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
@@ -80,8 +90,13 @@ int main(int argc, char** argv) {
   // One line for people and scripts: the address actually bound.
   std::printf("conav-server: listening on %s:%d\n", host.c_str(), port);
   std::fflush(stdout);
-  spdlog::info("serving gRPC on {}:{}; metrics on {}", host, port,
+  spdlog::info("serving gRPC on {}:{} ({}{}); metrics on {}", host, port,
+               config.tls.enabled() ? "TLS" : "plaintext",
+               config.tls.client_ca.empty() ? "" : ", client certificates required",
                config.metrics_listen.empty() ? "(off)" : config.metrics_listen);
+  if (config.auth.api_keys_file.empty()) {
+    spdlog::warn("no auth.api_keys_file: server-wide calls need no API key");
+  }
 
   int sig = 0;
   sigwait(&signals, &sig);

@@ -18,6 +18,7 @@ struct Metrics::Impl {
   prometheus::Histogram& compute;
   prometheus::Family<prometheus::Counter>& errors;
   prometheus::Histogram& planning;
+  prometheus::Family<prometheus::Counter>& auth_failures;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
   explicit Impl(const std::string& listen)
@@ -47,7 +48,12 @@ struct Metrics::Impl {
                      .Help("Wall time to grow a tree")
                      .Register(*registry)
                      .Add({}, prometheus::Histogram::BucketBoundaries{0.05, 0.1, 0.2, 0.5, 1, 2, 5,
-                                                                      10, 30})) {
+                                                                      10, 30})),
+        auth_failures(prometheus::BuildCounter()
+                          .Name("conav_auth_failures_total")
+                          .Help("Calls refused for their credentials, by gRPC status code, and "
+                                "whether the answer was held back (a client that keeps failing)")
+                          .Register(*registry)) {
     exposer.RegisterCollectable(registry);
   }
 };
@@ -68,6 +74,13 @@ service::ServiceHooks Metrics::hooks() {
   };
   h.on_sessions = [m](std::size_t n) { m->sessions.Set(static_cast<double>(n)); };
   h.on_plan = [m](double seconds, bool) { m->planning.Observe(seconds); };
+  h.on_auth_failure = [m](grpc::StatusCode code, bool throttled) {
+    const std::lock_guard lock(m->mutex);
+    m->auth_failures
+        .Add({{"code", std::to_string(static_cast<int>(code))},
+              {"throttled", throttled ? "true" : "false"}})
+        .Increment();
+  };
   return h;
 }
 

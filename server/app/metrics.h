@@ -9,7 +9,7 @@ namespace conav::app {
 
 /// Prometheus metrics over HTTP (prometheus-cpp): conav_sessions, conav_pilot_commands_total,
 /// conav_guidance_compute_microseconds (histogram), conav_errors_total{code},
-/// conav_planning_seconds (histogram).
+/// conav_planning_seconds (histogram), conav_auth_failures_total{code,throttled}.
 class Metrics {
  public:
   /// Serves /metrics on `listen` (host:port).

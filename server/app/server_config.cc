@@ -21,8 +21,8 @@ ServerConfig default_server_config() {
 ServerConfig parse_server_config(const std::string& text, const std::string& source) {
   const YAML::Node root = config::detail::load_mapping(text, source, "a server config");
   ServerConfig c = default_server_config();
-  const std::set<std::string> known{"listen", "metrics_listen", "log_level",
-                                    "server", "planner",        "guidance"};
+  const std::set<std::string> known{"listen", "metrics_listen", "log_level", "insecure", "tls",
+                                    "auth",   "server",         "planner",   "guidance"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!known.contains(key)) fail(source, "unknown key '" + key + "'");
@@ -39,16 +39,46 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
   if (!levels.contains(c.log_level)) {
     fail(source, "log_level must be trace, debug, info, warn or error, got '" + c.log_level + "'");
   }
+  if (const YAML::Node v = root["insecure"])
+    config::detail::read_value(v, c.insecure, source, "insecure");
+  const auto strings = [&](const YAML::Node& section, const char* name,
+                           std::vector<std::pair<const char*, std::string*>> keys) {
+    if (!section) return;
+    if (!section.IsMap()) fail(source, std::string(name) + " must be a mapping of keys");
+    for (const auto& kv : section) {
+      const std::string key = kv.first.as<std::string>();
+      bool found = false;
+      for (auto& [k, out] : keys) {
+        if (key != k) continue;
+        found = true;
+        if (!kv.second.IsScalar()) fail(source, std::string(name) + "." + k + " must be a string");
+        *out = kv.second.Scalar();
+      }
+      if (!found && !(std::string(name) == "auth" && key == "trusted_proxies")) {
+        fail(source, "unknown key '" + key + "' in " + name);
+      }
+    }
+  };
+  strings(root["tls"], "tls",
+          {{"cert", &c.tls.cert}, {"key", &c.tls.key}, {"client_ca", &c.tls.client_ca}});
+  strings(root["auth"], "auth", {{"api_keys_file", &c.auth.api_keys_file}});
+  if (const YAML::Node auth = root["auth"]; auth && auth.IsMap() && auth["trusted_proxies"]) {
+    const YAML::Node proxies = auth["trusted_proxies"];
+    if (!proxies.IsSequence()) fail(source, "auth.trusted_proxies must be a list of addresses");
+    for (const auto& a : proxies) {
+      if (!a.IsScalar()) fail(source, "auth.trusted_proxies must be a list of addresses");
+      c.auth.trusted_proxies.push_back(a.Scalar());
+    }
+  }
+  if (c.tls.cert.empty() != c.tls.key.empty()) {
+    fail(source, "tls.cert and tls.key go together: give both or neither");
+  }
+  if (!c.tls.client_ca.empty() && c.tls.cert.empty()) {
+    fail(source, "tls.client_ca needs tls.cert and tls.key (mutual TLS is TLS first)");
+  }
   session::ServerParams& p = c.params;
   config::detail::read_section(
-      root["server"], "server",
-      [&](auto&& f) {
-        f("planner_threads", p.planner_threads);
-        f("pilot_timeout_s", p.pilot_timeout_s);
-        f("max_sessions", p.max_sessions);
-        f("max_tree_nodes", p.max_tree_nodes);
-      },
-      source);
+      root["server"], "server", [&](auto&& f) { visit_server_params(p, f); }, source);
   config::detail::read_section(
       root["planner"], "planner", [&](auto&& f) { config::visit_planner_params(p.planner, f); },
       source);
@@ -61,6 +91,39 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
     fail(source, e.what());
   }
   return c;
+}
+
+bool is_loopback_address(const std::string& host_port) {
+  std::string host = host_port.substr(0, host_port.rfind(':'));
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+std::string insecure_reason(const ServerConfig& c) {
+  if (c.insecure || is_loopback_address(c.listen)) return "";
+  if (!c.tls.enabled()) {
+    return "refusing to serve plaintext on " + c.listen +
+           ", which is not a loopback address: set tls.cert and tls.key, or insecure: true";
+  }
+  if (c.auth.api_keys_file.empty()) {
+    return "refusing to serve " + c.listen +
+           " without API keys (anyone reaching it could create sessions): set "
+           "auth.api_keys_file, or insecure: true";
+  }
+  return "";
+}
+
+std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsConfig& tls) {
+  if (!tls.enabled()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions o(
+      tls.client_ca.empty() ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+                            : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+  o.pem_key_cert_pairs.push_back(
+      {config::detail::read_file(tls.key), config::detail::read_file(tls.cert)});
+  if (!tls.client_ca.empty()) o.pem_root_certs = config::detail::read_file(tls.client_ca);
+  return grpc::SslServerCredentials(o);
 }
 
 ServerConfig load_server_config(const std::string& path) {

@@ -1,21 +1,68 @@
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
+
+#include <grpcpp/security/server_credentials.h>
 
 #include "server/session/session_manager.h"
 
 namespace conav::app {
 
+/// TLS for the gRPC port: a certificate and key (PEM files), and optionally the CA whose
+/// certificates clients must then present (mutual TLS).
+struct TlsConfig {
+  std::string cert;
+  std::string key;
+  std::string client_ca;
+  bool enabled() const { return !cert.empty(); }
+};
+
+/// Who may call: the API keys file (see session::ApiKeys; empty: server-wide calls are
+/// open), and the proxies whose x-forwarded-for names the real client.
+struct AuthConfig {
+  std::string api_keys_file;
+  std::vector<std::string> trusted_proxies;
+};
+
 /// conav-server's settings (deploy/server.yaml documents each):
 ///   listen, metrics_listen (empty: no metrics), log_level (trace|debug|info|warn|error),
-///   server: {planner_threads, pilot_timeout_s, max_sessions, max_tree_nodes},
+///   insecure (plaintext or open calls on a non-loopback address), tls: {cert, key,
+///   client_ca}, auth: {api_keys_file, trusted_proxies},
+///   server: {planner_threads, pilot_timeout_s, max_sessions, max_tree_nodes, max_maps_per_key},
 ///   planner: {...}, guidance: {...} (the keys of deploy/study.yaml's sections).
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen = "127.0.0.1:9464";
   std::string log_level = "info";
+  bool insecure = false;
+  TlsConfig tls;
+  AuthConfig auth;
   session::ServerParams params;
 };
+
+/// The `server` section's keys.
+template <class P, class F>
+void visit_server_params(P& p, F&& f) {
+  f("planner_threads", p.planner_threads);
+  f("pilot_timeout_s", p.pilot_timeout_s);
+  f("max_sessions", p.max_sessions);
+  f("max_tree_nodes", p.max_tree_nodes);
+  f("max_maps_per_key", p.max_maps_per_key);
+}
+
+/// True for 127.0.0.0/8, ::1 and localhost: the only hosts the server serves without TLS and
+/// API keys unless `insecure: true`.
+bool is_loopback_address(const std::string& host_port);
+/// gRPC's server credentials for `tls`: SSL (and client certificates verified against
+/// tls.client_ca when set), or plaintext when TLS is off.
+/// @throws std::invalid_argument naming a file that cannot be read.
+std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsConfig& tls);
+
+/// Why this config may not serve as it stands (empty: it may): plaintext, or open server-wide
+/// calls, on a non-loopback address without `insecure: true`.
+std::string insecure_reason(const ServerConfig& config);
 
 /// The defaults: the study's planner and guidance constants, 2,000-node trees.
 ServerConfig default_server_config();

@@ -1,7 +1,9 @@
 # The gRPC service: each rpc converts in (proto/convert), calls the session layer, converts
 # out, and maps errors to status codes. No decisions.
 add_library(conav_service
+  auth_throttle.cc
   conav_service.cc
+  delayed_calls.cc
   pilot_reactor.cc
   robot_reactor.cc
   session_stream.cc

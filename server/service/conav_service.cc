@@ -20,21 +20,28 @@ namespace {
 template <class Body>
 grpc::ServerUnaryReactor* unary(CoNavService& svc, grpc::CallbackServerContext* ctx, Body body) {
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  Status status = Status::OK;
   try {
     body();
-    reactor->Finish(Status::OK);
   } catch (const ServiceError& e) {
-    reactor->Finish(svc.failed(to_status(e)));
+    status = svc.failed(to_status(e));
   } catch (const std::exception& e) {
-    reactor->Finish(svc.failed(Status(StatusCode::INTERNAL, e.what())));
+    status = svc.failed(Status(StatusCode::INTERNAL, e.what()));
   }
+  svc.answer(ctx, status, [reactor](const Status& s) { reactor->Finish(s); });
   return reactor;
+}
+
+bool is_auth_failure(const Status& s) {
+  return s.error_code() == StatusCode::UNAUTHENTICATED ||
+         s.error_code() == StatusCode::PERMISSION_DENIED;
 }
 
 }  // namespace
 
-CoNavService::CoNavService(session::SessionManager& manager, ServiceHooks hooks)
-    : manager_(manager), hooks_(std::move(hooks)) {
+CoNavService::CoNavService(session::SessionManager& manager, ServiceHooks hooks,
+                           ServiceOptions options)
+    : manager_(manager), hooks_(std::move(hooks)), options_(std::move(options)) {
   if (hooks_.on_plan) manager_.set_plan_observer(hooks_.on_plan);
 }
 
@@ -43,6 +50,28 @@ CoNavService::~CoNavService() = default;
 Status CoNavService::failed(const Status& s) const {
   if (hooks_.on_error) hooks_.on_error(s.error_code());
   return s;
+}
+
+void CoNavService::answer(const grpc::CallbackServerContext* ctx, const Status& status,
+                          std::function<void(const Status&)> finish) {
+  if (!is_auth_failure(status) || shutting_down_) {
+    finish(status);
+    return;
+  }
+  const std::string client =
+      client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"), options_.trusted_proxies);
+  const auto delay = throttle_.on_failure(client, AuthThrottle::Clock::now());
+  if (hooks_.on_auth_failure) hooks_.on_auth_failure(status.error_code(), delay.count() > 0);
+  if (delay.count() == 0) {
+    finish(status);
+  } else {
+    delayed_.run_after(delay, [finish = std::move(finish), status] { finish(status); });
+  }
+}
+
+void CoNavService::authenticated(const grpc::CallbackServerContext* ctx) {
+  throttle_.on_success(
+      client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"), options_.trusted_proxies));
 }
 
 void CoNavService::add_stream(StoppableStream* s) {
@@ -60,9 +89,17 @@ std::size_t CoNavService::open_streams() const {
   return streams_.size();
 }
 
+void CoNavService::stop_streams_of(const session::Session* session, const Status& status) {
+  const std::lock_guard lock(streams_mutex_);
+  for (StoppableStream* s : streams_) {
+    if (s->session() == session) s->stop(status);
+  }
+}
+
 void CoNavService::begin_shutdown() {
   shutting_down_ = true;
   manager_.shutdown();
+  delayed_.run_all_now();  // Held-back answers go out now.
   const std::lock_guard lock(streams_mutex_);
   for (StoppableStream* s : streams_) {
     s->stop(Status(StatusCode::UNAVAILABLE, "the server is shutting down"));
@@ -73,21 +110,51 @@ grpc::ServerUnaryReactor* CoNavService::UploadMap(grpc::CallbackServerContext* c
                                                   const v1::UploadMapRequest* req,
                                                   v1::MapInfo* resp) {
   return unary(*this, ctx, [&] {
+    const session::Caller who = caller(*this, ctx);
     const geometry::Map map = convert::from_proto(req->map());
-    resp->set_map_id(manager_.maps().upload(map, req->map().name()));
+    resp->set_map_id(manager_.maps().upload(map, req->map().name(), who));
     *resp->mutable_map() = req->map();
   });
 }
 
+grpc::ServerUnaryReactor* CoNavService::GetMap(grpc::CallbackServerContext* ctx,
+                                               const v1::GetMapRequest* req, v1::MapInfo* resp) {
+  return unary(*this, ctx, [&] {
+    // A session's holder may read its map; otherwise the API key decides.
+    geometry::Map map;
+    if (!metadata(ctx, "x-conav-token").empty()) {
+      const auto s = authorize(*this, ctx, session::Need::kWatch);
+      if (s->map_id() != req->map_id()) {
+        throw ServiceError(ErrorCode::kPermissionDenied,
+                           "a session's token reads only its own map ('" + s->map_id() + "')");
+      }
+      map = s->scenario().map;
+    } else {
+      map = manager_.maps().get(req->map_id(), caller(*this, ctx));
+    }
+    resp->set_map_id(req->map_id());
+    *resp->mutable_map() = convert::to_proto(map, req->map_id());
+  });
+}
+
+grpc::ServerUnaryReactor* CoNavService::DeleteMap(grpc::CallbackServerContext* ctx,
+                                                  const v1::DeleteMapRequest* req,
+                                                  v1::DeleteMapResponse*) {
+  return unary(*this, ctx, [&] { manager_.maps().remove(req->map_id(), caller(*this, ctx)); });
+}
+
 grpc::ServerUnaryReactor* CoNavService::ListMaps(grpc::CallbackServerContext* ctx,
-                                                 const v1::ListMapsRequest*,
+                                                 const v1::ListMapsRequest* req,
                                                  v1::ListMapsResponse* resp) {
   return unary(*this, ctx, [&] {
-    for (const auto& e : manager_.maps().list()) {
+    const session::MapStore::Page page =
+        manager_.maps().list(caller(*this, ctx), req->page_size(), req->page_token());
+    for (const auto& e : page.maps) {
       v1::MapInfo* m = resp->add_maps();
       m->set_map_id(e.id);
       *m->mutable_map() = convert::to_proto(e.map, e.name);
     }
+    resp->set_next_page_token(page.next_page_token);
   });
 }
 
@@ -95,26 +162,32 @@ grpc::ServerUnaryReactor* CoNavService::CreateSession(grpc::CallbackServerContex
                                                       const v1::CreateSessionRequest* req,
                                                       v1::CreateSessionResponse* resp) {
   return unary(*this, ctx, [&] {
+    const session::Caller who = caller(*this, ctx);
     const session::SessionManager::Created c =
-        manager_.create(convert::from_proto(*req, manager_.params()));
+        manager_.create(convert::from_proto(*req, manager_.params()), who);
     resp->set_session_id(c.id);
     resp->set_token(c.token);
+    resp->set_watch_token(c.watch_token);
     convert::fill(c.session->info(), resp->mutable_info());
-    if (hooks_.on_sessions) hooks_.on_sessions(manager_.list().size());
+    if (hooks_.on_sessions) hooks_.on_sessions(manager_.all().size());
   });
 }
 
 grpc::ServerUnaryReactor* CoNavService::GetSession(grpc::CallbackServerContext* ctx,
                                                    const v1::GetSessionRequest* req,
                                                    v1::SessionInfo* resp) {
-  return unary(*this, ctx, [&] { convert::fill(manager_.find(req->session_id())->info(), resp); });
+  return unary(*this, ctx, [&] {
+    convert::fill(authorize(*this, ctx, session::Need::kWatch, req->session_id())->info(), resp);
+  });
 }
 
 grpc::ServerUnaryReactor* CoNavService::ListSessions(grpc::CallbackServerContext* ctx,
                                                      const v1::ListSessionsRequest*,
                                                      v1::ListSessionsResponse* resp) {
   return unary(*this, ctx, [&] {
-    for (const auto& s : manager_.list()) convert::fill(s->info(), resp->add_sessions());
+    for (const auto& s : manager_.list(caller(*this, ctx))) {
+      convert::fill(s->info(), resp->add_sessions());
+    }
   });
 }
 
@@ -122,8 +195,11 @@ grpc::ServerUnaryReactor* CoNavService::CloseSession(grpc::CallbackServerContext
                                                      const v1::CloseSessionRequest*,
                                                      v1::CloseSessionResponse*) {
   return unary(*this, ctx, [&] {
-    manager_.close(metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"));
-    if (hooks_.on_sessions) hooks_.on_sessions(manager_.list().size());
+    const auto s = authorize(*this, ctx, session::Need::kClose);
+    manager_.close({s->id(), metadata(ctx, "x-conav-token"), metadata(ctx, "x-conav-api-key")});
+    // Idle streams too: the robot gets its zero twist now, not at its next message.
+    stop_streams_of(s.get(), closed_status(*s));
+    if (hooks_.on_sessions) hooks_.on_sessions(manager_.all().size());
   });
 }
 
@@ -131,7 +207,7 @@ grpc::ServerUnaryReactor* CoNavService::UpdateObstacles(grpc::CallbackServerCont
                                                         const v1::UpdateObstaclesRequest* req,
                                                         v1::UpdateObstaclesResponse* resp) {
   return unary(*this, ctx, [&] {
-    const auto s = authorize(*this, ctx);
+    const auto s = authorize(*this, ctx, session::Need::kDrive);
     convert::DynamicObstacles obs = convert::from_proto(*req);
     resp->set_count(static_cast<std::uint32_t>(obs.size()));
     s->set_obstacles(std::move(obs));
@@ -142,7 +218,7 @@ grpc::ServerUnaryReactor* CoNavService::GetTree(grpc::CallbackServerContext* ctx
                                                 const v1::GetTreeRequest* req,
                                                 v1::TreeResponse* resp) {
   return unary(*this, ctx, [&] {
-    const auto s = manager_.find(req->session_id());
+    const auto s = authorize(*this, ctx, session::Need::kWatch, req->session_id());
     const auto tree = s->tree();
     if (!tree) {
       throw ServiceError(ErrorCode::kFailedPrecondition, "session '" + req->session_id() +
@@ -163,9 +239,9 @@ grpc::ServerBidiReactor<v1::RobotState, v1::DriveCommand>* CoNavService::Robot(
   return make_robot_reactor(*this, ctx);
 }
 
-grpc::ServerWriteReactor<v1::SessionSnapshot>* CoNavService::Watch(grpc::CallbackServerContext*,
+grpc::ServerWriteReactor<v1::SessionSnapshot>* CoNavService::Watch(grpc::CallbackServerContext* ctx,
                                                                    const v1::WatchRequest* req) {
-  return make_watch_reactor(*this, req);
+  return make_watch_reactor(*this, ctx, req);
 }
 
 }  // namespace conav::service

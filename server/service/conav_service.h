@@ -8,6 +8,8 @@
 #include <grpcpp/grpcpp.h>
 
 #include "conav/v1/conav.grpc.pb.h"
+#include "server/service/auth_throttle.h"
+#include "server/service/delayed_calls.h"
 #include "server/session/session_manager.h"
 
 namespace conav::service {
@@ -18,6 +20,14 @@ struct ServiceHooks {
   std::function<void(grpc::StatusCode)> on_error;
   std::function<void(std::size_t sessions)> on_sessions;
   std::function<void(double plan_time_s, bool solved)> on_plan;
+  /// An UNAUTHENTICATED or PERMISSION_DENIED answer, and whether it was held back.
+  std::function<void(grpc::StatusCode, bool throttled)> on_auth_failure;
+};
+
+/// How the service treats its callers.
+struct ServiceOptions {
+  /// Peers (addresses, no port) whose x-forwarded-for names the real client, for throttling.
+  std::vector<std::string> trusted_proxies;
 };
 
 /// A stream the service can end from outside its own callbacks (at shutdown).
@@ -26,17 +36,25 @@ class StoppableStream {
   virtual ~StoppableStream() = default;
   /// Ends the stream with `status`; a robot stream first sends a zero twist.
   virtual void stop(const grpc::Status& status) = 0;
+  /// The session it serves.
+  virtual const session::Session* session() const = 0;
 };
 
 /// conav.v1.CoNav on gRPC's callback API: a thin translation over the SessionManager.
 /// Stream handlers run guidance (microseconds) on gRPC's threads and never plan.
 class CoNavService final : public v1::CoNav::CallbackService {
  public:
-  explicit CoNavService(session::SessionManager& manager, ServiceHooks hooks = {});
+  explicit CoNavService(session::SessionManager& manager, ServiceHooks hooks = {},
+                        ServiceOptions options = {});
   ~CoNavService() override;
 
   grpc::ServerUnaryReactor* UploadMap(grpc::CallbackServerContext* ctx,
                                       const v1::UploadMapRequest* req, v1::MapInfo* resp) override;
+  grpc::ServerUnaryReactor* GetMap(grpc::CallbackServerContext* ctx, const v1::GetMapRequest* req,
+                                   v1::MapInfo* resp) override;
+  grpc::ServerUnaryReactor* DeleteMap(grpc::CallbackServerContext* ctx,
+                                      const v1::DeleteMapRequest* req,
+                                      v1::DeleteMapResponse* resp) override;
   grpc::ServerUnaryReactor* ListMaps(grpc::CallbackServerContext* ctx,
                                      const v1::ListMapsRequest* req,
                                      v1::ListMapsResponse* resp) override;
@@ -78,10 +96,21 @@ class CoNavService final : public v1::CoNav::CallbackService {
   const ServiceHooks& hooks() const { return hooks_; }
   /// Reports an error status to the hooks and returns it.
   grpc::Status failed(const grpc::Status& s) const;
+  /// Answers a failed call with `finish(status)`: at once, or, for an authentication failure
+  /// from a client that keeps failing, later (from another thread; see AuthThrottle).
+  void answer(const grpc::CallbackServerContext* ctx, const grpc::Status& status,
+              std::function<void(const grpc::Status&)> finish);
+  /// A call from this client passed its credential checks.
+  void authenticated(const grpc::CallbackServerContext* ctx);
+  /// Ends every stream of `s` with `status` (robots get a zero twist first).
+  void stop_streams_of(const session::Session* s, const grpc::Status& status);
 
  private:
   session::SessionManager& manager_;
   ServiceHooks hooks_;
+  ServiceOptions options_;
+  AuthThrottle throttle_;
+  DelayedCalls delayed_;
   std::atomic<bool> shutting_down_{false};
   mutable std::mutex streams_mutex_;
   std::set<StoppableStream*> streams_;

@@ -16,7 +16,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
   PilotReactor(CoNavService& svc, grpc::CallbackServerContext* ctx) : svc_(svc) {
     Opened opened = open_stream(svc_, ctx, &session::Session::attach_pilot, "pilot");
     if (const Status* refused = std::get_if<Status>(&opened)) {
-      finish(*refused);
+      svc_.answer(ctx, *refused, [this](const Status& s) { finish(s); });
       return;
     }
     session_ = std::get<std::shared_ptr<session::Session>>(std::move(opened));
@@ -26,7 +26,10 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
 
   void OnReadDone(bool ok) override {
     if (!ok) {
-      finish(Status::OK);  // The station closed its side.
+      // The station closed its side. Free the session before the OK reaches it, so that a
+      // station reconnecting at once is never told the session has a pilot already.
+      release();
+      finish(Status::OK);
       return;
     }
     if (session_->closed()) {
@@ -66,9 +69,11 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
     if (const std::optional<Status> now = state_.request_stop(status)) Finish(*now);
   }
 
+  const session::Session* session() const override { return session_.get(); }
+
   void OnDone() override {
     if (session_) {
-      session_->detach_pilot();
+      release();
       svc_.remove_stream(this);
     }
     delete this;
@@ -78,9 +83,15 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
   void finish(const Status& status) {
     if (state_.claim_finish()) Finish(status);
   }
+  /// Frees the session for the next stream of this kind (once).
+  void release() {
+    if (!released_) session_->detach_pilot();
+    released_ = true;
+  }
 
   CoNavService& svc_;
   std::shared_ptr<session::Session> session_;  ///< Set once attached (and registered).
+  bool released_ = false;  ///< Touched by OnReadDone and OnDone only, which gRPC orders.
   StreamState state_;
   v1::PilotCommand command_;
   v1::GuidanceReply reply_;

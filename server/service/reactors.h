@@ -17,6 +17,7 @@ grpc::ServerBidiReactor<v1::RobotState, v1::DriveCommand>* make_robot_reactor(
     CoNavService& svc, grpc::CallbackServerContext* ctx);
 /// Watch: snapshots on an alarm at the requested rate.
 grpc::ServerWriteReactor<v1::SessionSnapshot>* make_watch_reactor(CoNavService& svc,
+                                                                  grpc::CallbackServerContext* ctx,
                                                                   const v1::WatchRequest* req);
 
 }  // namespace conav::service

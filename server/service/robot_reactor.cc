@@ -14,7 +14,7 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
   RobotReactor(CoNavService& svc, grpc::CallbackServerContext* ctx) : svc_(svc) {
     Opened opened = open_stream(svc_, ctx, &session::Session::attach_robot, "robot");
     if (const Status* refused = std::get_if<Status>(&opened)) {
-      finish(*refused);
+      svc_.answer(ctx, *refused, [this](const Status& s) { finish(s); });
       return;
     }
     session_ = std::get<std::shared_ptr<session::Session>>(std::move(opened));
@@ -24,6 +24,7 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
 
   void OnReadDone(bool ok) override {
     if (!ok) {
+      release();  // Before the OK reaches the robot: it may reconnect at once.
       finish(Status::OK);
       return;
     }
@@ -61,9 +62,11 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
     if (const std::optional<Status> now = state_.request_stop(status)) finish_with_zero_twist(*now);
   }
 
+  const session::Session* session() const override { return session_.get(); }
+
   void OnDone() override {
     if (session_) {
-      session_->detach_robot();
+      release();
       svc_.remove_stream(this);
     }
     delete this;
@@ -79,9 +82,15 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
   void finish(const Status& status) {
     if (state_.claim_finish()) Finish(status);
   }
+  /// Frees the session for the next stream of this kind (once).
+  void release() {
+    if (!released_) session_->detach_robot();
+    released_ = true;
+  }
 
   CoNavService& svc_;
   std::shared_ptr<session::Session> session_;  ///< Set once attached (and registered).
+  bool released_ = false;  ///< Touched by OnReadDone and OnDone only, which gRPC orders.
   StreamState state_;
   v1::RobotState state_in_;
   v1::DriveCommand command_;

@@ -66,15 +66,32 @@ std::string metadata(const grpc::CallbackServerContext* ctx, const char* key) {
 }
 
 std::shared_ptr<session::Session> authorize(CoNavService& svc,
-                                            const grpc::CallbackServerContext* ctx) {
-  return svc.manager().authorize(metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"));
+                                            const grpc::CallbackServerContext* ctx,
+                                            session::Need need,
+                                            const std::string& body_session_id) {
+  session::SessionCredentials c{metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"),
+                                metadata(ctx, "x-conav-api-key")};
+  if (!body_session_id.empty() && body_session_id != c.session_id) {
+    throw session::ServiceError(session::ErrorCode::kInvalidArgument,
+                                "the request names session '" + body_session_id +
+                                    "' but x-conav-session says '" + c.session_id + "'");
+  }
+  std::shared_ptr<session::Session> s = svc.manager().authorize(c, need);
+  svc.authenticated(ctx);
+  return s;
+}
+
+session::Caller caller(CoNavService& svc, const grpc::CallbackServerContext* ctx) {
+  session::Caller c = svc.manager().caller(metadata(ctx, "x-conav-api-key"));
+  svc.authenticated(ctx);
+  return c;
 }
 
 Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
                    bool (session::Session::*attach)(), const char* kind) {
   std::shared_ptr<session::Session> s;
   try {
-    s = authorize(svc, ctx);
+    s = authorize(svc, ctx, session::Need::kDrive);
   } catch (const session::ServiceError& e) {
     return svc.failed(to_status(e));
   }

@@ -44,16 +44,23 @@ class StreamState {
 /// A metadata value of the call, or "" when absent.
 std::string metadata(const grpc::CallbackServerContext* ctx, const char* key);
 
-/// The session named by the call's x-conav-session and x-conav-token metadata.
-/// @throws session::ServiceError as SessionManager::authorize.
+/// The session named by the call's x-conav-session metadata, if the call's credential
+/// (x-conav-token, or x-conav-api-key) allows `need`. A non-empty `body_session_id` must name
+/// the same session.
+/// @throws session::ServiceError as SessionManager::authorize, or kInvalidArgument.
 std::shared_ptr<session::Session> authorize(CoNavService& svc,
-                                            const grpc::CallbackServerContext* ctx);
+                                            const grpc::CallbackServerContext* ctx,
+                                            session::Need need,
+                                            const std::string& body_session_id = "");
+/// The caller of a server-wide call (x-conav-api-key).
+/// @throws session::ServiceError as SessionManager::caller.
+session::Caller caller(CoNavService& svc, const grpc::CallbackServerContext* ctx);
 
 /// What opening a session's stream gives: the session, or the status to finish with.
 using Opened = std::variant<std::shared_ptr<session::Session>, grpc::Status>;
 
-/// The checks every session stream makes before its first read: the token, shutdown, and one
-/// stream of each kind per session (`attach` claims it; `kind` names it in the message).
+/// The checks every session stream makes before its first read: the session token, shutdown,
+/// and one stream of each kind per session (`attach` claims it; `kind` names it).
 Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
                    bool (session::Session::*attach)(), const char* kind);
 

@@ -17,13 +17,14 @@ using grpc::Status;
 class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
                            public StoppableStream {
  public:
-  WatchReactor(CoNavService& svc, const v1::WatchRequest* req) : svc_(svc) {
+  WatchReactor(CoNavService& svc, grpc::CallbackServerContext* ctx, const v1::WatchRequest* req)
+      : svc_(svc) {
     std::shared_ptr<session::Session> s;
     try {
-      s = svc_.manager().find(req->session_id());
+      s = authorize(svc_, ctx, session::Need::kWatch, req->session_id());
       period_ = convert::watch_period(*req);
     } catch (const session::ServiceError& e) {
-      finish(svc_.failed(to_status(e)));
+      svc_.answer(ctx, svc_.failed(to_status(e)), [this](const Status& st) { finish(st); });
       return;
     }
     session_ = std::move(s);
@@ -49,6 +50,8 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   /// Takes effect at the next alarm or write completion: the stream never finishes while the
   /// alarm is set, so OnDone cannot come before the alarm's callback has run.
   void stop(const Status& status) override { (void)state_.request_stop_later(status); }
+
+  const session::Session* session() const override { return session_.get(); }
 
   void OnDone() override {
     if (session_) {
@@ -103,8 +106,9 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
 }  // namespace
 
 grpc::ServerWriteReactor<v1::SessionSnapshot>* make_watch_reactor(CoNavService& svc,
+                                                                  grpc::CallbackServerContext* ctx,
                                                                   const v1::WatchRequest* req) {
-  return new WatchReactor(svc, req);
+  return new WatchReactor(svc, ctx, req);
 }
 
 }  // namespace conav::service

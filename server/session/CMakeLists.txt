@@ -1,5 +1,8 @@
 # Sessions, maps, the tree cache and the planner pool: the service's logic, free of gRPC.
 add_library(conav_session
+  api_keys.cc
+  credentials.cc
+  force_limit.cc
   map_store.cc
   planner_pool.cc
   session.cc
@@ -9,5 +12,6 @@ add_library(conav_session
 add_library(conav::session ALIAS conav_session)
 target_include_directories(conav_session PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)
 target_link_libraries(conav_session PUBLIC conav::guidance conav::planning Threads::Threads
-                      PRIVATE conav::warnings)
+                      PRIVATE OpenSSL::Crypto conav::warnings)

@@ -11,6 +11,7 @@ enum class ErrorCode {
   kInvalidArgument,
   kNotFound,
   kUnauthenticated,
+  kPermissionDenied,
   kFailedPrecondition,
   kResourceExhausted,
   kUnavailable,

@@ -8,10 +8,13 @@
 
 namespace conav::session {
 
-Session::Session(std::string id, std::string token, std::string map_id, geometry::Scenario scenario,
+Session::Session(std::string id, std::string_view token, std::string_view watch_token,
+                 std::string owner, std::string map_id, geometry::Scenario scenario,
                  Settings settings, const Clock& clock)
     : id_(std::move(id)),
-      token_(std::move(token)),
+      token_hash_(hash_secret(token)),
+      watch_hash_(hash_secret(watch_token)),
+      owner_(std::move(owner)),
       map_id_(std::move(map_id)),
       scenario_(std::move(scenario)),
       settings_(std::move(settings)),
@@ -20,11 +23,12 @@ Session::Session(std::string id, std::string token, std::string map_id, geometry
   rebuild_obstacles();
 }
 
-bool Session::token_matches(const std::string& token) const {
-  if (token.size() != token_.size()) return false;
-  unsigned char diff = 0;
-  for (std::size_t i = 0; i < token.size(); ++i) diff |= token[i] ^ token_[i];
-  return diff == 0;
+Session::Access Session::access(std::string_view token) const {
+  if (token.empty()) return Access::kNone;
+  const SecretHash h = hash_secret(token);
+  const bool drive = same_hash(h, token_hash_);
+  const bool watch = same_hash(h, watch_hash_);
+  return drive ? Access::kDrive : watch ? Access::kWatch : Access::kNone;
 }
 
 void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool shared) {
@@ -94,6 +98,9 @@ PilotResult Session::guide(const PilotInput& in) {
     return r;
   }
   r.out = guidance_->step({robot_pose_.position(), robot_pose_.theta, u_ref}, cbf_obstacles_);
+  const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
+  r.force_limited = bound.limited;
+  r.output_invalid = bound.invalid;
   last_output_ = r.out;
   if (r.out.new_path) events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {

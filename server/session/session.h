@@ -12,7 +12,9 @@
 #include "server/core/guidance/guidance.h"
 #include "server/core/planning/planner_params.h"
 #include "server/session/clock.h"
+#include "server/session/credentials.h"
 #include "server/session/event_log.h"
+#include "server/session/force_limit.h"
 #include "server/session/tree_cache.h"
 
 namespace conav::session {
@@ -47,8 +49,10 @@ struct PilotInput {
 };
 
 struct PilotResult {
-  bool planning = false;  ///< No tree yet (or planning failed): no guidance, zero force.
-  guidance::GuidanceOutput out;
+  bool planning = false;         ///< No tree yet (or planning failed): no guidance, zero force.
+  guidance::GuidanceOutput out;  ///< Bounded for the wire (see bound_force).
+  bool force_limited = false;    ///< A force was scaled down to guidance.max_force_n.
+  bool output_invalid = false;   ///< A non-finite output was zeroed.
 };
 
 /// The robot's state, validated at the edge.
@@ -88,12 +92,19 @@ class Session {
     double heading_gain_1ps = 2.0;  ///< Planar command -> yaw rate: gain on the heading error.
   };
 
-  Session(std::string id, std::string token, std::string map_id, geometry::Scenario scenario,
-          Settings settings, const Clock& clock);
+  /// What a token lets its holder do with this session.
+  enum class Access { kNone, kWatch, kDrive };
+
+  /// `token` and `watch_token` are kept only as hashes; `owner` is the API key's name that
+  /// created it.
+  Session(std::string id, std::string_view token, std::string_view watch_token, std::string owner,
+          std::string map_id, geometry::Scenario scenario, Settings settings, const Clock& clock);
 
   const std::string& id() const { return id_; }
-  /// Constant-time comparison.
-  bool token_matches(const std::string& token) const;
+  /// kDrive for the session token, kWatch for the watch token, else kNone; constant time.
+  Access access(std::string_view token) const;
+  const std::string& owner() const { return owner_; }
+  const std::string& map_id() const { return map_id_; }
   const geometry::Scenario& scenario() const { return scenario_; }
 
   /// Hands the planned tree over (from the planner pool, or at once for a cached tree).
@@ -126,7 +137,9 @@ class Session {
   void rebuild_obstacles();  // Requires mutex_.
 
   const std::string id_;
-  const std::string token_;
+  const SecretHash token_hash_;
+  const SecretHash watch_hash_;
+  const std::string owner_;
   const std::string map_id_;
   const geometry::Scenario scenario_;
   const Settings settings_;

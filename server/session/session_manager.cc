@@ -30,10 +30,11 @@ void validate(const ServerParams& p) {
                                                    << p.max_tree_nodes << ")");
 }
 
-SessionManager::SessionManager(const ServerParams& params, const Clock& clock)
+SessionManager::SessionManager(const ServerParams& params, const Clock& clock, ApiKeys keys)
     : params_(params),
+      keys_(std::move(keys)),
       clock_(clock),
-      rng_(std::random_device{}()),
+      maps_(params.max_maps_per_key),
       pool_((validate(params), params.planner_threads)),
       cache_(pool_) {}
 
@@ -44,24 +45,18 @@ SessionManager::~SessionManager() {
   pool_.stop();
 }
 
-std::string SessionManager::random_hex(std::size_t bytes) {
-  static const char* kHex = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < bytes; ++i) {
-    const auto b = static_cast<unsigned>(rng_() & 0xFF);
-    out += kHex[b >> 4];
-    out += kHex[b & 0xF];
+Caller SessionManager::caller(std::string_view api_key) const {
+  if (!keys_.enabled()) return kOpenCaller;
+  if (api_key.empty()) {
+    throw ServiceError(ErrorCode::kUnauthenticated,
+                       "this call needs an API key: send it in the x-conav-api-key metadata");
   }
-  return out;
+  if (std::optional<Caller> c = keys_.find(api_key)) return *c;
+  throw ServiceError(ErrorCode::kUnauthenticated, "unknown API key");
 }
 
-SessionManager::Created SessionManager::create(const SessionRequest& r) {
-  const std::optional<geometry::Map> map = maps_.get(r.map_id);
-  if (!map) {
-    throw ServiceError(
-        ErrorCode::kNotFound,
-        "no map '" + r.map_id + "'; ListMaps shows the ids (built-ins: default, trap)");
-  }
+SessionManager::Created SessionManager::create(const SessionRequest& r, const Caller& caller) {
+  const geometry::Map map = maps_.get(r.map_id, caller);
   Session::Settings s;
   s.guidance = r.guidance;
   s.planner = r.planner;
@@ -73,7 +68,7 @@ SessionManager::Created SessionManager::create(const SessionRequest& r) {
   if (s.guidance.mode == guidance::GuidanceMode::kDirect) {
     invalid("guidance mode 'direct' has no tree and is for simulation only");
   }
-  geometry::Scenario scenario{r.map_id, *map, r.start, r.goal};
+  geometry::Scenario scenario{r.map_id, map, r.start, r.goal};
   try {
     planning::validate(s.planner);
     guidance::validate(s.guidance);
@@ -92,13 +87,15 @@ SessionManager::Created SessionManager::create(const SessionRequest& r) {
                                                             std::to_string(params_.max_sessions) +
                                                             " sessions; close some first");
     }
-    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a chain of + here.
-    created.id = "s";
-    created.id += std::to_string(next_id_++);
-    created.id += '-';
-    created.id += random_hex(4);
-    created.token = random_hex(16);
-    session = std::make_shared<Session>(created.id, created.token, r.map_id, scenario, s, clock_);
+    // Each drawn on its own from the OS's cryptographic source: knowing ids (ListSessions
+    // shows them) tells nothing of any token.
+    do {
+      created.id = random_hex(kSessionIdBytes, "s");
+    } while (sessions_.contains(created.id));
+    created.token = random_hex(kTokenBytes);
+    created.watch_token = random_hex(kTokenBytes);
+    session = std::make_shared<Session>(created.id, created.token, created.watch_token, caller.name,
+                                        r.map_id, scenario, s, clock_);
     sessions_[created.id] = session;
   }
   created.session = session;
@@ -120,33 +117,64 @@ std::shared_ptr<Session> SessionManager::find(const std::string& id) const {
   return it->second;
 }
 
-std::shared_ptr<Session> SessionManager::authorize(const std::string& id,
-                                                   const std::string& token) const {
-  if (id.empty()) {
+std::shared_ptr<Session> SessionManager::authorize(const SessionCredentials& c, Need need) const {
+  if (c.session_id.empty()) {
     throw ServiceError(ErrorCode::kInvalidArgument,
                        "no session id: send it in the x-conav-session metadata");
   }
-  std::shared_ptr<Session> s = find(id);
-  if (token.empty() || !s->token_matches(token)) {
+  std::shared_ptr<Session> s = find(c.session_id);
+  if (!c.token.empty()) {
+    const Session::Access a = s->access(c.token);
+    if (a == Session::Access::kNone) {
+      throw ServiceError(ErrorCode::kUnauthenticated,
+                         "wrong token for session '" + c.session_id +
+                             "': send CreateSession's token (or watch_token) in x-conav-token");
+    }
+    if (a == Session::Access::kWatch && need != Need::kWatch) {
+      throw ServiceError(ErrorCode::kPermissionDenied, "a watch token only observes session '" +
+                                                           c.session_id +
+                                                           "'; this call needs its session token");
+    }
+    return s;
+  }
+  if (c.api_key.empty() || !keys_.enabled()) {
     throw ServiceError(ErrorCode::kUnauthenticated,
-                       "wrong or missing token for session '" + id +
-                           "': send CreateSession's token in the x-conav-token metadata");
+                       "no credential for session '" + c.session_id +
+                           "': send its token in x-conav-token (or an API key in x-conav-api-key)");
+  }
+  const Caller who = caller(c.api_key);
+  if (need == Need::kDrive) {
+    throw ServiceError(ErrorCode::kPermissionDenied,
+                       "an API key does not drive a session: use the session's token");
+  }
+  if (who.role != Role::kAdmin && who.name != s->owner()) {
+    throw ServiceError(ErrorCode::kPermissionDenied,
+                       "session '" + c.session_id + "' belongs to another API key");
   }
   return s;
 }
 
-std::vector<std::shared_ptr<Session>> SessionManager::list() const {
+std::vector<std::shared_ptr<Session>> SessionManager::list(const Caller& caller) const {
+  const std::lock_guard lock(mutex_);
+  std::vector<std::shared_ptr<Session>> out;
+  for (const auto& [id, s] : sessions_) {
+    if (caller.role == Role::kAdmin || s->owner() == caller.name) out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<std::shared_ptr<Session>> SessionManager::all() const {
   const std::lock_guard lock(mutex_);
   std::vector<std::shared_ptr<Session>> out;
   for (const auto& [id, s] : sessions_) out.push_back(s);
   return out;
 }
 
-void SessionManager::close(const std::string& id, const std::string& token) {
-  std::shared_ptr<Session> s = authorize(id, token);
+void SessionManager::close(const SessionCredentials& c) {
+  std::shared_ptr<Session> s = authorize(c, Need::kClose);
   s->close();
   const std::lock_guard lock(mutex_);
-  sessions_.erase(id);
+  sessions_.erase(c.session_id);
 }
 
 void SessionManager::shutdown() {

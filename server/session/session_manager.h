@@ -4,12 +4,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "server/core/guidance/guidance_params.h"
 #include "server/core/planning/planner_params.h"
+#include "server/session/api_keys.h"
 #include "server/session/clock.h"
 #include "server/session/map_store.h"
 #include "server/session/planner_pool.h"
@@ -26,6 +26,7 @@ struct ServerParams {
   double pilot_timeout_s = 0.2;
   std::size_t max_sessions = 256;
   std::size_t max_tree_nodes = 50'000;  ///< Upper bound a session may ask for.
+  std::size_t max_maps_per_key = 100;   ///< Uploaded maps one API key may hold.
 };
 
 /// @throws std::invalid_argument naming the first value out of range.
@@ -41,30 +42,56 @@ struct SessionRequest {
   guidance::GuidanceParams guidance;
 };
 
-/// Maps, sessions, the tree cache and the planner pool. Thread-safe.
+/// What a call on one session carries: the session it names, and a token (the session's or
+/// its watch token) or an API key.
+struct SessionCredentials {
+  std::string session_id;
+  std::string token;
+  std::string api_key;
+};
+
+/// What a session-scoped call wants to do. kDrive (Pilot, Robot, UpdateObstacles) takes the
+/// session token; kClose takes it, an admin key or the owning operator's key; kWatch (Watch,
+/// GetTree, GetSession, the session's map) takes any of those or the watch token.
+enum class Need { kWatch, kClose, kDrive };
+
+/// Maps, sessions, the tree cache and the planner pool, and who may use them. Thread-safe.
 class SessionManager {
  public:
   /// @throws std::invalid_argument for invalid params.
-  SessionManager(const ServerParams& params, const Clock& clock);
+  SessionManager(const ServerParams& params, const Clock& clock, ApiKeys keys = ApiKeys::open());
   ~SessionManager();
+
+  /// The caller of a server-wide call. With API keys configured: the key's owner.
+  /// @throws ServiceError(kUnauthenticated) for a missing or unknown key.
+  Caller caller(std::string_view api_key) const;
 
   struct Created {
     std::string id;
-    std::string token;
+    std::string token;        ///< Drives the session; the server keeps only its hash.
+    std::string watch_token;  ///< Observes it, read-only.
     std::shared_ptr<Session> session;
   };
-  /// Validates the request, creates the session and starts (or joins) its tree's planning.
+  /// Validates the request, creates the session (owned by `caller`) and starts (or joins)
+  /// its tree's planning.
   /// @throws ServiceError: kNotFound (map), kInvalidArgument (poses, parameters, collisions),
   ///   kResourceExhausted (too many sessions), kUnavailable (shutting down).
-  Created create(const SessionRequest& request);
+  Created create(const SessionRequest& request, const Caller& caller = kOpenCaller);
 
+  /// The session the credentials name, if they allow `need`.
+  /// @throws ServiceError: kInvalidArgument (no session named), kNotFound, kUnauthenticated
+  ///   (no credential, or a wrong one: another session's token is a wrong token),
+  ///   kPermissionDenied (a valid credential that does not allow `need`).
+  std::shared_ptr<Session> authorize(const SessionCredentials& credentials, Need need) const;
+  /// The sessions `caller` may see: every one for an admin, its own for an operator.
+  std::vector<std::shared_ptr<Session>> list(const Caller& caller) const;
+  /// A session by id, with no credential check: for the server itself and its tests.
   /// @throws ServiceError(kNotFound).
   std::shared_ptr<Session> find(const std::string& id) const;
-  /// @throws ServiceError(kNotFound) or (kUnauthenticated) for a missing or wrong token.
-  std::shared_ptr<Session> authorize(const std::string& id, const std::string& token) const;
-  std::vector<std::shared_ptr<Session>> list() const;
-  /// @throws as authorize().
-  void close(const std::string& id, const std::string& token);
+  /// Every session (for the server itself: metrics, shutdown).
+  std::vector<std::shared_ptr<Session>> all() const;
+  /// @throws as authorize(credentials, Need::kClose).
+  void close(const SessionCredentials& credentials);
 
   /// The settings new sessions start from.
   const ServerParams& params() const { return params_; }
@@ -79,16 +106,13 @@ class SessionManager {
   void shutdown();
 
  private:
-  std::string random_hex(std::size_t bytes);
-
   ServerParams params_;
+  ApiKeys keys_;
   const Clock& clock_;
   MapStore maps_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
-  std::uint64_t next_id_ = 1;
   bool shutting_down_ = false;
-  std::mt19937_64 rng_;
   PlannerPool pool_;
   TreeCache cache_;  ///< Uses pool_; the destructor stops pool_ before either is destroyed.
 };

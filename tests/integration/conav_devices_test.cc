@@ -159,8 +159,8 @@ std::string run_whole_system(const Wiring& w) {
                                          " --json create-session --turn-toward-safe-velocity");
   EXPECT_EQ(made.exit_code, 0) << made.err;
   const json j = json::parse(made.out);
-  const std::string id = j["session_id"], token = j["token"];
-  ChildProcess watch({kCtl, "--server", address, "--json", "watch", id});
+  const std::string id = j["session_id"], token = j["token"], watch_token = j["watch_token"];
+  ChildProcess watch({kCtl, "--server", address, "--json", "watch", id, "--token", watch_token});
   std::unique_ptr<ChildProcess> sim_robot, haptic;
   std::vector<std::string> robot_args{kRobot, "--server", address, "--session",
                                       id,     "--token",  token};

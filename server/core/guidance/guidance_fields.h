@@ -22,6 +22,7 @@ void visit_guidance_params(P& p, F&& f) {
   f("k_v", p.k_v);
   f("k_omega", p.k_omega);
   f("turn_toward_safe_velocity", p.turn_toward_safe_velocity);
+  f("max_force_n", p.max_force_n);
 }
 
 }  // namespace conav::guidance

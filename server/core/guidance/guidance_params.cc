@@ -44,6 +44,8 @@ void validate(const GuidanceParams& p) {
                      "guidance: k_v must be > 0, got " << p.k_v);
   CONAV_THROW_UNLESS(std::isfinite(p.k_omega) && p.k_omega > 0.0,
                      "guidance: k_omega must be > 0, got " << p.k_omega);
+  CONAV_THROW_UNLESS(std::isfinite(p.max_force_n) && p.max_force_n > 0.0,
+                     "guidance: max_force_n must be > 0, got " << p.max_force_n);
 }
 
 }  // namespace conav::guidance

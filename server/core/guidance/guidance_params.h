@@ -45,6 +45,11 @@ struct GuidanceParams {
   /// at all once heading along it; for stations that only drive forward, where the seed's cue
   /// turns a robot away from a goal behind its shoulder.
   bool turn_toward_safe_velocity = false;
+  /// The most force a reply may carry to a haptic device (N); the server bounds each reply's
+  /// F, raw force and F_v/F_omega to it after the step. The step itself never applies it (the
+  /// study's virtual pilots follow the unbounded force). Above k_f * 2 * max speed by default,
+  /// so it bounds only what is wrong. > 0.
+  double max_force_n = 25.0;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.

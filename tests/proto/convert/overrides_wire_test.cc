@@ -1,10 +1,16 @@
 #include "proto/convert/overrides_wire.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "proto/convert/wire_limits.h"
+#include "server/session/service_error.h"
 
 #include "server/core/guidance/guidance_fields.h"
 #include "server/core/planning/planner_fields.h"
@@ -102,6 +108,50 @@ TEST(OverridesWireTest, UnsetFieldsKeepTheServersValuesAndModeMapsToTheCore) {
   go.set_mode(v1::GUIDANCE_MODE_UNSPECIFIED);  // Keeps what the server has.
   apply_overrides(go, g);
   EXPECT_EQ(g.mode, guidance::GuidanceMode::kClfOnly);
+}
+
+TEST(OverridesWireTest, EveryNumericOverrideIsBoundedToItsPhysicalRange) {
+  const auto refusal = [](auto&& apply) {
+    try {
+      apply();
+    } catch (const session::ServiceError& e) {
+      EXPECT_EQ(e.code(), session::ErrorCode::kInvalidArgument);
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  guidance::GuidanceParams g;
+  v1::GuidanceOverrides go;
+  go.set_k_f(1.7e308);
+  EXPECT_THAT(refusal([&] { apply_overrides(go, g); }),
+              ::testing::HasSubstr("GuidanceOverrides.k_f must be in (0, 100], got 1.7e+308"));
+  go.set_k_f(NAN);
+  EXPECT_THAT(refusal([&] { apply_overrides(go, g); }), ::testing::HasSubstr("k_f"));
+  // Every numeric field: its maximum is taken, just past it is not.
+  for (const google::protobuf::Message* m :
+       {static_cast<const google::protobuf::Message*>(&v1::PlannerOverrides::default_instance()),
+        static_cast<const google::protobuf::Message*>(
+            &v1::GuidanceOverrides::default_instance())}) {
+    const auto* d = m->GetDescriptor();
+    for (int i = 0; i < d->field_count(); ++i) {
+      const FieldDescriptor* f = d->field(i);
+      if (f->cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) continue;
+      const auto range = std::find_if(std::begin(kOverrideRanges), std::end(kOverrideRanges),
+                                      [&](const OverrideRange& r) { return r.name == f->name(); });
+      ASSERT_NE(range, std::end(kOverrideRanges)) << f->name() << " has no range";
+      for (double v : {range->max, std::nextafter(range->max, 1e300)}) {
+        std::unique_ptr<google::protobuf::Message> o(m->New());
+        o->GetReflection()->SetDouble(o.get(), f, v);
+        planning::PlannerParams pp;
+        guidance::GuidanceParams gp;
+        const std::string what = refusal([&] {
+          if (auto* po = dynamic_cast<v1::PlannerOverrides*>(o.get())) apply_overrides(*po, pp);
+          if (auto* gpo = dynamic_cast<v1::GuidanceOverrides*>(o.get())) apply_overrides(*gpo, gp);
+        });
+        EXPECT_EQ(what == "(accepted)", v == range->max) << f->name() << " = " << v << ": " << what;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -12,9 +12,10 @@ using ::testing::HasSubstr;
 
 std::string fields(const ServerConfig& c) {
   std::ostringstream s;
-  s << c.listen << '|' << c.metrics_listen << '|' << c.log_level << '|' << c.params.planner_threads
-    << '|' << c.params.pilot_timeout_s << '|' << c.params.max_sessions << '|'
-    << c.params.max_tree_nodes;
+  s << c.listen << '|' << c.metrics_listen << '|' << c.log_level << '|' << c.insecure << '|'
+    << c.tls.cert << '|' << c.tls.key << '|' << c.tls.client_ca << '|' << c.auth.api_keys_file
+    << '|' << c.auth.trusted_proxies.size();
+  visit_server_params(c.params, [&](const char* k, auto v) { s << '|' << k << v; });
   config::visit_planner_params(c.params.planner,
                                [&](const char* k, auto v) { s << '|' << k << v; });
   config::visit_guidance_params(c.params.guidance,
@@ -53,6 +54,41 @@ TEST(ServerConfigTest, RejectsWhatItDoesNotKnowOrAccept) {
   EXPECT_THAT(error_of("log_level: loud\n"), HasSubstr("log_level"));
   EXPECT_THAT(error_of("guidance:\n  k_f: nope\n"), HasSubstr("guidance.k_f must be a number"));
   EXPECT_THAT(error_of("[1, 2]\n"), HasSubstr("not a server config"));
+}
+
+TEST(ServerConfigTest, TlsAuthAndTheInsecureSwitch) {
+  const ServerConfig c = parse_server_config(
+      "listen: 0.0.0.0:6000\ntls:\n  cert: a.pem\n  key: k.pem\n  client_ca: ca.pem\n"
+      "auth:\n  api_keys_file: keys\n  trusted_proxies: [10.0.0.1, 10.0.0.2]\n",
+      "s.yaml");
+  EXPECT_TRUE(c.tls.enabled());
+  EXPECT_EQ(c.tls.client_ca, "ca.pem");
+  EXPECT_EQ(c.auth.api_keys_file, "keys");
+  ASSERT_EQ(c.auth.trusted_proxies.size(), 2u);
+  EXPECT_EQ(c.auth.trusted_proxies[1], "10.0.0.2");
+  EXPECT_EQ(insecure_reason(c), "");
+  EXPECT_THAT(error_of("tls:\n  cert: a.pem\n"), HasSubstr("go together"));
+  EXPECT_THAT(error_of("tls:\n  client_ca: ca.pem\n"), HasSubstr("needs tls.cert"));
+  EXPECT_THAT(error_of("tls:\n  crt: a.pem\n"), HasSubstr("unknown key 'crt' in tls"));
+  EXPECT_THAT(error_of("auth:\n  trusted_proxies: 10.0.0.1\n"), HasSubstr("a list"));
+  EXPECT_THAT(error_of("insecure: maybe\n"), HasSubstr("insecure must be true or false"));
+
+  ServerConfig plain = default_server_config();
+  EXPECT_EQ(insecure_reason(plain), "") << "loopback may be plaintext";
+  plain.listen = "0.0.0.0:50051";
+  EXPECT_THAT(insecure_reason(plain), HasSubstr("refusing to serve plaintext on 0.0.0.0:50051"));
+  plain.tls.cert = "a.pem";
+  plain.tls.key = "k.pem";
+  EXPECT_THAT(insecure_reason(plain), HasSubstr("without API keys"));
+  plain.tls = {};
+  plain.insecure = true;
+  EXPECT_EQ(insecure_reason(plain), "");
+  for (const char* host : {"127.0.0.1:1", "127.8.9.10:1", "localhost:1", "[::1]:1"}) {
+    EXPECT_TRUE(is_loopback_address(host)) << host;
+  }
+  for (const char* host : {"0.0.0.0:1", "10.0.0.1:1", "[::]:1", "example.com:1"}) {
+    EXPECT_FALSE(is_loopback_address(host)) << host;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "server/service/conav_service.h"
 
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -18,13 +19,16 @@ using namespace std::chrono_literals;
 
 class ServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { start(session::ApiKeys::open()); }
+  /// A server with these keys (a test that wants API keys starts a second one).
+  void start(session::ApiKeys keys) {
+    if (server_) TearDown();
     planning::silence_planner_info_logs();
     session::ServerParams p;
     p.planner.max_nodes = 800;
     p.planner_threads = 1;
     p.pilot_timeout_s = 0.2;
-    manager_ = std::make_unique<session::SessionManager>(p, clock_);
+    manager_ = std::make_unique<session::SessionManager>(p, clock_, std::move(keys));
     service_ = std::make_unique<CoNavService>(*manager_);
     grpc::ServerBuilder b;
     b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
@@ -41,7 +45,7 @@ class ServiceTest : public ::testing::Test {
   }
 
   v1::CreateSessionResponse create(double start_y = 5.0, std::uint32_t nodes = 800,
-                                   grpc::Status* status = nullptr) {
+                                   grpc::Status* status = nullptr, const std::string& key = "") {
     v1::CreateSessionRequest req;
     req.set_map_id("default");
     req.mutable_start()->set_x_m(1.0);
@@ -50,17 +54,19 @@ class ServiceTest : public ::testing::Test {
     req.mutable_goal()->set_y_m(5.0);
     req.mutable_planner()->set_max_nodes(nodes);
     grpc::ClientContext ctx;
+    if (!key.empty()) ctx.AddMetadata("x-conav-api-key", key);
     v1::CreateSessionResponse resp;
     const grpc::Status s = stub_->CreateSession(&ctx, req, &resp);
     if (status) *status = s;
+    made_[resp.session_id()] = resp;
     return resp;
   }
 
   v1::SessionInfo wait_ready(const std::string& id) {
     for (int i = 0; i < 600; ++i) {
       grpc::ClientContext ctx;
+      watch(&ctx, made_.at(id));
       v1::GetSessionRequest req;
-      req.set_session_id(id);
       v1::SessionInfo info;
       EXPECT_TRUE(stub_->GetSession(&ctx, req, &info).ok());
       if (info.state() != v1::SESSION_STATE_PLANNING) return info;
@@ -73,6 +79,11 @@ class ServiceTest : public ::testing::Test {
   static void authorize(grpc::ClientContext* ctx, const v1::CreateSessionResponse& s) {
     ctx->AddMetadata("x-conav-session", s.session_id());
     ctx->AddMetadata("x-conav-token", s.token());
+  }
+  /// With the read-only watch token.
+  static void watch(grpc::ClientContext* ctx, const v1::CreateSessionResponse& s) {
+    ctx->AddMetadata("x-conav-session", s.session_id());
+    ctx->AddMetadata("x-conav-token", s.watch_token());
   }
 
   static v1::PilotCommand command(std::uint64_t seq, double vx, double vy) {
@@ -90,6 +101,7 @@ class ServiceTest : public ::testing::Test {
   int port_ = 0;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::CoNav::Stub> stub_;
+  std::map<std::string, v1::CreateSessionResponse> made_;
 };
 
 TEST_F(ServiceTest, EveryCommandGetsOneReplyInOrder) {
@@ -171,6 +183,7 @@ TEST_F(ServiceTest, PlanningSessionsAnswerZeroForceWithThePlanningFlag) {
   EXPECT_TRUE(r.planning());
   EXPECT_EQ(r.force_n().x(), 0.0);
   grpc::ClientContext tree_ctx;
+  watch(&tree_ctx, s);
   v1::GetTreeRequest req;
   req.set_session_id(s.session_id());
   v1::TreeResponse tree;
@@ -266,6 +279,8 @@ TEST_F(ServiceTest, BadRequestsGetTheRightStatusAndAMessage) {
     v1::GetSessionRequest g;
     g.set_session_id("nope");
     grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", "nope");
+    ctx.AddMetadata("x-conav-token", "whatever");
     v1::SessionInfo info;
     EXPECT_EQ(stub_->GetSession(&ctx, g, &info).error_code(), grpc::StatusCode::NOT_FOUND);
   }
@@ -454,6 +469,7 @@ TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
               grpc::StatusCode::INVALID_ARGUMENT);
   }
   grpc::ClientContext ctx;
+  watch(&ctx, s);
   v1::WatchRequest req;
   req.set_session_id(s.session_id());
   req.set_rate_hz(50);
@@ -503,6 +519,206 @@ TEST_F(ServiceTest, ShutdownStopsRobotsFirstThenEndsStreamsUnavailable) {
   grpc::Status st;
   create(5.0, 800, &st);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(ServiceTest, AWatchTokenObservesButNeverDrives) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  {
+    grpc::ClientContext ctx;
+    watch(&ctx, s);
+    auto stream = stub_->Pilot(&ctx);
+    v1::GuidanceReply r;
+    EXPECT_FALSE(stream->Read(&r));
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  }
+  {
+    grpc::ClientContext ctx;
+    watch(&ctx, s);
+    v1::UpdateObstaclesResponse resp;
+    EXPECT_EQ(stub_->UpdateObstacles(&ctx, {}, &resp).error_code(),
+              grpc::StatusCode::PERMISSION_DENIED);
+  }
+  {
+    grpc::ClientContext ctx;
+    watch(&ctx, s);
+    v1::GetTreeRequest req;
+    v1::TreeResponse tree;
+    ASSERT_TRUE(stub_->GetTree(&ctx, req, &tree).ok());
+    EXPECT_FALSE(tree.nodes(0).has_parent());
+  }
+  {  // A body that names another session than the metadata.
+    const auto other = create(5.5);
+    grpc::ClientContext ctx;
+    authorize(&ctx, s);
+    v1::GetSessionRequest req;
+    req.set_session_id(other.session_id());
+    v1::SessionInfo info;
+    const grpc::Status st = stub_->GetSession(&ctx, req, &info);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(st.error_message(), HasSubstr("x-conav-session says"));
+  }
+  {  // Its own map, with its token; no other.
+    grpc::ClientContext ctx;
+    watch(&ctx, s);
+    v1::GetMapRequest req;
+    req.set_map_id("default");
+    v1::MapInfo map;
+    ASSERT_TRUE(stub_->GetMap(&ctx, req, &map).ok());
+    EXPECT_GT(map.map().obstacles_size(), 0);
+    grpc::ClientContext other_ctx;
+    watch(&other_ctx, s);
+    req.set_map_id("trap");
+    EXPECT_EQ(stub_->GetMap(&other_ctx, req, &map).error_code(),
+              grpc::StatusCode::PERMISSION_DENIED);
+  }
+}
+
+TEST_F(ServiceTest, ApiKeysDecideServerWideCallsAndWhoSeesWhat) {
+  start(
+      session::ApiKeys::parse("root admin rrrrrrrrrrrrrrrrrrrr\n"
+                              "ann operator aaaaaaaaaaaaaaaaaaaa\n"
+                              "bob operator bbbbbbbbbbbbbbbbbbbb\n",
+                              "keys"));
+  const std::string ann = "aaaaaaaaaaaaaaaaaaaa", bob = "bbbbbbbbbbbbbbbbbbbb",
+                    root = "rrrrrrrrrrrrrrrrrrrr";
+  grpc::Status st;
+  create(5.0, 800, &st);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  create(5.0, 800, &st, "wrong-wrong-wrong-wrong");
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  const auto s = create(5.0, 800, &st, ann);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const auto count_as = [&](const std::string& key) {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", key);
+    v1::ListSessionsResponse resp;
+    EXPECT_TRUE(stub_->ListSessions(&ctx, {}, &resp).ok());
+    return resp.sessions_size();
+  };
+  EXPECT_EQ(count_as(ann), 1);
+  EXPECT_EQ(count_as(bob), 0);
+  EXPECT_EQ(count_as(root), 1);
+  const auto get_as = [&](const std::string& key) {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", s.session_id());
+    ctx.AddMetadata("x-conav-api-key", key);
+    v1::SessionInfo info;
+    return stub_->GetSession(&ctx, {}, &info).error_code();
+  };
+  EXPECT_EQ(get_as(ann), grpc::StatusCode::OK);
+  EXPECT_EQ(get_as(root), grpc::StatusCode::OK);
+  EXPECT_EQ(get_as(bob), grpc::StatusCode::PERMISSION_DENIED);
+  // Maps belong to their uploader.
+  v1::UploadMapRequest up;
+  up.mutable_map()->set_x_max_m(10);
+  up.mutable_map()->set_y_max_m(10);
+  v1::MapInfo uploaded;
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", bob);
+    ASSERT_TRUE(stub_->UploadMap(&ctx, up, &uploaded).ok());
+  }
+  const auto maps_of = [&](const std::string& key) {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", key);
+    v1::ListMapsResponse resp;
+    EXPECT_TRUE(stub_->ListMaps(&ctx, {}, &resp).ok());
+    return resp.maps_size();
+  };
+  EXPECT_EQ(maps_of(bob), 3);  // The two built-ins and its own.
+  EXPECT_EQ(maps_of(ann), 2);
+  v1::DeleteMapRequest del;
+  del.set_map_id(uploaded.map_id());
+  v1::DeleteMapResponse deleted;
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", ann);
+    EXPECT_EQ(stub_->DeleteMap(&ctx, del, &deleted).error_code(),
+              grpc::StatusCode::PERMISSION_DENIED);
+  }
+  {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", bob);
+    EXPECT_TRUE(stub_->DeleteMap(&ctx, del, &deleted).ok());
+  }
+  EXPECT_EQ(maps_of(bob), 2);
+  // An admin closes another's session; the owner could have too.
+  grpc::ClientContext close_ctx;
+  close_ctx.AddMetadata("x-conav-session", s.session_id());
+  close_ctx.AddMetadata("x-conav-api-key", root);
+  v1::CloseSessionResponse closed;
+  EXPECT_TRUE(stub_->CloseSession(&close_ctx, {}, &closed).ok());
+  EXPECT_EQ(count_as(root), 0);
+}
+
+TEST_F(ServiceTest, AClientThatKeepsFailingIsAnsweredEverMoreSlowly) {
+  const auto s = create();
+  const auto fail_once = [&] {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", s.session_id());
+    ctx.AddMetadata("x-conav-token", "a-guess");
+    v1::SessionInfo info;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(stub_->GetSession(&ctx, {}, &info).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    return std::chrono::steady_clock::now() - t0;
+  };
+  for (int i = 0; i < AuthThrottle::kFreeFailures; ++i) fail_once();
+  // Lower bounds only: the answer is held back at least this long.
+  EXPECT_GE(fail_once(), AuthThrottle::kFirstDelay);
+  EXPECT_GE(fail_once(), 2 * AuthThrottle::kFirstDelay);
+  // Meanwhile the server answers everyone else at once, and a held-back answer comes at
+  // shutdown at the latest (TearDown).
+  wait_ready(s.session_id());
+}
+
+TEST_F(ServiceTest, ClosingASessionEndsItsIdleStreamsAtOnceTheRobotStoppedFirst) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext robot_ctx, pilot_ctx;
+  authorize(&robot_ctx, s);
+  authorize(&pilot_ctx, s);
+  auto robot = stub_->Robot(&robot_ctx);
+  auto pilot = stub_->Pilot(&pilot_ctx);
+  ASSERT_TRUE(pilot->Write(command(1, 0.4, 0.0)));
+  v1::GuidanceReply reply;
+  ASSERT_TRUE(pilot->Read(&reply));
+  v1::RobotState state;
+  state.mutable_pose()->set_x_m(1.0);
+  state.mutable_pose()->set_y_m(5.0);
+  ASSERT_TRUE(robot->Write(state));
+  v1::DriveCommand drive;
+  ASSERT_TRUE(robot->Read(&drive));
+  EXPECT_GT(drive.speed_mps(), 0.0) << "the pilot's command reached the robot";
+  // Both streams now idle: nothing more is sent on them.
+  grpc::ClientContext close_ctx;
+  authorize(&close_ctx, s);
+  v1::CloseSessionResponse closed;
+  ASSERT_TRUE(stub_->CloseSession(&close_ctx, {}, &closed).ok());
+  ASSERT_TRUE(robot->Read(&drive)) << "a zero twist before the end";
+  EXPECT_EQ(drive.speed_mps(), 0.0);
+  EXPECT_EQ(drive.yaw_rate_radps(), 0.0);
+  EXPECT_TRUE(drive.pilot_stale());
+  EXPECT_FALSE(robot->Read(&drive));
+  EXPECT_EQ(robot->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_FALSE(pilot->Read(&reply));
+  EXPECT_EQ(pilot->Finish().error_code(), grpc::StatusCode::CANCELLED);
+}
+
+TEST_F(ServiceTest, AStationThatReconnectsAtOnceIsNeverRefused) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  int refused = 0;
+  for (int i = 0; i < 1000; ++i) {
+    grpc::ClientContext ctx;
+    authorize(&ctx, s);
+    auto stream = stub_->Pilot(&ctx);
+    v1::GuidanceReply r;
+    if (!stream->Write(command(1, 0.2, 0.0)) || !stream->Read(&r)) ++refused;
+    stream->WritesDone();
+    if (!stream->Finish().ok()) ++refused;
+  }
+  EXPECT_EQ(refused, 0);
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ struct Ready {
   Ready() {
     planning::silence_planner_info_logs();
     settings.planner.max_nodes = 800;
-    session = std::make_unique<Session>("s1-abcd", "token", "default", scenario, settings, clock);
+    session = std::make_unique<Session>("s1-abcd", "token", "watch", "open", "default", scenario,
+                                        settings, clock);
     auto outcome = std::make_shared<TreeOutcome>();
     const planning::PlanResult r = planning::plan_tree(scenario, settings.planner);
     outcome->tree = r.tree;
