@@ -14,13 +14,27 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(CONAV_BUILD_TESTS "Build the unit and integration tests" ON)
 option(CONAV_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(CONAV_WERROR "Treat warnings in conav's own code as errors" ON)
+option(CONAV_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+set(CONAV_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+
+# tests/sanitize.sh builds everything this way with clang: sanitizers on every target (so
+# libFuzzer's coverage sees the code under test, not only the fuzz target), UBSan fatal.
+if(CONAV_SANITIZE)
+  add_compile_options(-fsanitize=${CONAV_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CONAV_SANITIZE})
+endif()
+if(CONAV_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings as errors on our own code only: generated code links this target never.
 add_library(conav_warnings INTERFACE)
 add_library(conav::warnings ALIAS conav_warnings)
 # C++ only: idlc's generated C is compiled inside the DDS adapters' target and is not ours.
 target_compile_options(conav_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra
-                       -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror>)
+                       -Wpedantic -Wshadow -Wnon-virtual-dtor $<$<BOOL:${CONAV_WERROR}>:-Werror>>)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)

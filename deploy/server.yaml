@@ -22,9 +22,19 @@ auth:
 server:
   planner_threads: 1             # Trees grow here, never on a stream's thread.
   pilot_timeout_s: 0.2           # Pilot silent this long: the robot is told zero twist.
+  robot_timeout_s: 0.5           # A robot that streamed, then fell silent this long, is lost:
+                                 # the pilot's replies say robot_lost and carry no force.
   max_sessions: 256
   max_tree_nodes: 50000          # The most a session may ask for.
   max_maps_per_key: 100          # Uploaded maps one API key may hold (DeleteMap frees them).
+  session_idle_ttl_s: 3600       # A session with no stream attached this long expires.
+  tree_cache_mb: 256             # Ready trees past this are dropped, least recently used
+                                 # first; trees a session holds are never dropped.
+  max_queued_plans: 256          # Plans waiting for a planner thread (fair between API keys);
+                                 # past it, CreateSession is RESOURCE_EXHAUSTED.
+  max_sessions_per_key: 64       # Sessions one API key may hold open.
+  max_watchers_per_session: 16   # Watch streams on one session.
+  max_watchers: 256              # Watch streams in all.
 
 planner:                         # Defaults for every session (keys as in deploy/study.yaml).
   k_phi: 1.2

@@ -4,8 +4,12 @@ include(GoogleTest)
 # One test executable per source folder, discovered into CTest.
 # LOCK names a resource the tests share (DDS topics, process trees): ctest -j never runs two
 # tests holding the same lock at once.
+# LABEL is "unit" unless said (tests/integration says "integration": real processes).
 function(conav_add_test name)
-  cmake_parse_arguments(ARG "" "LOCK" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
                         conav::warnings)
@@ -13,7 +17,8 @@ function(conav_add_test name)
   if(ARG_LOCK)
     set(lock RESOURCE_LOCK ${ARG_LOCK})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${lock})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+                       PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
 endfunction()
 
 if(CONAV_BUILD_TESTS)
@@ -31,6 +36,9 @@ if(CONAV_BUILD_TESTS)
   add_subdirectory(clients)
   add_subdirectory(devices)
   add_subdirectory(integration)
+endif()
+if(CONAV_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(CONAV_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

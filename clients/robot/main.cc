@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   CLI::App app{"conav-robot: a robot base's link to a conav-server session"};
   std::string session, token, base_kind = "sim", origin_text;
   conav::clients::ConnectionOptions connection;
-  int deadman_ms = 200, rate_hz = 50;
+  int deadman_ms = 200, rate_hz = 50, odom_timeout_ms = 200;
   conav::clients::add_connection_flags(app, connection);
   app.add_option("--session", session, "Session id")->required();
   app.add_option("--token", token, "Session token")->required();
@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
       "--odom-origin", origin_text,
       "Pose x,y,theta of the base's odom frame in the map; default: the session's start");
   app.add_option("--deadman-ms", deadman_ms, "Zero twist when no fresh command for this long")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
+  app.add_option("--odom-timeout-ms", odom_timeout_ms,
+                 "Odometry older than this is not forwarded, and the base is stopped")
       ->capture_default_str()
       ->check(CLI::Range(10, 10000));
   app.add_option("--rate-hz", rate_hz, "Odometry rate")
@@ -102,9 +106,12 @@ int main(int argc, char** argv) {
   // frame's origin, as a LIMO's does.
   std::unique_ptr<conav::devices::RobotBase> base_owner;
   conav::devices::SimRobotBase* sim = nullptr;
+  conav::devices::dds::DdsRobotBase* dds = nullptr;
   try {
     if (base_kind == "dds") {
-      base_owner = std::make_unique<conav::devices::dds::DdsRobotBase>(odom_topic, cmd_vel_topic);
+      auto d = std::make_unique<conav::devices::dds::DdsRobotBase>(odom_topic, cmd_vel_topic);
+      dds = d.get();
+      base_owner = std::move(d);
     } else {
       auto s = std::make_unique<conav::devices::SimRobotBase>(
           conav::geometry::Pose2{0, 0, 0}, conav::devices::SimRobotBase::Limits{1.0, 2.5});
@@ -121,10 +128,25 @@ int main(int argc, char** argv) {
   conav::clients::Deadman deadman{std::chrono::milliseconds(deadman_ms)};
   std::mutex deadman_mutex;
   TwistLog log;
+  // What the robot acts on must be fresh: odometry older than this (none at all, or only
+  // refused samples, since) is neither forwarded nor driven on.
+  const auto odom_timeout = std::chrono::milliseconds(odom_timeout_ms);
+  const auto fresh_odometry = [&] {
+    const auto odom = base.latest_odometry();
+    return odom && Clock::now() - odom->stamp <= odom_timeout ? odom : std::nullopt;
+  };
+  const auto report_refused = [&] {
+    if (dds != nullptr) {
+      std::printf("conav-robot: odometry samples refused (non-finite or degenerate) %llu\n",
+                  static_cast<unsigned long long>(dds->rejected()));
+      std::fflush(stdout);
+    }
+  };
 
   // The base's own loop: apply the deadman's twist (and integrate a simulated base).
   std::thread base_loop([&] {
     auto next = Clock::now();
+    auto next_report = Clock::now();
     while (!g_stop) {
       next += base_period;
       std::this_thread::sleep_until(next);
@@ -133,8 +155,17 @@ int main(int argc, char** argv) {
         const std::lock_guard lock(deadman_mutex);
         t = deadman.current(Clock::now());
       }
+      const bool odometry_ok = sim != nullptr || fresh_odometry().has_value();
+      if (!odometry_ok) t = {};
       base.command_twist(t.speed_mps, t.yaw_rate_radps);
-      log.note(t.speed_mps, t.yaw_rate_radps, t.expired ? "deadman" : "server");
+      log.note(t.speed_mps, t.yaw_rate_radps,
+               !odometry_ok ? "odometry stale"
+               : t.expired  ? "deadman"
+                            : "server");
+      if (dds != nullptr && dds->rejected() > 0 && Clock::now() >= next_report) {
+        report_refused();  // Every 10 s while there are any.
+        next_report = Clock::now() + std::chrono::seconds(10);
+      }
       if (sim != nullptr)
         sim->step(std::chrono::duration<double>(base_period).count(), Clock::now());
     }
@@ -152,8 +183,8 @@ int main(int argc, char** argv) {
     while (!g_stop) {
       next += std::chrono::microseconds(1'000'000 / rate_hz);
       std::this_thread::sleep_until(next);
-      const auto odom = base.latest_odometry();
-      if (!odom) continue;  // No odometry yet (a DDS base not heard from): nothing to report.
+      const auto odom = fresh_odometry();
+      if (!odom) continue;  // None yet, or stale: nothing true to report.
       conav::v1::RobotState state;
       state.set_seq(++seq);
       *state.mutable_pose() =
@@ -176,6 +207,7 @@ int main(int argc, char** argv) {
   conav::clients::run_session_stream(channel, {session, token}, g_stop, "conav-robot", open,
                                      stream_odometry);
   base_loop.join();
+  report_refused();
   std::printf("conav-robot: odometry -> drive command %s\n",
               conav::clients::latency_summary(std::move(round_trips_us)).c_str());
   return 0;

@@ -8,6 +8,7 @@
 
 #include "clients/common/command_line.h"
 
+#include "devices/dds/ros2_conversions.h"
 #include "devices/dds/ros2_entities.h"
 #include "devices/sim/sim_haptic_device.h"
 #include "devices/udp/udp_haptic_link.h"
@@ -70,6 +71,7 @@ int run_dds(int rate_hz) {
     out.pose.position.y = s->position_m.y();
     out.pose.position.z = s->position_m.z();
     out.pose.orientation.w = 1.0;
+    out.header.stamp = conav::devices::dds::ros_now();
     dds_write(writer, &out);
   }
   std::printf("conav-sim-haptic: forces rejected %llu\n",

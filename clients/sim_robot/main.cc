@@ -83,11 +83,7 @@ int main(int argc, char** argv) {
     out.pose.pose.orientation = conav::devices::dds::quaternion_of(o->pose.theta);
     out.twist.twist.linear.x = o->speed_mps;
     out.twist.twist.angular.z = o->yaw_rate_radps;
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::system_clock::now().time_since_epoch())
-                        .count();
-    out.header.stamp.sec = static_cast<std::int32_t>(ns / 1'000'000'000);
-    out.header.stamp.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000);
+    out.header.stamp = conav::devices::dds::ros_now();
     dds_write(writer, &out);
   }
   std::printf("conav-sim-robot: twists accepted %llu, rejected %llu\n",

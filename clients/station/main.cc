@@ -79,10 +79,12 @@ int main(int argc, char** argv) {
   std::unique_ptr<conav::devices::HapticDevice> device_owner;
   conav::devices::SimHapticDevice* sim = nullptr;
   conav::devices::udp::UdpHapticDevice* udp = nullptr;
+  conav::devices::dds::DdsHapticDevice* dds = nullptr;
   try {
     if (device_kind == "dds") {
-      device_owner =
-          std::make_unique<conav::devices::dds::DdsHapticDevice>(pose_topic, force_topic);
+      auto d = std::make_unique<conav::devices::dds::DdsHapticDevice>(pose_topic, force_topic);
+      dds = d.get();
+      device_owner = std::move(d);
     } else if (device_kind == "udp") {
       auto u = std::make_unique<conav::devices::udp::UdpHapticDevice>(udp_listen, "");
       udp = u.get();
@@ -100,6 +102,28 @@ int main(int argc, char** argv) {
     return 2;
   }
   conav::devices::HapticDevice& device = *device_owner;
+  // The device link's refusals: at exit, and every 10 s while there are any.
+  const auto refused = [&]() -> std::uint64_t {
+    if (udp != nullptr) {
+      const auto n = udp->counts();
+      return n.malformed + n.reordered + n.stale;
+    }
+    return dds != nullptr ? dds->rejected() : 0;
+  };
+  const auto report_refused = [&] {
+    if (udp != nullptr) {
+      const auto n = udp->counts();
+      std::printf(
+          "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered %llu, "
+          "stale %llu\n",
+          static_cast<unsigned long long>(n.accepted), static_cast<unsigned long long>(n.malformed),
+          static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.stale));
+    } else if (dds != nullptr) {
+      std::printf("conav-station: stylus samples refused (non-finite) %llu\n",
+                  static_cast<unsigned long long>(dds->rejected()));
+    }
+    std::fflush(stdout);
+  };
   std::mutex reply_mutex;
   std::optional<Clock::time_point> last_reply;
   double force_v = 0.0, force_w = 0.0;
@@ -112,6 +136,7 @@ int main(int argc, char** argv) {
   std::thread render([&] {
     const auto period = std::chrono::microseconds(1'000'000 / device_hz);
     auto next = Clock::now();
+    auto next_report = Clock::now() + std::chrono::seconds(10);
     while (!g_stop) {
       next += period;
       std::this_thread::sleep_until(next);
@@ -130,6 +155,10 @@ int main(int argc, char** argv) {
         }
       }
       device.command_force(scale * mapping.to_stylus_force(v, w));
+      if (Clock::now() >= next_report) {
+        if (refused() > 0) report_refused();
+        next_report += std::chrono::seconds(10);
+      }
       if (sim != nullptr) sim->step(std::chrono::duration<double>(period).count(), Clock::now());
     }
     device.command_force(Eigen::Vector3d::Zero());
@@ -176,13 +205,6 @@ int main(int argc, char** argv) {
   render.join();
   std::printf("conav-station: stylus sample -> force rendered %s\n",
               conav::clients::latency_summary(std::move(chain_us)).c_str());
-  if (udp != nullptr) {
-    const auto n = udp->counts();
-    std::printf(
-        "conav-station: stylus datagrams accepted %llu, malformed %llu, reordered %llu, "
-        "stale %llu\n",
-        static_cast<unsigned long long>(n.accepted), static_cast<unsigned long long>(n.malformed),
-        static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.stale));
-  }
+  report_refused();
   return 0;
 }

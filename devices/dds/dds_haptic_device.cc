@@ -1,5 +1,7 @@
 #include "devices/dds/dds_haptic_device.h"
 
+#include "devices/dds/ros2_conversions.h"
+
 #include <chrono>
 #include <cmath>
 
@@ -58,6 +60,7 @@ void DdsHapticDevice::command_force(const Eigen::Vector3d& force_n) {
   const Eigen::Vector3d f = force_n.allFinite() ? force_n : Eigen::Vector3d::Zero();
   geometry_msgs_msg_dds__WrenchStamped_ w{};
   w.header.frame_id = const_cast<char*>("stylus");
+  w.header.stamp = ros_now();
   w.wrench.force.x = f.x();
   w.wrench.force.y = f.y();
   w.wrench.force.z = f.z();

@@ -1,5 +1,6 @@
 #include "devices/dds/ros2_conversions.h"
 
+#include <chrono>
 #include <cmath>
 
 namespace conav::devices::dds {
@@ -32,6 +33,16 @@ geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps) 
   geometry_msgs_msg_dds__Twist_ t{};
   t.linear.x = speed_mps;
   t.angular.z = yaw_rate_radps;
+  return t;
+}
+
+builtin_interfaces_msg_dds__Time_ ros_now() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  builtin_interfaces_msg_dds__Time_ t{};
+  t.sec = static_cast<std::int32_t>(ns / 1'000'000'000);
+  t.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000);
   return t;
 }
 

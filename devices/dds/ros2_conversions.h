@@ -16,6 +16,10 @@ geometry_msgs_msg_dds__Quaternion_ quaternion_of(double yaw_rad);
 /// quaternion is degenerate (the sample must be refused, never acted on).
 std::optional<Odometry> from_ros(const nav_msgs_msg_dds__Odometry_& m, DeviceTime received);
 
+/// Now as a ROS 2 header stamp: the system clock (wall time since the Unix epoch), which is
+/// what a ROS 2 node's clock gives when it is not on simulated time.
+builtin_interfaces_msg_dds__Time_ ros_now();
+
 /// A Twist with the planar command (v along x, omega about z).
 geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps);
 

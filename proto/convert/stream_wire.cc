@@ -18,18 +18,19 @@ bool finite_all(std::initializer_list<double> values) {
 
 }  // namespace
 
-std::string pilot_command_problem(const v1::PilotCommand& c) {
+WireProblem pilot_command_problem(const v1::PilotCommand& c) {
   std::ostringstream s;
+  std::string_view reason = "out_of_range";
   if (c.has_velocity_mps()) {
     const double vx = c.velocity_mps().x(), vy = c.velocity_mps().y();
     if (!finite_all({vx, vy})) {
+      reason = "non_finite";
       s << "velocity_mps must be finite, got (" << vx << ", " << vy << ")";
     } else if (std::hypot(vx, vy) > kMaxCommandSpeedMps) {
       s << "velocity_mps is " << std::hypot(vx, vy) << " m/s; at most " << kMaxCommandSpeedMps;
     }
-    return s.str();
-  }
-  if (!finite_all({c.speed_mps(), c.yaw_rate_radps()})) {
+  } else if (!finite_all({c.speed_mps(), c.yaw_rate_radps()})) {
+    reason = "non_finite";
     s << "speed_mps and yaw_rate_radps must be finite, got " << c.speed_mps() << " and "
       << c.yaw_rate_radps();
   } else if (std::abs(c.speed_mps()) > kMaxCommandSpeedMps) {
@@ -37,7 +38,8 @@ std::string pilot_command_problem(const v1::PilotCommand& c) {
   } else if (std::abs(c.yaw_rate_radps()) > kMaxCommandYawRateRadps) {
     s << "yaw_rate_radps is " << c.yaw_rate_radps() << "; at most " << kMaxCommandYawRateRadps;
   }
-  return s.str();
+  std::string message = s.str();
+  return message.empty() ? WireProblem{} : WireProblem{reason, std::move(message)};
 }
 
 session::PilotInput from_proto(const v1::PilotCommand& c) {
@@ -67,6 +69,7 @@ void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
   out->set_zero_command(o.zero_command);
   out->set_force_limited(r.force_limited);
   out->set_output_invalid(r.output_invalid);
+  out->set_robot_lost(r.robot_lost);
   if (o.invalid_input) {
     out->set_rejected(true);
     out->set_reject_reason("the guidance refused a non-finite state");
@@ -90,15 +93,17 @@ guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& r) {
   return o;
 }
 
-std::string robot_state_problem(const v1::RobotState& r) {
-  std::ostringstream s;
+WireProblem robot_state_problem(const v1::RobotState& r) {
   const v1::Pose2D& p = r.pose();
   if (!finite_all({p.x_m(), p.y_m(), p.theta_rad(), r.speed_mps(), r.yaw_rate_radps()})) {
-    s << "pose, speed and yaw rate must be finite";
-  } else if (std::abs(p.x_m()) > kMaxCoordinateM || std::abs(p.y_m()) > kMaxCoordinateM) {
-    s << "pose (" << p.x_m() << ", " << p.y_m() << ") is beyond " << kMaxCoordinateM << " m";
+    return {"non_finite", "pose, speed and yaw rate must be finite"};
   }
-  return s.str();
+  if (std::abs(p.x_m()) > kMaxCoordinateM || std::abs(p.y_m()) > kMaxCoordinateM) {
+    std::ostringstream s;
+    s << "pose (" << p.x_m() << ", " << p.y_m() << ") is beyond " << kMaxCoordinateM << " m";
+    return {"out_of_range", s.str()};
+  }
+  return {};
 }
 
 session::RobotInput from_proto(const v1::RobotState& r) {

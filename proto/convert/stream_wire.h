@@ -12,8 +12,16 @@ namespace conav::convert {
 /// error: a command or state that cannot be used is answered with `rejected` and its reason,
 /// and the stream goes on.
 
-/// Empty when the command is usable; otherwise why not (NaN, infinities, beyond the limits).
-std::string pilot_command_problem(const v1::PilotCommand& command);
+/// Why a streamed message cannot be used: `reason` for metrics ("non_finite",
+/// "out_of_range"), `message` for people; both empty when it can.
+struct WireProblem {
+  std::string_view reason;
+  std::string message;
+  explicit operator bool() const { return !message.empty(); }
+};
+
+/// Why the command cannot be used (NaN, infinities, beyond the limits), if it cannot.
+WireProblem pilot_command_problem(const v1::PilotCommand& command);
 /// For a command whose pilot_command_problem() is empty.
 session::PilotInput from_proto(const v1::PilotCommand& command);
 
@@ -23,8 +31,8 @@ void fill(const session::PilotResult& result, v1::GuidanceReply* out);
 /// virtual pilots of conav-mock). Fields the wire does not carry stay at their defaults.
 guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& reply);
 
-/// Empty when the state is usable; otherwise why not.
-std::string robot_state_problem(const v1::RobotState& state);
+/// Why the state cannot be used, if it cannot.
+WireProblem robot_state_problem(const v1::RobotState& state);
 /// For a state whose robot_state_problem() is empty.
 session::RobotInput from_proto(const v1::RobotState& state);
 void fill(const session::DriveResult& drive, v1::DriveCommand* out);

@@ -98,8 +98,15 @@ int main(int argc, char** argv) {
     spdlog::warn("no auth.api_keys_file: server-wide calls need no API key");
   }
 
-  int sig = 0;
-  sigwait(&signals, &sig);
+  // This thread waits for a signal, and once a second ends the sessions idle past their time.
+  int sig = -1;
+  const timespec second{1, 0};
+  while ((sig = sigtimedwait(&signals, nullptr, &second)) < 0) {
+    if (const std::size_t n = service.expire_idle_sessions()) {
+      spdlog::info("{} idle session(s) expired", n);
+    }
+    if (metrics) metrics->update(manager.usage());
+  }
   spdlog::info("signal {}: stopping robots, ending streams", sig);
   if (auto* health = server->GetHealthCheckService()) health->SetServingStatus(false);
   service.begin_shutdown();

@@ -19,6 +19,8 @@ struct Metrics::Impl {
   prometheus::Family<prometheus::Counter>& errors;
   prometheus::Histogram& planning;
   prometheus::Family<prometheus::Counter>& auth_failures;
+  prometheus::Family<prometheus::Counter>& rejected;
+  prometheus::Family<prometheus::Gauge>& resources;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
   explicit Impl(const std::string& listen)
@@ -53,10 +55,32 @@ struct Metrics::Impl {
                           .Name("conav_auth_failures_total")
                           .Help("Calls refused for their credentials, by gRPC status code, and "
                                 "whether the answer was held back (a client that keeps failing)")
-                          .Register(*registry)) {
+                          .Register(*registry)),
+        rejected(prometheus::BuildCounter()
+                     .Name("conav_rejected_total")
+                     .Help("Streamed pilot commands and robot states refused, by stream and reason")
+                     .Register(*registry)),
+        resources(prometheus::BuildGauge()
+                      .Name("conav_resource")
+                      .Help("What the server holds, by kind (its bounded resources)")
+                      .Register(*registry)) {
     exposer.RegisterCollectable(registry);
   }
 };
+
+void Metrics::update(const session::SessionManager::Usage& u) {
+  const std::lock_guard lock(impl_->mutex);
+  impl_->sessions.Set(static_cast<double>(u.sessions));
+  const std::pair<const char*, std::size_t> kinds[] = {{"watchers", u.watchers},
+                                                       {"maps_uploaded", u.maps},
+                                                       {"tree_cache_trees", u.trees.trees},
+                                                       {"tree_cache_bytes", u.trees.bytes},
+                                                       {"plans_in_progress", u.trees.planning},
+                                                       {"planner_queue", u.planning_queue}};
+  for (const auto& [kind, value] : kinds) {
+    impl_->resources.Add({{"kind", kind}}).Set(static_cast<double>(value));
+  }
+}
 
 Metrics::Metrics(const std::string& listen) : impl_(std::make_unique<Impl>(listen)) {}
 Metrics::~Metrics() = default;
@@ -74,6 +98,10 @@ service::ServiceHooks Metrics::hooks() {
   };
   h.on_sessions = [m](std::size_t n) { m->sessions.Set(static_cast<double>(n)); };
   h.on_plan = [m](double seconds, bool) { m->planning.Observe(seconds); };
+  h.on_rejected = [m](std::string_view stream, std::string_view reason) {
+    const std::lock_guard lock(m->mutex);
+    m->rejected.Add({{"stream", std::string(stream)}, {"reason", std::string(reason)}}).Increment();
+  };
   h.on_auth_failure = [m](grpc::StatusCode code, bool throttled) {
     const std::lock_guard lock(m->mutex);
     m->auth_failures

@@ -9,7 +9,8 @@ namespace conav::app {
 
 /// Prometheus metrics over HTTP (prometheus-cpp): conav_sessions, conav_pilot_commands_total,
 /// conav_guidance_compute_microseconds (histogram), conav_errors_total{code},
-/// conav_planning_seconds (histogram), conav_auth_failures_total{code,throttled}.
+/// conav_planning_seconds (histogram), conav_auth_failures_total{code,throttled},
+/// conav_rejected_total{stream,reason}, conav_resource{kind} (see update()).
 class Metrics {
  public:
   /// Serves /metrics on `listen` (host:port).
@@ -19,6 +20,10 @@ class Metrics {
 
   /// Hooks that feed the metrics from the service.
   service::ServiceHooks hooks();
+  /// Sets the resource gauges: conav_sessions, conav_watchers, conav_maps_uploaded,
+  /// conav_tree_cache_trees, conav_tree_cache_bytes, conav_plans_in_progress,
+  /// conav_planner_queue.
+  void update(const session::SessionManager::Usage& usage);
 
  private:
   struct Impl;

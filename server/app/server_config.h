@@ -47,9 +47,16 @@ template <class P, class F>
 void visit_server_params(P& p, F&& f) {
   f("planner_threads", p.planner_threads);
   f("pilot_timeout_s", p.pilot_timeout_s);
+  f("robot_timeout_s", p.robot_timeout_s);
   f("max_sessions", p.max_sessions);
   f("max_tree_nodes", p.max_tree_nodes);
   f("max_maps_per_key", p.max_maps_per_key);
+  f("session_idle_ttl_s", p.session_idle_ttl_s);
+  f("tree_cache_mb", p.tree_cache_mb);
+  f("max_queued_plans", p.max_queued_plans);
+  f("max_sessions_per_key", p.max_sessions_per_key);
+  f("max_watchers_per_session", p.max_watchers_per_session);
+  f("max_watchers", p.max_watchers);
 }
 
 /// True for 127.0.0.0/8, ::1 and localhost: the only hosts the server serves without TLS and

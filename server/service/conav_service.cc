@@ -69,6 +69,12 @@ void CoNavService::answer(const grpc::CallbackServerContext* ctx, const Status& 
   }
 }
 
+bool CoNavService::add_watcher() {
+  if (++watchers_ <= manager_.params().max_watchers) return true;
+  --watchers_;
+  return false;
+}
+
 void CoNavService::authenticated(const grpc::CallbackServerContext* ctx) {
   throttle_.on_success(
       client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"), options_.trusted_proxies));
@@ -94,6 +100,15 @@ void CoNavService::stop_streams_of(const session::Session* session, const Status
   for (StoppableStream* s : streams_) {
     if (s->session() == session) s->stop(status);
   }
+}
+
+std::size_t CoNavService::expire_idle_sessions() {
+  const auto expired = manager_.expire_idle();
+  for (const auto& s : expired) {
+    stop_streams_of(s.get(), Status(StatusCode::CANCELLED, "session '" + s->id() + "' expired"));
+  }
+  if (!expired.empty() && hooks_.on_sessions) hooks_.on_sessions(manager_.all().size());
+  return expired.size();
 }
 
 void CoNavService::begin_shutdown() {

@@ -4,6 +4,7 @@
 #include <functional>
 #include <mutex>
 #include <set>
+#include <string_view>
 
 #include <grpcpp/grpcpp.h>
 
@@ -22,6 +23,9 @@ struct ServiceHooks {
   std::function<void(double plan_time_s, bool solved)> on_plan;
   /// An UNAUTHENTICATED or PERMISSION_DENIED answer, and whether it was held back.
   std::function<void(grpc::StatusCode, bool throttled)> on_auth_failure;
+  /// A streamed message refused: its stream ("pilot", "robot") and reason ("non_finite",
+  /// "out_of_range"; "robot_lost" for a pilot command answered without guidance).
+  std::function<void(std::string_view stream, std::string_view reason)> on_rejected;
 };
 
 /// How the service treats its callers.
@@ -85,6 +89,9 @@ class CoNavService final : public v1::CoNav::CallbackService {
   /// Refuses new sessions, sends every robot a zero twist and ends every stream with
   /// UNAVAILABLE. Call before grpc::Server::Shutdown.
   void begin_shutdown();
+  /// Ends the sessions that have been idle past their time (SessionManager::expire_idle),
+  /// and their streams; returns how many. The server calls it every second.
+  std::size_t expire_idle_sessions();
   /// Streams open now.
   std::size_t open_streams() const;
 
@@ -92,6 +99,9 @@ class CoNavService final : public v1::CoNav::CallbackService {
   void add_stream(StoppableStream* s);
   void remove_stream(StoppableStream* s);
   bool shutting_down() const { return shutting_down_; }
+  /// Counts a new Watch stream against server.max_watchers; false (not counted) when full.
+  bool add_watcher();
+  void remove_watcher() { --watchers_; }
   session::SessionManager& manager() { return manager_; }
   const ServiceHooks& hooks() const { return hooks_; }
   /// Reports an error status to the hooks and returns it.
@@ -112,6 +122,7 @@ class CoNavService final : public v1::CoNav::CallbackService {
   AuthThrottle throttle_;
   DelayedCalls delayed_;
   std::atomic<bool> shutting_down_{false};
+  std::atomic<std::size_t> watchers_{0};
   mutable std::mutex streams_mutex_;
   std::set<StoppableStream*> streams_;
 };

@@ -33,10 +33,11 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       return;
     }
     command_.Clear();
-    const std::string problem = convert::robot_state_problem(state_in_);
-    if (!problem.empty()) {
+    const convert::WireProblem problem = convert::robot_state_problem(state_in_);
+    if (problem) {
       command_.set_rejected(true);
-      command_.set_reject_reason(problem);
+      command_.set_reject_reason(problem.message);
+      if (svc_.hooks().on_rejected) svc_.hooks().on_rejected("robot", problem.reason);
       command_.set_pilot_stale(true);
     } else {
       convert::fill(session_->drive(convert::from_proto(state_in_)), &command_);

@@ -27,8 +27,18 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
       svc_.answer(ctx, svc_.failed(to_status(e)), [this](const Status& st) { finish(st); });
       return;
     }
+    if (!svc_.add_watcher()) {
+      finish(svc_.failed(Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                "the server has its limit of watchers; try again later")));
+      return;
+    }
+    if (!s->add_watcher(svc_.manager().params().max_watchers_per_session)) {
+      svc_.remove_watcher();
+      finish(svc_.failed(Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                "session '" + s->id() + "' has its limit of watchers")));
+      return;
+    }
     session_ = std::move(s);
-    session_->add_watcher();
     svc_.add_stream(this);
     write_snapshot();  // The first at once.
   }
@@ -56,6 +66,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   void OnDone() override {
     if (session_) {
       session_->remove_watcher();
+      svc_.remove_watcher();
       svc_.remove_stream(this);
     }
     delete this;

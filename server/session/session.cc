@@ -19,7 +19,8 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       scenario_(std::move(scenario)),
       settings_(std::move(settings)),
       clock_(clock),
-      robot_pose_(scenario_.start) {
+      robot_pose_(scenario_.start),
+      idle_since_(clock.now()) {
   rebuild_obstacles();
 }
 
@@ -101,6 +102,13 @@ PilotResult Session::guide(const PilotInput& in) {
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
   r.output_invalid = bound.invalid;
+  if (last_robot_ &&
+      std::chrono::duration<double>(now - *last_robot_).count() > settings_.robot_timeout_s) {
+    r.robot_lost = true;
+    r.out.force_n.setZero();
+    r.out.raw_force_n.setZero();
+    r.out.haptic = {};
+  }
   last_output_ = r.out;
   if (r.out.new_path) events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {
@@ -114,6 +122,7 @@ DriveResult Session::drive(const RobotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
   robot_pose_ = in.pose;
+  last_robot_ = now;
   DriveResult d;
   const double silence =
       last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;
@@ -182,6 +191,7 @@ bool Session::attach_pilot() {
 void Session::detach_pilot() {
   const std::lock_guard lock(mutex_);
   pilot_attached_ = false;
+  note_detached();
 }
 bool Session::attach_robot() {
   const std::lock_guard lock(mutex_);
@@ -192,14 +202,28 @@ bool Session::attach_robot() {
 void Session::detach_robot() {
   const std::lock_guard lock(mutex_);
   robot_attached_ = false;
+  note_detached();
 }
-void Session::add_watcher() {
+bool Session::add_watcher(std::size_t limit) {
   const std::lock_guard lock(mutex_);
+  if (watchers_ >= limit) return false;
   ++watchers_;
+  return true;
 }
 void Session::remove_watcher() {
   const std::lock_guard lock(mutex_);
   if (watchers_ > 0) --watchers_;
+  note_detached();
+}
+
+void Session::note_detached() {
+  if (!pilot_attached_ && !robot_attached_ && watchers_ == 0) idle_since_ = clock_.now();
+}
+
+std::optional<TimePoint> Session::idle_since() const {
+  const std::lock_guard lock(mutex_);
+  if (pilot_attached_ || robot_attached_ || watchers_ > 0) return std::nullopt;
+  return idle_since_;
 }
 void Session::close() {
   const std::lock_guard lock(mutex_);

@@ -53,6 +53,9 @@ struct PilotResult {
   guidance::GuidanceOutput out;  ///< Bounded for the wire (see bound_force).
   bool force_limited = false;    ///< A force was scaled down to guidance.max_force_n.
   bool output_invalid = false;   ///< A non-finite output was zeroed.
+  /// The robot had streamed its state and has been silent past robot_timeout_s: the guidance
+  /// would act on a pose that is no longer true, so the force is zero.
+  bool robot_lost = false;
 };
 
 /// The robot's state, validated at the edge.
@@ -89,6 +92,7 @@ class Session {
     guidance::GuidanceParams guidance;
     planning::PlannerParams planner;
     double pilot_timeout_s = 0.2;   ///< Silence after which the robot gets zero twist.
+    double robot_timeout_s = 0.5;   ///< A robot silent this long (after streaming) is lost.
     double heading_gain_1ps = 2.0;  ///< Planar command -> yaw rate: gain on the heading error.
   };
 
@@ -127,14 +131,18 @@ class Session {
   void detach_pilot();
   bool attach_robot();
   void detach_robot();
-  void add_watcher();
+  /// False (and nothing added) when it has `limit` watchers already.
+  bool add_watcher(std::size_t limit);
   void remove_watcher();
+  /// Since when no stream (pilot, robot or watcher) has been attached; nothing while one is.
+  std::optional<TimePoint> idle_since() const;
 
   void close();
   bool closed() const;
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
+  void note_detached();      // Requires mutex_.
 
   const std::string id_;
   const SecretHash token_hash_;
@@ -155,6 +163,7 @@ class Session {
   std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.
   geometry::Pose2 robot_pose_;
   std::optional<TimePoint> last_pilot_;
+  std::optional<TimePoint> last_robot_;
   PilotInput last_command_;
   Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();
   guidance::GuidanceOutput last_output_;
@@ -162,6 +171,7 @@ class Session {
   bool pilot_attached_ = false;
   bool robot_attached_ = false;
   std::size_t watchers_ = 0;
+  TimePoint idle_since_;  ///< Valid while nothing is attached.
   bool closed_ = false;
 };
 

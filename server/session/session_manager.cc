@@ -23,7 +23,15 @@ void validate(const ServerParams& p) {
   CONAV_THROW_UNLESS(std::isfinite(p.pilot_timeout_s) && p.pilot_timeout_s > 0.0,
                      "server: pilot_timeout_s must be > 0, got " << p.pilot_timeout_s);
   CONAV_THROW_UNLESS(p.max_sessions >= 1, "server: max_sessions must be >= 1");
+  CONAV_THROW_UNLESS(p.max_queued_plans >= 1, "server: max_queued_plans must be >= 1");
+  CONAV_THROW_UNLESS(p.max_sessions_per_key >= 1, "server: max_sessions_per_key must be >= 1");
+  CONAV_THROW_UNLESS(p.max_watchers >= 1 && p.max_watchers_per_session >= 1,
+                     "server: max_watchers and max_watchers_per_session must be >= 1");
+  CONAV_THROW_UNLESS(std::isfinite(p.robot_timeout_s) && p.robot_timeout_s > 0.0,
+                     "server: robot_timeout_s must be > 0, got " << p.robot_timeout_s);
   CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
+  CONAV_THROW_UNLESS(std::isfinite(p.session_idle_ttl_s) && p.session_idle_ttl_s > 0.0,
+                     "server: session_idle_ttl_s must be > 0, got " << p.session_idle_ttl_s);
   CONAV_THROW_UNLESS(p.planner.max_nodes <= p.max_tree_nodes,
                      "server: planner.max_nodes (" << p.planner.max_nodes
                                                    << ") must not exceed max_tree_nodes ("
@@ -35,8 +43,8 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       keys_(std::move(keys)),
       clock_(clock),
       maps_(params.max_maps_per_key),
-      pool_((validate(params), params.planner_threads)),
-      cache_(pool_) {}
+      pool_((validate(params), params.planner_threads), params.max_queued_plans),
+      cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
   // A plan still running would finish into cache_, which is destroyed before pool_: stop it
@@ -61,6 +69,7 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
   s.guidance = r.guidance;
   s.planner = r.planner;
   s.pilot_timeout_s = params_.pilot_timeout_s;
+  s.robot_timeout_s = params_.robot_timeout_s;
   if (s.planner.max_nodes < 2 || s.planner.max_nodes > params_.max_tree_nodes) {
     invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
             "], got " + std::to_string(s.planner.max_nodes));
@@ -87,6 +96,14 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
                                                             std::to_string(params_.max_sessions) +
                                                             " sessions; close some first");
     }
+    std::size_t own = 0;
+    for (const auto& [id, other] : sessions_) own += other->owner() == caller.name ? 1 : 0;
+    if (own >= params_.max_sessions_per_key) {
+      throw ServiceError(ErrorCode::kResourceExhausted,
+                         "'" + caller.name + "' holds its limit of " +
+                             std::to_string(params_.max_sessions_per_key) +
+                             " sessions; close some first");
+    }
     // Each drawn on its own from the OS's cryptographic source: knowing ids (ListSessions
     // shows them) tells nothing of any token.
     do {
@@ -101,10 +118,25 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
   created.session = session;
   // Outside the lock: a cached tree calls back at once, on this thread.
   std::weak_ptr<Session> weak = session;
-  cache_.acquire(TreeCache::key(r.map_id, r.goal, s.planner), scenario, s.planner,
-                 [weak](std::shared_ptr<const TreeOutcome> outcome, bool shared) {
-                   if (auto live = weak.lock()) live->on_tree(outcome, shared);
-                 });
+  const std::string key = TreeCache::key(r.map_id, r.goal, s.planner);
+  const std::string id = created.id;
+  try {
+    const TreeCache::Ticket ticket =
+        cache_.acquire(key, scenario, s.planner, caller.name,
+                       [this, weak, id](std::shared_ptr<const TreeOutcome> outcome, bool shared) {
+                         {
+                           const std::lock_guard lock(mutex_);
+                           waits_.erase(id);
+                         }
+                         if (auto live = weak.lock()) live->on_tree(outcome, shared);
+                       });
+    const std::lock_guard lock(mutex_);
+    if (session->info().state == SessionState::kPlanning) waits_[id] = {key, ticket};
+  } catch (const ServiceError&) {
+    const std::lock_guard lock(mutex_);
+    sessions_.erase(id);
+    throw;
+  }
   return created;
 }
 
@@ -173,8 +205,56 @@ std::vector<std::shared_ptr<Session>> SessionManager::all() const {
 void SessionManager::close(const SessionCredentials& c) {
   std::shared_ptr<Session> s = authorize(c, Need::kClose);
   s->close();
+  release_plan(*s);
   const std::lock_guard lock(mutex_);
   sessions_.erase(c.session_id);
+}
+
+void SessionManager::release_plan(const Session& s) {
+  std::optional<std::pair<std::string, TreeCache::Ticket>> wait;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto it = waits_.find(s.id());
+    if (it == waits_.end()) return;
+    wait = it->second;
+    waits_.erase(it);
+  }
+  cache_.cancel_wait(wait->first, wait->second);
+}
+
+SessionManager::Usage SessionManager::usage() const {
+  Usage u;
+  {
+    const std::lock_guard lock(mutex_);
+    u.sessions = sessions_.size();
+    for (const auto& [id, s] : sessions_) u.watchers += s->info().watchers;
+  }
+  u.maps = maps_.uploaded();
+  u.trees = cache_.usage();
+  u.planning_queue = pool_.queued();
+  return u;
+}
+
+std::vector<std::shared_ptr<Session>> SessionManager::expire_idle() {
+  const TimePoint now = clock_.now();
+  const auto ttl = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(params_.session_idle_ttl_s));
+  std::vector<std::shared_ptr<Session>> expired;
+  {
+    const std::lock_guard lock(mutex_);
+    for (auto it = sessions_.begin(); it != sessions_.end();) {
+      const std::optional<TimePoint> idle = it->second->idle_since();
+      if (idle && now - *idle > ttl) {
+        it->second->close();
+        expired.push_back(it->second);
+        it = sessions_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  for (const auto& s : expired) release_plan(*s);
+  return expired;
 }
 
 void SessionManager::shutdown() {

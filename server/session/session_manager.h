@@ -24,9 +24,16 @@ struct ServerParams {
   guidance::GuidanceParams guidance;
   unsigned planner_threads = 1;
   double pilot_timeout_s = 0.2;
+  double robot_timeout_s = 0.5;  ///< A robot that streamed, then fell silent this long, is lost.
   std::size_t max_sessions = 256;
   std::size_t max_tree_nodes = 50'000;  ///< Upper bound a session may ask for.
   std::size_t max_maps_per_key = 100;   ///< Uploaded maps one API key may hold.
+  double session_idle_ttl_s = 3600.0;   ///< A session with no stream this long expires.
+  std::size_t tree_cache_mb = 256;      ///< Ready trees kept past this are dropped, LRU first.
+  std::size_t max_queued_plans = 256;   ///< Plans waiting for a planner thread.
+  std::size_t max_sessions_per_key = 64;
+  std::size_t max_watchers_per_session = 16;
+  std::size_t max_watchers = 256;  ///< Watch streams in all.
 };
 
 /// @throws std::invalid_argument naming the first value out of range.
@@ -100,18 +107,33 @@ class SessionManager {
   void set_plan_observer(TreeCache::PlanObserver observer) {
     cache_.set_observer(std::move(observer));
   }
-  std::size_t trees() const { return cache_.size(); }
-  std::size_t planning_queue() const { return pool_.queued(); }
+  /// What the server holds now, for its gauges.
+  struct Usage {
+    std::size_t sessions = 0;
+    std::size_t watchers = 0;
+    std::size_t maps = 0;  ///< Uploaded.
+    TreeCache::Usage trees;
+    std::size_t planning_queue = 0;
+  };
+  Usage usage() const;
+  /// Closes and forgets every session that has had no stream attached for
+  /// session_idle_ttl_s; returns them (their streams, watchers' included, are to be ended).
+  std::vector<std::shared_ptr<Session>> expire_idle();
   /// Refuses new sessions from now on and closes every session.
   void shutdown();
 
  private:
+  /// Gives up a closed session's wait for its tree (cancelling a plan nobody else wants).
+  void release_plan(const Session& s);
+
   ServerParams params_;
   ApiKeys keys_;
   const Clock& clock_;
   MapStore maps_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
+  /// Each session's wait for its tree, by session id, until the tree comes.
+  std::map<std::string, std::pair<std::string, TreeCache::Ticket>> waits_;
   bool shutting_down_ = false;
   PlannerPool pool_;
   TreeCache cache_;  ///< Uses pool_; the destructor stops pool_ before either is destroyed.

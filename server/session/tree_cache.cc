@@ -5,6 +5,7 @@
 
 #include "server/core/planning/plan_tree.h"
 #include "server/core/planning/planner_fields.h"
+#include "server/session/service_error.h"
 
 namespace conav::session {
 
@@ -18,36 +19,46 @@ std::string TreeCache::key(const std::string& map_id, const geometry::Pose2& goa
   return k.str();
 }
 
-void TreeCache::acquire(const std::string& key, const geometry::Scenario& scenario,
-                        const planning::PlannerParams& params, Callback done) {
+TreeCache::Ticket TreeCache::acquire(const std::string& key, const geometry::Scenario& scenario,
+                                     const planning::PlannerParams& params,
+                                     const std::string& owner, Callback done) {
   std::shared_ptr<const TreeOutcome> ready;
+  std::shared_ptr<std::atomic<bool>> cancel;
+  Ticket ticket = 0;
   {
     const std::lock_guard lock(mutex_);
+    ticket = next_ticket_++;
     auto it = entries_.find(key);
     if (it != entries_.end()) {
+      it->second.last_used = ++tick_;
       if (!it->second.outcome) {
-        it->second.waiting.push_back(std::move(done));
-        return;
+        it->second.waiting.emplace_back(ticket, std::move(done));
+        return ticket;
       }
       ready = it->second.outcome;
     } else {
-      entries_[key].waiting.push_back(std::move(done));
+      Entry& e = entries_[key];
+      e.waiting.emplace_back(ticket, std::move(done));
+      e.cancel = std::make_shared<std::atomic<bool>>(cancel_all_.load());
+      e.last_used = ++tick_;
+      cancel = e.cancel;
     }
   }
   if (ready) {
     done(ready, true);
-    return;
+    return ticket;
   }
-  pool_.submit([this, key, scenario, params] {
+  const bool queued = pool_.submit(owner, [this, key, scenario, params, cancel] {
     auto outcome = std::make_shared<TreeOutcome>();
     try {
-      const planning::PlanResult r = planning::plan_tree(scenario, params, &cancel_);
+      const planning::PlanResult r = planning::plan_tree(scenario, params, cancel.get());
       outcome->tree = r.tree;
       outcome->plan_time_s = r.plan_time_s;
-      outcome->solved = r.status == planning::PlanStatus::kSolved;
+      outcome->solved = r.status == planning::PlanStatus::kSolved && !*cancel;
       if (!outcome->solved) {
-        outcome->failure = "the planner could not connect the start to the goal in " +
-                           std::to_string(params.max_time_s) + " s";
+        outcome->failure = *cancel ? "planning was cancelled"
+                                   : "the planner could not connect the start to the goal in " +
+                                         std::to_string(params.max_time_s) + " s";
       }
     } catch (const std::exception& e) {
       outcome->failure = e.what();
@@ -55,26 +66,81 @@ void TreeCache::acquire(const std::string& key, const geometry::Scenario& scenar
     if (observer_) observer_(outcome->plan_time_s, outcome->solved);
     finish(key, std::move(outcome));
   });
+  if (!queued) {
+    const std::lock_guard lock(mutex_);
+    entries_.erase(key);
+    throw ServiceError(ErrorCode::kResourceExhausted,
+                       "the planner queue is full; try again when plans have finished");
+  }
+  return ticket;
+}
+
+void TreeCache::cancel_wait(const std::string& key, Ticket ticket) {
+  const std::lock_guard lock(mutex_);
+  auto it = entries_.find(key);
+  if (it == entries_.end() || it->second.outcome) return;
+  auto& waiting = it->second.waiting;
+  std::erase_if(waiting, [&](const auto& w) { return w.first == ticket; });
+  if (waiting.empty()) *it->second.cancel = true;  // Nobody wants it: stop growing it.
 }
 
 void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome> outcome) {
-  std::vector<Callback> waiting;
+  std::vector<std::pair<Ticket, Callback>> waiting;
   {
     const std::lock_guard lock(mutex_);
     Entry& e = entries_[key];
     waiting.swap(e.waiting);
     if (outcome->solved) {
       e.outcome = outcome;
+      e.bytes = outcome->tree ? outcome->tree->memory_bytes() : 0;
+      e.last_used = ++tick_;
+      evict_over_budget();
     } else {
       entries_.erase(key);
     }
   }
-  for (std::size_t i = 0; i < waiting.size(); ++i) waiting[i](outcome, i > 0);
+  for (std::size_t i = 0; i < waiting.size(); ++i) waiting[i].second(outcome, i > 0);
 }
 
-std::size_t TreeCache::size() const {
+void TreeCache::evict_over_budget() {
+  std::size_t bytes = 0;
+  for (const auto& [k, e] : entries_) bytes += e.bytes;
+  while (bytes > budget_) {
+    auto oldest = entries_.end();
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      // Held only here (a session holding it makes the count larger): evictable.
+      const bool pinned = !it->second.outcome || it->second.outcome.use_count() > 1;
+      if (!pinned &&
+          (oldest == entries_.end() || it->second.last_used < oldest->second.last_used)) {
+        oldest = it;
+      }
+    }
+    if (oldest == entries_.end()) return;  // Everything left is in use.
+    bytes -= oldest->second.bytes;
+    entries_.erase(oldest);
+  }
+}
+
+TreeCache::Usage TreeCache::usage() const {
   const std::lock_guard lock(mutex_);
-  return entries_.size();
+  Usage u;
+  for (const auto& [k, e] : entries_) {
+    if (e.outcome) {
+      ++u.trees;
+      u.bytes += e.bytes;
+    } else {
+      ++u.planning;
+    }
+  }
+  return u;
+}
+
+void TreeCache::cancel() {
+  cancel_all_ = true;
+  const std::lock_guard lock(mutex_);
+  for (auto& [k, e] : entries_) {
+    if (e.cancel) *e.cancel = true;
+  }
 }
 
 }  // namespace conav::session

@@ -3,6 +3,7 @@
 
 #include "devices/dds/dds_haptic_device.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <thread>
 
@@ -165,6 +166,10 @@ TEST_F(DdsTest, HapticDeviceReadsTheStylusRefusesNaNAndWritesForces) {
   }));
   EXPECT_DOUBLE_EQ(got.wrench.force.x, 1.0);
   EXPECT_DOUBLE_EQ(got.wrench.force.y, -2.0);
+  // Stamped by the clock ROS 2 uses (the system clock), not left at 0.
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  EXPECT_NEAR(got.header.stamp.sec + 1e-9 * got.header.stamp.nanosec, now_s, 5.0);
   dds_delete(p);
 }
 

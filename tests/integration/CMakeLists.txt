@@ -1,9 +1,10 @@
 # Tests that run conav's executables as real processes.
 conav_add_test(conav_integration_test
   SOURCES conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc
-          conav_tls_test.cc process.cc
-  LIBS conav::test_support conav::config nlohmann_json::nlohmann_json
-  LOCK conav_processes)
+          conav_stale_state_test.cc conav_tls_test.cc process.cc
+  LIBS conav::test_support conav::config conav::devices_dds nlohmann_json::nlohmann_json
+  LOCK conav_processes
+  LABEL integration)
 add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot
                  conav-station conav-sim-haptic conav-sim-robot)
 target_compile_definitions(conav_integration_test PRIVATE

@@ -21,21 +21,24 @@ v1::PilotCommand unicycle(double v, double w) {
 }
 
 TEST(StreamWireTest, PilotCommandsAreCheckedAgainstEachLimit) {
-  EXPECT_THAT(pilot_command_problem(unicycle(0.5, -1.0)), IsEmpty());
-  EXPECT_THAT(pilot_command_problem(unicycle(NAN, 0)), HasSubstr("must be finite"));
-  EXPECT_THAT(pilot_command_problem(unicycle(0, -INFINITY)), HasSubstr("must be finite"));
-  EXPECT_THAT(pilot_command_problem(unicycle(-kMaxCommandSpeedMps - 0.1, 0)),
+  EXPECT_THAT(pilot_command_problem(unicycle(0.5, -1.0)).message, IsEmpty());
+  EXPECT_FALSE(pilot_command_problem(unicycle(0.5, -1.0)));
+  EXPECT_EQ(pilot_command_problem(unicycle(NAN, 0)).reason, "non_finite");
+  EXPECT_EQ(pilot_command_problem(unicycle(11, 0)).reason, "out_of_range");
+  EXPECT_THAT(pilot_command_problem(unicycle(NAN, 0)).message, HasSubstr("must be finite"));
+  EXPECT_THAT(pilot_command_problem(unicycle(0, -INFINITY)).message, HasSubstr("must be finite"));
+  EXPECT_THAT(pilot_command_problem(unicycle(-kMaxCommandSpeedMps - 0.1, 0)).message,
               HasSubstr("at most 10"));
-  EXPECT_THAT(pilot_command_problem(unicycle(0, kMaxCommandYawRateRadps + 1)),
+  EXPECT_THAT(pilot_command_problem(unicycle(0, kMaxCommandYawRateRadps + 1)).message,
               HasSubstr("yaw_rate_radps is 21"));
   v1::PilotCommand planar;
   planar.mutable_velocity_mps()->set_x(6);
   planar.mutable_velocity_mps()->set_y(8);
-  EXPECT_THAT(pilot_command_problem(planar), IsEmpty());  // |u| = 10.
+  EXPECT_THAT(pilot_command_problem(planar).message, IsEmpty());  // |u| = 10.
   planar.mutable_velocity_mps()->set_y(8.1);
-  EXPECT_THAT(pilot_command_problem(planar), HasSubstr("velocity_mps is"));
+  EXPECT_THAT(pilot_command_problem(planar).message, HasSubstr("velocity_mps is"));
   planar.mutable_velocity_mps()->set_y(NAN);
-  EXPECT_THAT(pilot_command_problem(planar), HasSubstr("velocity_mps must be finite"));
+  EXPECT_THAT(pilot_command_problem(planar).message, HasSubstr("velocity_mps must be finite"));
   planar.mutable_velocity_mps()->set_y(8);
   const session::PilotInput in = from_proto(planar);
   EXPECT_TRUE(in.planar);
@@ -47,14 +50,14 @@ TEST(StreamWireTest, RobotStatesAreChecked) {
   v1::RobotState s;
   s.mutable_pose()->set_x_m(3);
   s.set_speed_mps(0.4);
-  EXPECT_THAT(robot_state_problem(s), IsEmpty());
+  EXPECT_THAT(robot_state_problem(s).message, IsEmpty());
   EXPECT_EQ(from_proto(s).pose.x, 3);
   EXPECT_EQ(from_proto(s).speed_mps, 0.4);
   s.set_yaw_rate_radps(NAN);
-  EXPECT_THAT(robot_state_problem(s), HasSubstr("must be finite"));
+  EXPECT_THAT(robot_state_problem(s).message, HasSubstr("must be finite"));
   s.set_yaw_rate_radps(0);
   s.mutable_pose()->set_y_m(kMaxCoordinateM * 2);
-  EXPECT_THAT(robot_state_problem(s), HasSubstr("is beyond"));
+  EXPECT_THAT(robot_state_problem(s).message, HasSubstr("is beyond"));
 }
 
 TEST(StreamWireTest, AGuidanceReplyCarriesTheOutputBackUnchanged) {

@@ -28,6 +28,8 @@ class ServiceTest : public ::testing::Test {
     p.planner.max_nodes = 800;
     p.planner_threads = 1;
     p.pilot_timeout_s = 0.2;
+    p.session_idle_ttl_s = 60.0;
+    p.max_watchers_per_session = 2;
     manager_ = std::make_unique<session::SessionManager>(p, clock_, std::move(keys));
     service_ = std::make_unique<CoNavService>(*manager_);
     grpc::ServerBuilder b;
@@ -219,15 +221,16 @@ TEST_F(ServiceTest, SessionsWithTheSameMapGoalAndParamsShareOneTree) {
   EXPECT_EQ(ib.state(), v1::SESSION_STATE_READY);
   EXPECT_TRUE(ib.shared_tree());
   EXPECT_EQ(manager_->find(a.session_id())->tree(), manager_->find(b.session_id())->tree());
-  EXPECT_EQ(manager_->trees(), 1u);
+  EXPECT_EQ(manager_->usage().trees.trees, 1u);
   EXPECT_EQ(ia.tree_nodes(), ib.tree_nodes());
   // A third, asking once the tree is ready, gets it at once, marked shared.
   const auto c = create(4.5);
   EXPECT_EQ(c.info().state(), v1::SESSION_STATE_READY);
   EXPECT_TRUE(c.info().shared_tree());
   EXPECT_FALSE(ia.shared_tree()) << "the first planned it";
-  create(5.0, 900);  // Other parameters: another tree.
-  EXPECT_EQ(manager_->trees(), 2u);
+  create(5.0, 900);  // Other parameters: another tree (being planned, or ready).
+  const auto held = manager_->usage().trees;
+  EXPECT_EQ(held.trees + held.planning, 2u);
 }
 
 TEST_F(ServiceTest, BadRequestsGetTheRightStatusAndAMessage) {
@@ -719,6 +722,62 @@ TEST_F(ServiceTest, AStationThatReconnectsAtOnceIsNeverRefused) {
     if (!stream->Finish().ok()) ++refused;
   }
   EXPECT_EQ(refused, 0);
+}
+
+TEST_F(ServiceTest, ASessionWithNoStreamForItsTimeExpires) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext ctx;
+  authorize(&ctx, s);
+  auto stream = stub_->Pilot(&ctx);
+  v1::GuidanceReply r;
+  ASSERT_TRUE(stream->Write(command(1, 0.2, 0.0)));
+  ASSERT_TRUE(stream->Read(&r));
+  clock_.advance(std::chrono::seconds(120));
+  EXPECT_EQ(service_->expire_idle_sessions(), 0u) << "a stream is attached";
+  stream->WritesDone();
+  ASSERT_TRUE(stream->Finish().ok());
+  clock_.advance(std::chrono::seconds(59));
+  EXPECT_EQ(service_->expire_idle_sessions(), 0u) << "idle, but not for 60 s yet";
+  clock_.advance(std::chrono::seconds(2));
+  EXPECT_EQ(service_->expire_idle_sessions(), 1u);
+  grpc::ClientContext get_ctx;
+  watch(&get_ctx, s);
+  v1::SessionInfo info;
+  EXPECT_EQ(stub_->GetSession(&get_ctx, {}, &info).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServiceTest, WatchersPerSessionAreBounded) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::SessionSnapshot>>> readers;
+  for (int i = 0; i < 3; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    watch(contexts.back().get(), s);
+    readers.push_back(stub_->Watch(contexts.back().get(), v1::WatchRequest{}));
+  }
+  v1::SessionSnapshot snap;
+  EXPECT_TRUE(readers[0]->Read(&snap));
+  EXPECT_TRUE(readers[1]->Read(&snap));
+  EXPECT_FALSE(readers[2]->Read(&snap));
+  EXPECT_EQ(readers[2]->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  contexts[1]->TryCancel();
+  readers[1]->Finish();
+  // The freed place is taken by the next (once the server has seen the cancel).
+  bool watched = false;
+  for (int i = 0; i < 100 && !watched; ++i) {
+    grpc::ClientContext again;
+    watch(&again, s);
+    auto reader = stub_->Watch(&again, v1::WatchRequest{});
+    watched = reader->Read(&snap);
+    again.TryCancel();
+    reader->Finish();
+    if (!watched) std::this_thread::sleep_for(10ms);  // Waiting for the server's OnDone.
+  }
+  EXPECT_TRUE(watched);
+  contexts[0]->TryCancel();
+  readers[0]->Finish();
 }
 
 }  // namespace

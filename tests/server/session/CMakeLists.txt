@@ -1,3 +1,4 @@
 conav_add_test(conav_session_test
-  SOURCES event_log_test.cc force_limit_test.cc session_manager_test.cc session_test.cc tree_cache_test.cc
+  SOURCES event_log_test.cc force_limit_test.cc resources_test.cc
+          session_manager_test.cc session_test.cc tree_cache_test.cc
   LIBS conav::session conav::test_support)

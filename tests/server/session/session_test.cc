@@ -101,5 +101,24 @@ TEST(SessionTest, APlanarCommandTurnsTheRobotWithTheDefaultHeadingGain) {
   EXPECT_TRUE(r.session->drive({{1.0, 5.0, 0.0}, 0, 0}).pilot_stale);
 }
 
+TEST(SessionRobotTest, ARobotThatFallsSilentIsLostAndTheForceGoesToZero) {
+  Ready r;
+  PilotInput in;
+  in.planar = true;
+  in.velocity_mps = {0.0, 0.4};  // Against the path: a force.
+  EXPECT_FALSE(r.session->guide(in).robot_lost) << "no robot ever: the load generator's case";
+  r.session->drive({{1.0, 5.0, 0.0}, 0, 0});
+  PilotResult live = r.session->guide(in);
+  EXPECT_FALSE(live.robot_lost);
+  EXPECT_GT(live.out.force_n.norm(), 0.1);
+  r.clock.advance(std::chrono::milliseconds(600));  // Past 0.5 s.
+  const PilotResult lost = r.session->guide(in);
+  EXPECT_TRUE(lost.robot_lost);
+  EXPECT_EQ(lost.out.force_n, Eigen::Vector2d::Zero());
+  EXPECT_EQ(lost.out.haptic.linear_n, 0.0);
+  r.session->drive({{1.0, 5.0, 0.0}, 0, 0});  // Back.
+  EXPECT_FALSE(r.session->guide(in).robot_lost);
+}
+
 }  // namespace
 }  // namespace conav::session

@@ -1,0 +1,2 @@
+bounds: [0, 0, 1, 1]
+obstacles: []

@@ -1,0 +1,4 @@
+name: x
+bounds: [0, 0, 10, 10]
+obstacles:
+  - {x: 1, y: 1, r: .nan}

@@ -1,0 +1,75 @@
+# conav-server's configuration: `conav-server --config deploy/server.yaml`.
+# This file is exactly the built-in default (a test holds it so). Flags override:
+# --listen, --metrics-listen.
+listen: 127.0.0.1:50051          # gRPC; port 0 picks a free port (printed at start).
+metrics_listen: 127.0.0.1:9464   # Prometheus text at /metrics; empty for none.
+log_level: info                  # trace, debug, info, warn, error.
+# Off a loopback address the server serves only over TLS and with API keys, unless this says
+# true (a trusted network behind its own protection). It says why in one line when it refuses.
+insecure: false
+
+tls:                             # PEM files; all empty: plaintext (loopback only, see above).
+  cert: ""                       # The server's certificate chain.
+  key: ""                        # Its private key.
+  client_ca: ""                  # Set: clients must present a certificate from this CA (mTLS).
+
+auth:
+  api_keys_file: ""              # One "NAME ROLE KEY" line per key (ROLE admin or operator);
+                                 # empty: server-wide calls need no key (loopback only).
+  trusted_proxies: []            # Peers whose x-forwarded-for names the real client (for the
+                                 # throttle on repeated authentication failures).
+
+server:
+  planner_threads: 1             # Trees grow here, never on a stream's thread.
+  pilot_timeout_s: 0.2           # Pilot silent this long: the robot is told zero twist.
+  robot_timeout_s: 0.5           # A robot that streamed, then fell silent this long, is lost:
+                                 # the pilot's replies say robot_lost and carry no force.
+  max_sessions: 256
+  max_tree_nodes: 50000          # The most a session may ask for.
+  max_maps_per_key: 100          # Uploaded maps one API key may hold (DeleteMap frees them).
+  session_idle_ttl_s: 3600       # A session with no stream attached this long expires.
+  tree_cache_mb: 256             # Ready trees past this are dropped, least recently used
+                                 # first; trees a session holds are never dropped.
+  max_queued_plans: 256          # Plans waiting for a planner thread (fair between API keys);
+                                 # past it, CreateSession is RESOURCE_EXHAUSTED.
+  max_sessions_per_key: 64       # Sessions one API key may hold open.
+  max_watchers_per_session: 16   # Watch streams on one session.
+  max_watchers: 256              # Watch streams in all.
+
+planner:                         # Defaults for every session (keys as in deploy/study.yaml).
+  k_phi: 1.2
+  k_delta: 3.0
+  speed_beta: 0.4
+  speed_lambda: 2
+  edge_step_m: 0.05
+  edge_tolerance_m: 0.05
+  edge_heading_tolerance_rad: 0.35
+  max_turn_per_step_rad: 0.1
+  max_curvature_1pm: 10
+  max_length_factor: 2
+  clearance_m: 0.45
+  max_extend_m: 1.0
+  rewire_gamma: 12
+  max_rewire_radius: 2.5
+  nearest_candidates: 10
+  max_nodes: 2000
+  max_time_s: 30
+  start_bias: 0.05
+  seed: 1
+
+guidance:
+  k_f: 10
+  p: 1.6
+  q: 4
+  d_safe_m2: 0.5
+  max_speed_mps: 1.0
+  speed_polygon_sides: 16
+  use_obstacle_velocity: false
+  lookahead_points: 20
+  d_max_m: 0.6
+  goal_tolerance_m: 0.15
+  zero_command_mps: 1e-6
+  k_v: 1
+  k_omega: 1
+  turn_toward_safe_velocity: false  # true: F_omega toward u_cbf (forward-only stations).
+  max_force_n: 25                # Replies carry at most this force (N); the study never bounds it.

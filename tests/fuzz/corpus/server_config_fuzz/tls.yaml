@@ -1,0 +1,5 @@
+tls:
+  cert: a
+  key: b
+auth:
+  trusted_proxies: [1.2.3.4]

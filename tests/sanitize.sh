@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzzing part of the test command: builds conav with clang-14 under
+# AddressSanitizer and UndefinedBehaviorSanitizer (one build for both), runs the unit and
+# service tests there (ctest label "unit"), then runs every libFuzzer target for a bounded
+# time (CONAV_FUZZ_SECONDS each, default 30) from its seed corpus in tests/fuzz/corpus, and
+# prints how many inputs each one ran. A crash stops it with the input that caused it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${CONAV_FUZZ_SECONDS:-30}
+build=${CONAV_SANITIZE_BUILD:-build-asan}
+fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz)
+
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCONAV_SANITIZE=address,undefined -DCONAV_FUZZ=ON -DCONAV_WERROR=OFF \
+  -DCONAV_BUILD_BENCHMARKS=OFF > "$build.configure.log"
+unit_tests=$(sed -nE 's/^conav_add_test\((conav_[a-z_]+_test)$/\1/p' \
+  $(find tests -name CMakeLists.txt -not -path 'tests/integration/*'))
+# shellcheck disable=SC2086
+cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
+
+# Third-party libraries (gRPC, Cyclone DDS, OMPL) keep process-lifetime state that LSan
+# would report; leaks in our own code are found by the fuzzers, which check for them.
+ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$build" -L unit --output-on-failure
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for f in "${fuzzers[@]}"; do
+  mkdir -p "$work/$f"
+  # New inputs go to the scratch corpus; the seeds in the repository are only read.
+  "$build/bin/$f" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$work/$f-" \
+    "$work/$f" "tests/fuzz/corpus/$f" > "$work/$f.log" 2>&1 || {
+    cat "$work/$f.log"
+    echo "sanitize: $f found a crash: its input is in the log above; add it as a regression test"
+    exit 1
+  }
+  runs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+)/\1/p' "$work/$f.log")
+  echo "fuzz $f: $runs inputs in ${seconds} s, no crash"
+done
