@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the built-in defaults, after a build into ./build:
-#  1. conav-server on a free loopback port, and conav-mock driving 4 sessions to the goal
+#  1. conav-server on a free loopback port, as a site would run it: TLS with a throwaway CA
+#     made now (deploy/make-test-pki.sh) and an operator API key made now (out/pki); then
+#     conav-mock driving 4 sessions to the goal
 #     through it (virtual pilots and simulated robots on the real gRPC API); then the whole
 #     system as processes: conav-sim-robot + conav-robot over Cyclone DDS, conav-sim-haptic +
 #     conav-station over UDP, driving one more session to the goal (figure: out/system.svg);
@@ -14,34 +16,47 @@ bin=build/bin
 mkdir -p out
 trials=${CONAV_DEMO_TRIALS:-50}
 
-echo "== conav-server and conav-mock over loopback =="
-coproc SERVER { exec "$bin/conav-server" --listen 127.0.0.1:0 --metrics-listen off; }
+echo "== conav-server over TLS with API keys (a throwaway CA and key, made now), and conav-mock =="
+bash deploy/make-test-pki.sh out/pki
+CONAV_API_KEY=$(openssl rand -hex 32)
+export CONAV_API_KEY  # The clients read it; it stays off their command lines.
+echo "demo operator $CONAV_API_KEY" > out/pki/api-keys
+cat > out/pki/server.yaml <<YAML
+metrics_listen: ""
+tls:
+  cert: out/pki/server.pem
+  key: out/pki/server.key
+auth:
+  api_keys_file: out/pki/api-keys
+YAML
+tls=(--tls-ca out/pki/ca.pem)
+coproc SERVER { exec "$bin/conav-server" --config out/pki/server.yaml --listen 127.0.0.1:0; }
 server_pid=$SERVER_PID
 trap 'kill -INT "$server_pid" 2>/dev/null || true' EXIT
 read -r line <&"${SERVER[0]}"
 echo "$line"
 address=${line##* }
 mock_status=0
-"$bin/conav-mock" --server "$address" --sessions 4 --svg out/mock.svg || mock_status=$?
+"$bin/conav-mock" --server "$address" "${tls[@]}" --sessions 4 --svg out/mock.svg || mock_status=$?
 
 echo
 echo "== The whole system as separate processes on loopback: conav-sim-robot and"
 echo "   conav-robot over Cyclone DDS (ROS 2 /odom, /cmd_vel); conav-sim-haptic and"
 echo "   conav-station over UDP; all through conav-server's gRPC API =="
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds.xml"
-session_json=$("$bin/conav-ctl" --server "$address" --json create-session --turn-toward-safe-velocity)
+session_json=$("$bin/conav-ctl" --server "$address" "${tls[@]}" --json create-session --turn-toward-safe-velocity)
 session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
 token=$(sed -E 's/.*"token":"([^"]+)".*/\1/' <<<"$session_json")
 watch_token=$(sed -E 's/.*"watch_token":"([^"]+)".*/\1/' <<<"$session_json")
-"$bin/conav-ctl" --server "$address" watch "$session_id" --token "$watch_token" --until-goal \
+"$bin/conav-ctl" --server "$address" "${tls[@]}" watch "$session_id" --token "$watch_token" --until-goal \
   --svg out/system.svg > /dev/null &
 watch_pid=$!
 "$bin/conav-sim-robot" > out/sim-robot.log &
 sim_robot_pid=$!
-"$bin/conav-robot" --server "$address" --session "$session_id" --token "$token" --base dds \
+"$bin/conav-robot" --server "$address" "${tls[@]}" --session "$session_id" --token "$token" --base dds \
   > out/robot.log &
 robot_pid=$!
-timeout 90 "$bin/conav-station" --server "$address" --session "$session_id" --token "$token" \
+timeout 90 "$bin/conav-station" --server "$address" "${tls[@]}" --session "$session_id" --token "$token" \
   --device udp --udp-listen 127.0.0.1:0 --exit-at-goal > out/station.log &
 station_pid=$!
 udp_port=""
@@ -55,7 +70,7 @@ haptic_pid=$!
 system_status=0
 wait "$station_pid" || system_status=$?
 cat out/station.log
-"$bin/conav-ctl" --server "$address" get "$session_id" --token "$watch_token"
+"$bin/conav-ctl" --server "$address" "${tls[@]}" get "$session_id" --token "$watch_token"
 kill -TERM "$haptic_pid" "$robot_pid" 2>/dev/null || true
 wait "$haptic_pid" "$robot_pid" || true
 kill -TERM "$sim_robot_pid" 2>/dev/null || true

@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev
   libboost-dev cyclonedds-dev cyclonedds-tools
+  libssl-dev openssl
+  clang-14 libfuzzer-14-dev
 )
 
 missing=()

@@ -10,9 +10,14 @@ seconds=${CONAV_FUZZ_SECONDS:-30}
 build=${CONAV_SANITIZE_BUILD:-build-asan}
 fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz)
 
+# -O1 with line tables only: what the sanitizers' reports need, at half the compile time of
+# a full debug build on this 2-core machine.
+mkdir -p "$build"
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DCONAV_SANITIZE=address,undefined -DCONAV_FUZZ=ON -DCONAV_WERROR=OFF \
-  -DCONAV_BUILD_BENCHMARKS=OFF > "$build.configure.log"
+  -DCONAV_BUILD_BENCHMARKS=OFF > "$build/configure.log"
 unit_tests=$(sed -nE 's/^conav_add_test\((conav_[a-z_]+_test)$/\1/p' \
   $(find tests -name CMakeLists.txt -not -path 'tests/integration/*'))
 # shellcheck disable=SC2086

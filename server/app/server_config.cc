@@ -24,7 +24,7 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
   const std::set<std::string> known{"listen", "metrics_listen", "log_level", "insecure", "tls",
                                     "auth",   "server",         "planner",   "guidance"};
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = config::detail::key_of(kv.first, source, "the server config");
     if (!known.contains(key)) fail(source, "unknown key '" + key + "'");
   }
   for (auto [key, field] :
@@ -46,7 +46,7 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
     if (!section) return;
     if (!section.IsMap()) fail(source, std::string(name) + " must be a mapping of keys");
     for (const auto& kv : section) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = config::detail::key_of(kv.first, source, name);
       bool found = false;
       for (auto& [k, out] : keys) {
         if (key != k) continue;

@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "server/config/yaml_fields.h"
+
 namespace conav::config {
 namespace {
 
@@ -43,7 +45,7 @@ geometry::Pose2 pose(const YAML::Node& node, const std::string& source, const st
 void reject_unknown_keys(const YAML::Node& node, const std::set<std::string>& known,
                          const std::string& source, const std::string& where) {
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = detail::key_of(kv.first, source, "the map");
     if (!known.contains(key)) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
@@ -67,7 +69,7 @@ MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
   reject_unknown_keys(root, {"name", "bounds", "obstacles", "start", "goal"}, source, "the map");
 
   MapDocument doc;
-  if (root["name"]) doc.name = root["name"].as<std::string>();
+  if (root["name"]) doc.name = detail::scalar_string(root["name"], source, "name");
   const auto b = numbers(root["bounds"], 4, source, "bounds", "[x_min, y_min, x_max, y_max]");
   doc.map.bounds = geometry::Bounds{b[0], b[1], b[2], b[3]};
   if (const YAML::Node obstacles = root["obstacles"]) {

@@ -23,7 +23,7 @@ sim::StudyParams parse_study_yaml(const std::string& text, const std::string& so
     detail::read_section(root[section], section, visit, source);
   });
   for (const auto& kv : root) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = detail::key_of(kv.first, source, "the study config");
     if (!sections.contains(name)) {
       fail(source, "unknown section '" + name +
                        "' (sections: arena, dynamic_obstacle, sim, planner, guidance)");

@@ -16,6 +16,21 @@ namespace conav::config::detail {
   throw std::invalid_argument(source + ": " + what);
 }
 
+/// A mapping's key as text. YAML allows any node as a key ("[a]: 1"); ours are plain names.
+/// @throws std::invalid_argument otherwise.
+inline std::string key_of(const YAML::Node& key, const std::string& source,
+                          const std::string& where) {
+  if (!key.IsScalar()) fail(source, "a key in " + where + " must be a plain name");
+  return key.Scalar();
+}
+
+/// A value that must be a single string. @throws std::invalid_argument otherwise.
+inline std::string scalar_string(const YAML::Node& node, const std::string& source,
+                                 const std::string& what) {
+  if (!node.IsScalar()) fail(source, what + " must be a single value");
+  return node.Scalar();
+}
+
 template <class T>
 void read_value(const YAML::Node& node, T& out, const std::string& source,
                 const std::string& where) {
@@ -51,7 +66,7 @@ void read_section(const YAML::Node& node, const std::string& section, Visit&& vi
     if (const YAML::Node v = node[key]) read_value(v, field, source, section + "." + key);
   });
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = key_of(kv.first, source, section);
     if (!keys.contains(key)) fail(source, "unknown key '" + key + "' in " + section);
   }
 }

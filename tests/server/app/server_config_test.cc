@@ -91,5 +91,12 @@ TEST(ServerConfigTest, TlsAuthAndTheInsecureSwitch) {
   }
 }
 
+// The readers' shared pattern the map and study fuzzers found broken: non-scalar keys.
+TEST(ServerConfigTest, RejectsKeysThatAreNotPlainNames) {
+  EXPECT_THAT(error_of("{a: 1}: 2\n"), HasSubstr("must be a plain name"));
+  EXPECT_THAT(error_of("tls:\n  [cert]: a\n"), HasSubstr("must be a plain name"));
+  EXPECT_THAT(error_of("server:\n  [x]: 1\n"), HasSubstr("must be a plain name"));
+}
+
 }  // namespace
 }  // namespace conav::app

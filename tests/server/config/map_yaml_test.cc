@@ -102,5 +102,13 @@ TEST(MapYamlTest, LoadsFilesAndNamesMissingOnes) {
   }
 }
 
+// Found by map_yaml_fuzz: a key or a name that is not a plain value escaped as yaml-cpp's
+// own exception instead of a message.
+TEST(MapYamlTest, RejectsKeysAndNamesThatAreNotPlainValues) {
+  EXPECT_THAT(error_of("[a]: 1\nbounds: [0, 0, 1, 1]\n"), HasSubstr("must be a plain name"));
+  EXPECT_THAT(error_of("name: {a: 1}\nbounds: [0, 0, 1, 1]\n"),
+              HasSubstr("name must be a single value"));
+}
+
 }  // namespace
 }  // namespace conav::config

@@ -66,5 +66,11 @@ TEST(StudyConfigTest, RejectsValuesOutOfRange) {
               HasSubstr("min_radius_m"));
 }
 
+// Found by study_config_fuzz: a key that is not a plain name escaped as yaml-cpp's exception.
+TEST(StudyConfigTest, RejectsKeysThatAreNotPlainNames) {
+  EXPECT_THROW(parse_study_yaml("? [sim]\n: 1\n", "s.yaml"), std::invalid_argument);
+  EXPECT_THROW(parse_study_yaml("sim:\n  {dt_s: 1}: 2\n", "s.yaml"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace conav::config
