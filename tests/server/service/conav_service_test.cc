@@ -750,34 +750,43 @@ TEST_F(ServiceTest, ASessionWithNoStreamForItsTimeExpires) {
 TEST_F(ServiceTest, WatchersPerSessionAreBounded) {
   const auto s = create();
   wait_ready(s.session_id());
-  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
-  std::vector<std::unique_ptr<grpc::ClientReader<v1::SessionSnapshot>>> readers;
-  for (int i = 0; i < 3; ++i) {
-    contexts.push_back(std::make_unique<grpc::ClientContext>());
-    watch(contexts.back().get(), s);
-    readers.push_back(stub_->Watch(contexts.back().get(), v1::WatchRequest{}));
-  }
+  // One at a time, each confirmed by its first snapshot, so the server sees them in order.
+  struct Watcher {
+    grpc::ClientContext ctx;
+    std::unique_ptr<grpc::ClientReader<v1::SessionSnapshot>> reader;
+  };
+  std::vector<std::unique_ptr<Watcher>> watchers;
   v1::SessionSnapshot snap;
-  EXPECT_TRUE(readers[0]->Read(&snap));
-  EXPECT_TRUE(readers[1]->Read(&snap));
-  EXPECT_FALSE(readers[2]->Read(&snap));
-  EXPECT_EQ(readers[2]->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  contexts[1]->TryCancel();
-  readers[1]->Finish();
+  for (int i = 0; i < 2; ++i) {
+    auto w = std::make_unique<Watcher>();
+    watch(&w->ctx, s);
+    w->reader = stub_->Watch(&w->ctx, v1::WatchRequest{});
+    ASSERT_TRUE(w->reader->Read(&snap)) << "watcher " << i;
+    watchers.push_back(std::move(w));
+  }
+  {
+    Watcher third;
+    watch(&third.ctx, s);
+    third.reader = stub_->Watch(&third.ctx, v1::WatchRequest{});
+    EXPECT_FALSE(third.reader->Read(&snap));
+    EXPECT_EQ(third.reader->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  watchers[1]->ctx.TryCancel();
+  watchers[1]->reader->Finish();
   // The freed place is taken by the next (once the server has seen the cancel).
   bool watched = false;
   for (int i = 0; i < 100 && !watched; ++i) {
-    grpc::ClientContext again;
-    watch(&again, s);
-    auto reader = stub_->Watch(&again, v1::WatchRequest{});
-    watched = reader->Read(&snap);
-    again.TryCancel();
-    reader->Finish();
+    Watcher again;
+    watch(&again.ctx, s);
+    again.reader = stub_->Watch(&again.ctx, v1::WatchRequest{});
+    watched = again.reader->Read(&snap);
+    again.ctx.TryCancel();
+    again.reader->Finish();
     if (!watched) std::this_thread::sleep_for(10ms);  // Waiting for the server's OnDone.
   }
   EXPECT_TRUE(watched);
-  contexts[0]->TryCancel();
-  readers[0]->Finish();
+  watchers[0]->ctx.TryCancel();
+  watchers[0]->reader->Finish();
 }
 
 }  // namespace
