@@ -210,8 +210,9 @@ grpc::ServerUnaryReactor* CoNavService::CloseSession(grpc::CallbackServerContext
                                                      const v1::CloseSessionRequest*,
                                                      v1::CloseSessionResponse*) {
   return unary(*this, ctx, [&] {
-    const auto s = authorize(*this, ctx, session::Need::kClose);
-    manager_.close({s->id(), metadata(ctx, "x-conav-token"), metadata(ctx, "x-conav-api-key")});
+    const auto s = manager_.close({metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"),
+                                   metadata(ctx, "x-conav-api-key")});
+    authenticated(ctx);
     // Idle streams too: the robot gets its zero twist now, not at its next message.
     stop_streams_of(s.get(), closed_status(*s));
     if (hooks_.on_sessions) hooks_.on_sessions(manager_.all().size());

@@ -58,14 +58,6 @@ geometry::Map MapStore::get(const std::string& id, const Caller& caller) const {
                      "no map '" + id + "'; ListMaps shows the ids (built-ins: default, trap)");
 }
 
-std::optional<geometry::Map> MapStore::get(const std::string& id) const {
-  const std::lock_guard lock(mutex_);
-  for (const auto& [seq, e] : maps_) {
-    if (e.id == id) return e.map;
-  }
-  return std::nullopt;
-}
-
 MapStore::Page MapStore::list(const Caller& caller, std::size_t page_size,
                               const std::string& page_token) const {
   std::uint64_t from = 0;

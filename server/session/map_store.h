@@ -28,8 +28,6 @@ class MapStore {
   /// The map, if `caller` may use it.
   /// @throws ServiceError(kNotFound) for an unknown id, (kPermissionDenied) for another's.
   geometry::Map get(const std::string& id, const Caller& caller) const;
-  /// The map, whoever asks (for the server's own use).
-  std::optional<geometry::Map> get(const std::string& id) const;
 
   struct Entry {
     std::string id;

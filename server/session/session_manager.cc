@@ -202,12 +202,13 @@ std::vector<std::shared_ptr<Session>> SessionManager::all() const {
   return out;
 }
 
-void SessionManager::close(const SessionCredentials& c) {
+std::shared_ptr<Session> SessionManager::close(const SessionCredentials& c) {
   std::shared_ptr<Session> s = authorize(c, Need::kClose);
   s->close();
   release_plan(*s);
   const std::lock_guard lock(mutex_);
   sessions_.erase(c.session_id);
+  return s;
 }
 
 void SessionManager::release_plan(const Session& s) {

@@ -97,8 +97,9 @@ class SessionManager {
   std::shared_ptr<Session> find(const std::string& id) const;
   /// Every session (for the server itself: metrics, shutdown).
   std::vector<std::shared_ptr<Session>> all() const;
+  /// Closes the session the credentials may close, and returns it (its streams are to end).
   /// @throws as authorize(credentials, Need::kClose).
-  void close(const SessionCredentials& credentials);
+  std::shared_ptr<Session> close(const SessionCredentials& credentials);
 
   /// The settings new sessions start from.
   const ServerParams& params() const { return params_; }

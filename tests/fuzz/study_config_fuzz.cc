@@ -8,8 +8,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    conav::config::parse_study_yaml(std::string(reinterpret_cast<const char*>(data), size),
-                                    "fuzz");
+    conav::config::parse_study_yaml(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
   } catch (const std::invalid_argument&) {
   }
   return 0;

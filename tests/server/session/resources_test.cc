@@ -111,7 +111,6 @@ TEST(SessionManagerLimitsTest, EachApiKeyHasItsOwnSessionAllowance) {
   ServerParams p;
   p.planner = small_tree(1);
   p.max_sessions_per_key = 2;
-  p.max_queued_plans = 1;
   SteadyClock clock;
   SessionManager m(p, clock,
                    ApiKeys::parse("a operator aaaaaaaaaaaaaaaaaaaa\nb operator "

@@ -175,7 +175,7 @@ TEST(MapStoreTest, PagesCoverEveryMapOnceAndStayUnderTheMessageLimit) {
   EXPECT_EQ(store.list(who, 1, "").maps.size(), 1u);
   EXPECT_THROW(store.list(who, 0, "garbage"), ServiceError);
   MapStore small_store(2);
-  store.upload(big, "one", {"bob", Role::kOperator});
+  store.upload(big, "one", {"bob", Role::kOperator});  // Another key's.
   small_store.upload(big, "one", who);
   small_store.upload(big, "two", who);
   try {
@@ -184,7 +184,15 @@ TEST(MapStoreTest, PagesCoverEveryMapOnceAndStayUnderTheMessageLimit) {
   } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), ErrorCode::kResourceExhausted);
   }
-  EXPECT_EQ(store.list(who, 1000, "").maps.size() + 0, store.list(who, 1000, "").maps.size());
+  // bob's map is not ann's to see: over every page, her 16 and the two built-ins, still.
+  std::size_t ann_sees = 0;
+  token.clear();
+  do {
+    const MapStore::Page page = store.list(who, 0, token);
+    ann_sees += page.maps.size();
+    token = page.next_page_token;
+  } while (!token.empty());
+  EXPECT_EQ(ann_sees, 18u);
 }
 
 TEST(SessionManagerTest, TheServersOwnTreeSizeMustFitItsLimit) {
