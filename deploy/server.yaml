@@ -21,9 +21,15 @@ auth:
 
 server:
   planner_threads: 1             # Trees grow here, never on a stream's thread.
-  pilot_timeout_s: 0.2           # Pilot silent this long: the robot is told zero twist.
+  pilot_timeout_s: 0.2           # Pilot silent this long (since its last command arrived):
+                                 # the robot is told zero twist. A command that arrives this
+                                 # much later than its stream's fastest recent one (held up in
+                                 # the link, e.g. by a cut) is answered "late" and never driven.
   robot_timeout_s: 0.5           # A robot that streamed, then fell silent this long, is lost:
                                  # the pilot's replies say robot_lost and carry no force.
+  max_prediction_s: 1.0          # The most look-ahead a far station's predict_s gets: its
+                                 # set-point is for where the robot will be when the pilot's
+                                 # answer lands.
   max_sessions: 256
   max_tree_nodes: 50000          # The most a session may ask for.
   max_maps_per_key: 100          # Uploaded maps one API key may hold (DeleteMap frees them).

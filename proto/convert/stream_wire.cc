@@ -38,12 +38,23 @@ WireProblem pilot_command_problem(const v1::PilotCommand& c) {
   } else if (std::abs(c.yaw_rate_radps()) > kMaxCommandYawRateRadps) {
     s << "yaw_rate_radps is " << c.yaw_rate_radps() << "; at most " << kMaxCommandYawRateRadps;
   }
+  if (s.tellp() == 0 && !(std::isfinite(c.stamp_s()) && c.stamp_s() >= 0.0)) {
+    reason = "non_finite";
+    s << "stamp_s must be finite and >= 0, got " << c.stamp_s();
+  }
+  if (s.tellp() == 0 && !(c.predict_s() >= 0.0 && c.predict_s() <= kMaxPredictS)) {
+    if (!std::isfinite(c.predict_s())) reason = "non_finite";
+    s << "predict_s must be in [0, " << kMaxPredictS << "] s, got " << c.predict_s();
+  }
   std::string message = s.str();
   return message.empty() ? WireProblem{} : WireProblem{reason, std::move(message)};
 }
 
 session::PilotInput from_proto(const v1::PilotCommand& c) {
   session::PilotInput in;
+  in.seq = c.seq();
+  in.stamp_s = c.stamp_s();
+  in.predict_s = c.predict_s();
   in.planar = c.has_velocity_mps();
   in.velocity_mps = from_proto(c.velocity_mps());
   in.speed_mps = c.speed_mps();
@@ -53,6 +64,20 @@ session::PilotInput from_proto(const v1::PilotCommand& c) {
 
 void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
   out->set_planning(r.planning);
+  out->set_server_stamp_s(r.server_stamp_s);
+  out->set_robot_state_age_s(r.robot_state_age_s);
+  out->set_late(r.late);
+  out->set_lag_s(r.lag_s);
+  out->set_predicted_s(r.predicted_s);
+  const guidance::ForceSetpoint& sp = r.setpoint;
+  out->set_heading_rad(sp.heading_rad);
+  out->set_k_f(sp.k_f);
+  out->set_k_v(sp.k_v);
+  out->set_k_omega(sp.k_omega);
+  out->set_turn_cue(sp.turn_toward_safe_velocity ? v1::TURN_CUE_TOWARD_SAFE_VELOCITY
+                                                 : v1::TURN_CUE_SEED);
+  out->set_zero_command_mps(sp.zero_command_mps);
+  out->set_no_force(sp.no_force);
   if (r.planning) return;
   const guidance::GuidanceOutput& o = r.out;
   *out->mutable_force_n() = to_proto(o.force_n);
@@ -93,6 +118,24 @@ guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& r) {
   return o;
 }
 
+guidance::ForceSetpoint setpoint(const v1::GuidanceReply& r) {
+  guidance::ForceSetpoint sp;
+  sp.u_target_mps = from_proto(r.u_cbf_mps());
+  sp.heading_rad = r.heading_rad();
+  sp.k_f = r.k_f();
+  sp.k_v = r.k_v();
+  sp.k_omega = r.k_omega();
+  sp.zero_command_mps = r.zero_command_mps();
+  sp.turn_toward_safe_velocity = r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY;
+  // Anything not finite renders nothing rather than a wrong force.
+  const bool finite = sp.u_target_mps.allFinite() && std::isfinite(sp.heading_rad) &&
+                      std::isfinite(sp.k_f) && std::isfinite(sp.k_v) && std::isfinite(sp.k_omega) &&
+                      std::isfinite(sp.zero_command_mps);
+  sp.no_force = r.no_force() || r.planning() || r.rejected() || r.at_goal() || r.output_invalid() ||
+                r.robot_lost() || !finite;
+  return sp;
+}
+
 WireProblem robot_state_problem(const v1::RobotState& r) {
   const v1::Pose2D& p = r.pose();
   if (!finite_all({p.x_m(), p.y_m(), p.theta_rad(), r.speed_mps(), r.yaw_rate_radps()})) {
@@ -115,6 +158,8 @@ void fill(const session::DriveResult& d, v1::DriveCommand* out) {
   out->set_yaw_rate_radps(d.yaw_rate_radps);
   *out->mutable_velocity_mps() = to_proto(d.velocity_mps);
   out->set_pilot_stale(d.pilot_stale);
+  out->set_pilot_seq(d.pilot_seq);
+  out->set_pilot_stamp_s(d.pilot_stamp_s);
 }
 
 }  // namespace conav::convert

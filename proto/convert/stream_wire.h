@@ -30,6 +30,10 @@ void fill(const session::PilotResult& result, v1::GuidanceReply* out);
 /// The guidance output a reply carries, for clients that act on it as the core would (the
 /// virtual pilots of conav-mock). Fields the wire does not carry stay at their defaults.
 guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& reply);
+/// The set-point a reply carries, for stations that render the force themselves
+/// (guidance::force_at); no_force for any reply whose force is zero whatever the command, and
+/// for one with a non-finite value.
+guidance::ForceSetpoint setpoint(const v1::GuidanceReply& reply);
 
 /// Why the state cannot be used, if it cannot.
 WireProblem robot_state_problem(const v1::RobotState& state);

@@ -14,6 +14,7 @@ namespace conav::convert {
 inline constexpr double kMaxCommandSpeedMps = 10.0;
 /// |yaw_rate_radps| of a pilot command (rad/s).
 inline constexpr double kMaxCommandYawRateRadps = 20.0;
+inline constexpr double kMaxPredictS = 10.0;  ///< PilotCommand.predict_s.
 /// |x|, |y| of a robot's pose and of an obstacle's centre (m).
 inline constexpr double kMaxCoordinateM = 1e6;
 /// Obstacles in an uploaded map.

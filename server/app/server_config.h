@@ -48,6 +48,7 @@ void visit_server_params(P& p, F&& f) {
   f("planner_threads", p.planner_threads);
   f("pilot_timeout_s", p.pilot_timeout_s);
   f("robot_timeout_s", p.robot_timeout_s);
+  f("max_prediction_s", p.max_prediction_s);
   f("max_sessions", p.max_sessions);
   f("max_tree_nodes", p.max_tree_nodes);
   f("max_maps_per_key", p.max_maps_per_key);

@@ -39,15 +39,18 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
     const auto t0 = std::chrono::steady_clock::now();
     reply_.Clear();
     reply_.set_seq(command_.seq());
+    reply_.set_command_stamp_s(command_.stamp_s());
     const convert::WireProblem problem = convert::pilot_command_problem(command_);
     if (problem) {
       reply_.set_rejected(true);
+      reply_.set_no_force(true);
       reply_.set_reject_reason(problem.message);
       if (svc_.hooks().on_rejected) svc_.hooks().on_rejected("pilot", problem.reason);
     } else {
       const session::PilotResult r = session_->guide(convert::from_proto(command_));
       convert::fill(r, &reply_);
       if (r.robot_lost && svc_.hooks().on_rejected) svc_.hooks().on_rejected("pilot", "robot_lost");
+      if (r.late && svc_.hooks().on_rejected) svc_.hooks().on_rejected("pilot", "late");
     }
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

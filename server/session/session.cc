@@ -85,30 +85,66 @@ SessionInfo Session::info() const {
   return i;
 }
 
+namespace {
+
+double seconds(TimePoint t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
+
+}  // namespace
+
 PilotResult Session::guide(const PilotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
-  last_pilot_ = now;
-  last_command_ = in;
-  const Eigen::Vector2d u_ref =
-      in.planar ? in.velocity_mps : Eigen::Vector2d(in.speed_mps * robot_pose_.heading());
-  last_u_ref_ = u_ref;
   PilotResult r;
+  r.server_stamp_s = seconds(now);
+  r.setpoint.no_force = true;
+  if (in.stamp_s > 0.0) {
+    const double delay = r.server_stamp_s - in.stamp_s;
+    pilot_delay_.add(r.server_stamp_s, delay, delay);
+    r.lag_s = delay - *pilot_delay_.best();
+    r.late = r.lag_s > settings_.pilot_timeout_s;
+  }
+  if (!r.late) {
+    last_pilot_ = now;
+    last_command_ = in;
+  }
+  if (last_robot_) r.robot_state_age_s = std::chrono::duration<double>(now - *last_robot_).count();
+  // The set-point for where the robot will be when the pilot's answer to it lands: the
+  // station's round trip and the robot state's age ahead of the last state (a Smith
+  // predictor's idea: the link's delay is taken out of the loop the pilot closes).
+  geometry::Pose2 pose = robot_pose_;
+  if (in.predict_s > 0.0 && last_robot_) {
+    r.predicted_s = std::min(settings_.max_prediction_s, in.predict_s + r.robot_state_age_s);
+    pose =
+        guidance::predict_pose(robot_pose_, robot_speed_mps_, robot_yaw_rate_radps_, r.predicted_s);
+  }
+  const Eigen::Vector2d u_ref =
+      in.planar ? in.velocity_mps : Eigen::Vector2d(in.speed_mps * pose.heading());
+  last_u_ref_ = u_ref;
   if (!guidance_) {
     r.planning = true;
     return r;
   }
-  r.out = guidance_->step({robot_pose_.position(), robot_pose_.theta, u_ref}, cbf_obstacles_);
+  r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_);
+  if (r.out.at_goal && r.predicted_s > 0.0 &&
+      (robot_pose_.position() - scenario_.goal.position()).norm() >=
+          settings_.guidance.goal_tolerance_m) {
+    // Only predicted there: the goal is the robot's, not the prediction's (line 2 returned
+    // before the path tracker moved, so stepping again at the pose now is clean).
+    pose = robot_pose_;
+    r.predicted_s = 0.0;
+    r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_);
+  }
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
   r.output_invalid = bound.invalid;
-  if (last_robot_ &&
-      std::chrono::duration<double>(now - *last_robot_).count() > settings_.robot_timeout_s) {
+  if (last_robot_ && r.robot_state_age_s > settings_.robot_timeout_s) {
     r.robot_lost = true;
     r.out.force_n.setZero();
     r.out.raw_force_n.setZero();
     r.out.haptic = {};
   }
+  r.setpoint = guidance::setpoint_of(settings_.guidance, r.out.u_cbf_mps, pose.theta);
+  r.setpoint.no_force = r.robot_lost || r.output_invalid || r.out.at_goal || r.out.invalid_input;
   last_output_ = r.out;
   if (r.out.new_path) events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {
@@ -122,6 +158,8 @@ DriveResult Session::drive(const RobotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
   robot_pose_ = in.pose;
+  robot_speed_mps_ = in.speed_mps;
+  robot_yaw_rate_radps_ = in.yaw_rate_radps;
   last_robot_ = now;
   DriveResult d;
   const double silence =
@@ -129,6 +167,8 @@ DriveResult Session::drive(const RobotInput& in) {
   if (silence > settings_.pilot_timeout_s) return d;  // Zero twist, stale.
   d.pilot_stale = false;
   const PilotInput& c = last_command_;
+  d.pilot_seq = c.seq;
+  d.pilot_stamp_s = c.stamp_s;
   if (c.planar) {
     d.velocity_mps = c.velocity_mps;
     d.speed_mps = c.velocity_mps.dot(in.pose.heading());
@@ -186,6 +226,7 @@ bool Session::attach_pilot() {
   const std::lock_guard lock(mutex_);
   if (pilot_attached_ || closed_) return false;
   pilot_attached_ = true;
+  pilot_delay_.reset();  // Another station may have another clock.
   return true;
 }
 void Session::detach_pilot() {

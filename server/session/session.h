@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "server/core/common/windowed_min.h"
 #include "server/core/geometry/scenario.h"
 #include "server/core/guidance/guidance.h"
 #include "server/core/planning/planner_params.h"
@@ -42,6 +43,13 @@ struct SessionInfo {
 /// The pilot's command, already validated at the edge: a planar velocity, or a unicycle
 /// command that enters the guidance as speed [cos theta, sin theta] at the robot's heading.
 struct PilotInput {
+  std::uint64_t seq = 0;
+  /// When the pilot sent it, on the pilot's own clock (s); 0 for an unstamped command. Only
+  /// differences between a stream's stamps are used (no synchronised clocks needed).
+  double stamp_s = 0.0;
+  /// Compute the set-point for the robot's pose this far ahead (s): a far station's round
+  /// trip, after which its pilot's answer to this reply reaches the robot. 0: the pose now.
+  double predict_s = 0.0;
   bool planar = false;
   Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();
   double speed_mps = 0.0;
@@ -56,6 +64,16 @@ struct PilotResult {
   /// The robot had streamed its state and has been silent past robot_timeout_s: the guidance
   /// would act on a pose that is no longer true, so the force is zero.
   bool robot_lost = false;
+  /// The command came later than pilot_timeout_s past the fastest of its stream's recent
+  /// commands (see Session::guide): answered, but never driven.
+  bool late = false;
+  double lag_s = 0.0;  ///< How much later than that fastest command it came (s).
+  /// What a station needs to render the force itself (F of guidance::force_at); no_force when
+  /// this reply's force is zero whatever the command (planning, at goal, robot lost, ...).
+  guidance::ForceSetpoint setpoint;
+  double server_stamp_s = 0.0;     ///< The session clock when the step ran (s).
+  double robot_state_age_s = 0.0;  ///< How old the robot state behind the step was; 0 before any.
+  double predicted_s = 0.0;        ///< How far ahead of that state the step's pose was predicted.
 };
 
 /// The robot's state, validated at the edge.
@@ -72,6 +90,8 @@ struct DriveResult {
   double yaw_rate_radps = 0.0;
   Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  ///< For point-robot simulators.
   bool pilot_stale = true;
+  std::uint64_t pilot_seq = 0;  ///< The pilot command it carries (when not stale).
+  double pilot_stamp_s = 0.0;   ///< That command's stamp, on the pilot's clock.
 };
 
 struct Snapshot {
@@ -91,9 +111,14 @@ class Session {
   struct Settings {
     guidance::GuidanceParams guidance;
     planning::PlannerParams planner;
-    double pilot_timeout_s = 0.2;   ///< Silence after which the robot gets zero twist.
+    /// Silence since the last command's arrival after which the robot gets zero twist; also
+    /// the most a command may lag its stream's fastest recent one and still be driven.
+    double pilot_timeout_s = 0.2;
     double robot_timeout_s = 0.5;   ///< A robot silent this long (after streaming) is lost.
     double heading_gain_1ps = 2.0;  ///< Planar command -> yaw rate: gain on the heading error.
+    /// The longest look-ahead a pilot command may ask for (PilotInput::predict_s, plus the
+    /// robot state's age): past it the prediction is worth less than the pose.
+    double max_prediction_s = 1.0;
   };
 
   /// What a token lets its holder do with this session.
@@ -116,7 +141,11 @@ class Session {
   void on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool shared);
 
   SessionInfo info() const;
-  /// One guidance step (Algorithm 1). Allocates nothing and never throws.
+  /// One guidance step (Algorithm 1). Allocates nothing and never throws. A command is late
+  /// when its one-way delay (arrival minus stamp, which carries the clocks' offset) exceeds
+  /// the smallest of its stream's last 10-20 s by more than pilot_timeout_s: it was held up in
+  /// the link (a cut, a queue) and is answered but never driven, so the robot never executes
+  /// a command from before a cut once the link is back.
   PilotResult guide(const PilotInput& input);
   DriveResult drive(const RobotInput& input);
   /// Replaces the dynamic obstacles (and grows the CBF's buffers to fit, here, not in guide()).
@@ -162,7 +191,9 @@ class Session {
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;
   std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.
   geometry::Pose2 robot_pose_;
-  std::optional<TimePoint> last_pilot_;
+  double robot_speed_mps_ = 0.0, robot_yaw_rate_radps_ = 0.0;  ///< As the robot reported.
+  std::optional<TimePoint> last_pilot_;    ///< The last driven command's arrival.
+  WindowedMin<double> pilot_delay_{10.0};  ///< arrival - stamp, this pilot stream's.
   std::optional<TimePoint> last_robot_;
   PilotInput last_command_;
   Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();

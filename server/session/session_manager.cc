@@ -27,6 +27,9 @@ void validate(const ServerParams& p) {
   CONAV_THROW_UNLESS(p.max_sessions_per_key >= 1, "server: max_sessions_per_key must be >= 1");
   CONAV_THROW_UNLESS(p.max_watchers >= 1 && p.max_watchers_per_session >= 1,
                      "server: max_watchers and max_watchers_per_session must be >= 1");
+  CONAV_THROW_UNLESS(
+      std::isfinite(p.max_prediction_s) && p.max_prediction_s >= 0.0 && p.max_prediction_s <= 10.0,
+      "server: max_prediction_s must be in [0, 10], got " << p.max_prediction_s);
   CONAV_THROW_UNLESS(std::isfinite(p.robot_timeout_s) && p.robot_timeout_s > 0.0,
                      "server: robot_timeout_s must be > 0, got " << p.robot_timeout_s);
   CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
@@ -70,6 +73,7 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
   s.planner = r.planner;
   s.pilot_timeout_s = params_.pilot_timeout_s;
   s.robot_timeout_s = params_.robot_timeout_s;
+  s.max_prediction_s = params_.max_prediction_s;
   if (s.planner.max_nodes < 2 || s.planner.max_nodes > params_.max_tree_nodes) {
     invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
             "], got " + std::to_string(s.planner.max_nodes));

@@ -23,8 +23,11 @@ struct ServerParams {
   planning::PlannerParams planner;
   guidance::GuidanceParams guidance;
   unsigned planner_threads = 1;
+  /// Silence since the last command's arrival after which the robot gets zero twist; also
+  /// how late past its stream's fastest a command may arrive and still drive (Session::guide).
   double pilot_timeout_s = 0.2;
-  double robot_timeout_s = 0.5;  ///< A robot that streamed, then fell silent this long, is lost.
+  double robot_timeout_s = 0.5;   ///< A robot that streamed, then fell silent this long, is lost.
+  double max_prediction_s = 1.0;  ///< The longest look-ahead a command's predict_s gets.
   std::size_t max_sessions = 256;
   std::size_t max_tree_nodes = 50'000;  ///< Upper bound a session may ask for.
   std::size_t max_maps_per_key = 100;   ///< Uploaded maps one API key may hold.

@@ -8,6 +8,7 @@ add_library(conav_guidance
   haptic_split.cc
   path_tracker.cc
   qp2d.cc
+  setpoint_force.cc
   tree_path.cc
 )
 add_library(conav::guidance ALIAS conav_guidance)

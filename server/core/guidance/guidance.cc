@@ -19,6 +19,19 @@ Guidance::Guidance(const GuidanceParams& params, std::shared_ptr<const planning:
   }
 }
 
+ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_target_mps,
+                          double heading_rad) {
+  ForceSetpoint s;
+  s.u_target_mps = u_target_mps;
+  s.heading_rad = heading_rad;
+  s.k_f = p.k_f;
+  s.k_v = p.k_v;
+  s.k_omega = p.k_omega;
+  s.zero_command_mps = p.zero_command_mps;
+  s.turn_toward_safe_velocity = p.turn_toward_safe_velocity;
+  return s;
+}
+
 GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles) {
   GuidanceOutput out;
   out.min_barrier_m2 = std::numeric_limits<double>::infinity();
@@ -69,16 +82,12 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   }
 
   // Lines 8-11: the force, none while the pilot commands zero.
-  out.raw_force_n = params_.k_f * (out.u_cbf_mps - in.u_ref_mps);
-  out.zero_command = in.u_ref_mps.norm() <= params_.zero_command_mps;
-  if (!out.zero_command) out.force_n = out.raw_force_n;
-  out.haptic = split_force(out.force_n, in.heading_rad, params_.k_v, params_.k_omega);
-  if (params_.turn_toward_safe_velocity && !out.zero_command) {
-    const double c = std::cos(in.heading_rad), s = std::sin(in.heading_rad);
-    const double lon = c * out.u_cbf_mps.x() + s * out.u_cbf_mps.y();
-    const double lat = -s * out.u_cbf_mps.x() + c * out.u_cbf_mps.y();
-    out.haptic.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : params_.k_omega * std::atan2(lat, lon);
-  }
+  const SetpointForce f =
+      force_at(setpoint_of(params_, out.u_cbf_mps, in.heading_rad), in.u_ref_mps);
+  out.raw_force_n = f.raw_force_n;
+  out.force_n = f.force_n;
+  out.haptic = f.haptic;
+  out.zero_command = f.zero_command;
   return out;
 }
 

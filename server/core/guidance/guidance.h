@@ -14,6 +14,7 @@
 #include "server/core/guidance/haptic_split.h"
 #include "server/core/guidance/obstacle.h"
 #include "server/core/guidance/path_tracker.h"
+#include "server/core/guidance/setpoint_force.h"
 
 namespace conav::guidance {
 
@@ -51,6 +52,11 @@ struct GuidanceOutput {
   bool zero_command = false;   ///< u_ref = 0: no force (line 8).
   bool invalid_input = false;  ///< Non-finite input: nothing computed, zero force.
 };
+
+/// The set-point of a step whose target velocity is `u_target_mps` (u_cbf; u_clf in kClfOnly),
+/// with the force constants of `params`.
+ForceSetpoint setpoint_of(const GuidanceParams& params, const Eigen::Vector2d& u_target_mps,
+                          double heading_rad);
 
 /// Algorithm 1 (haptic feedback generation) for one session: keeps the suggested path and
 /// the CBF's buffers, and turns each (state, command, obstacles) into one force. The tree is

@@ -9,6 +9,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include "proto/convert/stream_wire.h"
 #include "server/core/planning/plan_tree.h"
 
 namespace conav::service {
@@ -787,6 +788,169 @@ TEST_F(ServiceTest, WatchersPerSessionAreBounded) {
   EXPECT_TRUE(watched);
   watchers[0]->ctx.TryCancel();
   watchers[0]->reader->Finish();
+}
+
+}  // namespace
+}  // namespace conav::service
+
+namespace conav::service {
+namespace {
+
+/// A unicycle command (speed, yaw rate) stamped on the pilot's clock.
+v1::PilotCommand unicycle_command(std::uint64_t seq, double speed, double yaw_rate, double stamp) {
+  v1::PilotCommand c;
+  c.set_seq(seq);
+  c.set_speed_mps(speed);
+  c.set_yaw_rate_radps(yaw_rate);
+  c.set_stamp_s(stamp);
+  return c;
+}
+
+/// The slow-link station renders F itself from a reply's set-point and the stylus now; with
+/// no delay (the same u_ref the server saw) it must be the server's F, on both turn cues,
+/// along a drive with the robot moving and the path changing.
+void expect_local_force_is_the_servers(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& s,
+                                       bool toward_safe_velocity) {
+  grpc::ClientContext pctx, rctx;
+  for (auto* c : {&pctx, &rctx}) {
+    c->AddMetadata("x-conav-session", s.session_id());
+    c->AddMetadata("x-conav-token", s.token());
+  }
+  auto pilot = stub.Pilot(&pctx);
+  auto robot = stub.Robot(&rctx);
+  double x = 1.0, y = 5.0, theta = 0.3;
+  int compared = 0;
+  for (std::uint64_t i = 1; i <= 200; ++i) {
+    v1::RobotState state;
+    state.set_seq(i);
+    state.mutable_pose()->set_x_m(x);
+    state.mutable_pose()->set_y_m(y);
+    state.mutable_pose()->set_theta_rad(theta);
+    v1::DriveCommand drive;
+    ASSERT_TRUE(robot->Write(state));
+    ASSERT_TRUE(robot->Read(&drive));
+    const double speed = i % 17 == 0 ? 0.0 : 0.2 + 0.3 * std::sin(0.05 * i);  // Some zero.
+    const double yaw = 0.8 * std::cos(0.07 * i);
+    v1::GuidanceReply r;
+    ASSERT_TRUE(pilot->Write(unicycle_command(i, speed, yaw, 100.0 + 0.01 * i)));
+    ASSERT_TRUE(pilot->Read(&r));
+    ASSERT_FALSE(r.planning());
+    EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
+    EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
+    const guidance::ForceSetpoint sp = convert::setpoint(r);
+    const guidance::SetpointForce f =
+        guidance::force_at(sp, guidance::unicycle_u_ref(speed, sp.heading_rad));
+    EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
+    EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
+    EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
+    EXPECT_NEAR(f.haptic.angular_n, r.force_angular_n(), 1e-9);
+    EXPECT_EQ(f.zero_command, r.zero_command());
+    if (f.force_n.norm() > 0.0) ++compared;
+    // The robot moves as told, so the heading and the set-point change along the way.
+    x += 0.02 * drive.speed_mps() * std::cos(theta);
+    y += 0.02 * drive.speed_mps() * std::sin(theta);
+    theta += 0.02 * drive.yaw_rate_radps();
+  }
+  EXPECT_GT(compared, 150) << "most steps had a force to compare";
+  pilot->WritesDone();
+  pilot->Finish();
+  robot->WritesDone();
+  robot->Finish();
+}
+
+TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
+  const auto first = create();
+  wait_ready(first.session_id());
+  expect_local_force_is_the_servers(*stub_, first, false);
+  v1::CreateSessionRequest req;
+  req.set_map_id("default");
+  req.mutable_start()->set_x_m(1.0);
+  req.mutable_start()->set_y_m(5.0);
+  req.mutable_goal()->set_x_m(9.0);
+  req.mutable_goal()->set_y_m(5.0);
+  req.mutable_planner()->set_max_nodes(800);
+  req.mutable_guidance()->set_turn_toward_safe_velocity(true);
+  grpc::ClientContext ctx;
+  v1::CreateSessionResponse made;
+  ASSERT_TRUE(stub_->CreateSession(&ctx, req, &made).ok());
+  made_[made.session_id()] = made;
+  wait_ready(made.session_id());
+  expect_local_force_is_the_servers(*stub_, made, true);
+}
+
+TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {
+  const auto s = create();
+  wait_ready(s.session_id());
+  grpc::ClientContext pctx, rctx;
+  authorize(&pctx, s);
+  authorize(&rctx, s);
+  auto pilot = stub_->Pilot(&pctx);
+  auto robot = stub_->Robot(&rctx);
+  v1::RobotState state;
+  state.mutable_pose()->set_x_m(1.0);
+  state.mutable_pose()->set_y_m(5.0);
+  const auto drive_now = [&] {
+    v1::DriveCommand d;
+    EXPECT_TRUE(robot->Write(state));
+    EXPECT_TRUE(robot->Read(&d));
+    return d;
+  };
+  // The pilot's clock is 1000 s off the server's: only differences count. Each command
+  // arrives 10 ms after it was sent.
+  double pilot_clock = 1000.0;
+  v1::GuidanceReply r;
+  for (std::uint64_t i = 1; i <= 20; ++i) {
+    pilot_clock += 0.01;
+    clock_.advance(10ms);
+    ASSERT_TRUE(pilot->Write(unicycle_command(i, 0.3, 0.0, pilot_clock)));
+    ASSERT_TRUE(pilot->Read(&r));
+    EXPECT_FALSE(r.late());
+  }
+  EXPECT_EQ(drive_now().pilot_seq(), 20u);
+  // A 2 s cut: the commands sent meanwhile (21..220) arrive all at once after it.
+  const double cut_begins = pilot_clock;
+  clock_.advance(2s);
+  for (std::uint64_t i = 21; i <= 220; ++i) {
+    ASSERT_TRUE(pilot->Write(unicycle_command(i, 0.5, 0.0, cut_begins + 0.01 * (i - 20))));
+    ASSERT_TRUE(pilot->Read(&r));
+    EXPECT_EQ(r.seq(), i);
+    const double lag = 2.0 - 0.01 * static_cast<double>(i - 20);
+    EXPECT_NEAR(r.lag_s(), lag, 1e-6);
+    const v1::DriveCommand d = drive_now();
+    if (std::abs(lag - 0.2) < 1e-6) continue;  // On the limit: either is right.
+    EXPECT_EQ(r.late(), lag > 0.2) << i;
+    // The robot never gets a command from before the cut: zero twist until a recent one.
+    if (r.late()) {
+      EXPECT_TRUE(d.pilot_stale()) << i;
+      EXPECT_EQ(d.speed_mps(), 0.0);
+    } else {
+      EXPECT_FALSE(d.pilot_stale()) << i;
+      EXPECT_EQ(d.pilot_seq(), i);
+      EXPECT_GE(d.pilot_stamp_s(), cut_begins);
+    }
+  }
+  // A new stream (another station, another clock) starts its own estimate.
+  pilot->WritesDone();
+  pilot->Finish();
+  grpc::ClientContext p2;
+  authorize(&p2, s);
+  auto again = stub_->Pilot(&p2);
+  ASSERT_TRUE(again->Write(unicycle_command(1, 0.2, 0.0, 5.0)));
+  ASSERT_TRUE(again->Read(&r));
+  EXPECT_FALSE(r.late());
+  EXPECT_EQ(drive_now().pilot_seq(), 1u);
+  // Unstamped commands (stamp 0) are never judged late; a non-finite stamp is refused.
+  ASSERT_TRUE(again->Write(unicycle_command(2, 0.2, 0.0, 0.0)));
+  ASSERT_TRUE(again->Read(&r));
+  EXPECT_FALSE(r.late());
+  ASSERT_TRUE(again->Write(unicycle_command(3, 0.2, 0.0, NAN)));
+  ASSERT_TRUE(again->Read(&r));
+  EXPECT_TRUE(r.rejected());
+  EXPECT_TRUE(r.no_force());
+  again->WritesDone();
+  again->Finish();
+  robot->WritesDone();
+  robot->Finish();
 }
 
 }  // namespace

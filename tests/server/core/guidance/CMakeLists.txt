@@ -6,5 +6,6 @@ conav_add_test(conav_guidance_test
     haptic_split_test.cc
     path_tracker_test.cc
     qp2d_test.cc
+    setpoint_force_test.cc
     tree_path_test.cc
   LIBS conav::guidance conav::test_support)

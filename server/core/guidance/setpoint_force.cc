@@ -1,0 +1,37 @@
+#include "server/core/guidance/setpoint_force.h"
+
+#include <cmath>
+
+namespace conav::guidance {
+
+SetpointForce force_at(const ForceSetpoint& sp, const Eigen::Vector2d& u_ref) {
+  SetpointForce out;
+  if (sp.no_force) return out;
+  out.raw_force_n = sp.k_f * (sp.u_target_mps - u_ref);
+  out.zero_command = u_ref.norm() <= sp.zero_command_mps;
+  if (!out.zero_command) out.force_n = out.raw_force_n;
+  out.haptic = split_force(out.force_n, sp.heading_rad, sp.k_v, sp.k_omega);
+  if (sp.turn_toward_safe_velocity && !out.zero_command) {
+    // Turn toward the safe velocity, and not at all once heading along it.
+    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
+    const double lon = c * sp.u_target_mps.x() + s * sp.u_target_mps.y();
+    const double lat = -s * sp.u_target_mps.x() + c * sp.u_target_mps.y();
+    out.haptic.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : sp.k_omega * std::atan2(lat, lon);
+  }
+  return out;
+}
+
+geometry::Pose2 predict_pose(const geometry::Pose2& p, double v, double w, double t) {
+  if (std::abs(w * t) < 1e-9) {
+    return {p.x + v * t * std::cos(p.theta), p.y + v * t * std::sin(p.theta), p.theta};
+  }
+  const double theta = p.theta + w * t;
+  return {p.x + v / w * (std::sin(theta) - std::sin(p.theta)),
+          p.y - v / w * (std::cos(theta) - std::cos(p.theta)), std::remainder(theta, 2 * M_PI)};
+}
+
+Eigen::Vector2d unicycle_u_ref(double speed_mps, double heading_rad) {
+  return speed_mps * Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad));
+}
+
+}  // namespace conav::guidance
