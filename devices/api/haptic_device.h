@@ -21,6 +21,10 @@ class HapticDevice {
  public:
   virtual ~HapticDevice() = default;
   virtual std::optional<StylusSample> latest_sample() = 0;
+  /// The latest sample once one newer than `after` (its stamp) has come, or nothing after
+  /// `timeout`: the station renders force on each sample, as the device's servo loop asks.
+  virtual std::optional<StylusSample> wait_for_sample(std::chrono::steady_clock::time_point after,
+                                                      std::chrono::milliseconds timeout) = 0;
   /// The force to render on the stylus, device frame (N); holds until the next command.
   virtual void command_force(const Eigen::Vector3d& force_n) = 0;
 };

@@ -19,6 +19,10 @@ DdsHapticDevice::DdsHapticDevice(const std::string& pose_topic, const std::strin
   force_writer_ = make_ros_writer(
       participant_,
       make_ros_topic(participant_, &geometry_msgs_msg_dds__WrenchStamped__desc, force_topic));
+  waitset_ = checked(dds_create_waitset(participant_), "waitset");
+  const dds_entity_t data =
+      checked(dds_create_readcondition(pose_reader_, DDS_ANY_STATE), "read condition");
+  checked(dds_waitset_attach(waitset_, data, 0), "waitset attach");
   thread_ = std::thread([this] { poll(); });
 }
 
@@ -31,6 +35,8 @@ DdsHapticDevice::~DdsHapticDevice() {
 
 void DdsHapticDevice::poll() {
   while (!stop_) {
+    // Wakes on data; the timeout only bounds how late stop_ is seen.
+    dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(50));
     void* samples[8] = {nullptr};
     dds_sample_info_t infos[8];
     const dds_return_t n = dds_take(pose_reader_, samples, infos, 8, 8);
@@ -43,17 +49,17 @@ void DdsHapticDevice::poll() {
         continue;
       }
       ++accepted_;
-      const std::lock_guard lock(mutex_);
-      latest_ = StylusSample{p, false, std::chrono::steady_clock::now()};
+      signal_.publish(StylusSample{p, false, std::chrono::steady_clock::now()});
     }
     if (n > 0) dds_return_loan(pose_reader_, samples, n);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
-std::optional<StylusSample> DdsHapticDevice::latest_sample() {
-  const std::lock_guard lock(mutex_);
-  return latest_;
+std::optional<StylusSample> DdsHapticDevice::latest_sample() { return signal_.latest(); }
+
+std::optional<StylusSample> DdsHapticDevice::wait_for_sample(
+    std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) {
+  return signal_.wait_newer(after, timeout);
 }
 
 void DdsHapticDevice::command_force(const Eigen::Vector3d& force_n) {

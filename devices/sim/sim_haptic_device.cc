@@ -31,6 +31,12 @@ void SimHapticDevice::step(double dt_s, std::chrono::steady_clock::time_point no
     for (int i = 0; i < 2; ++i) p[i] = std::clamp(p[i], -params_.workspace_m, params_.workspace_m);
   }
   sample_.stamp = now;
+  signal_.publish(sample_);
+}
+
+std::optional<StylusSample> SimHapticDevice::wait_for_sample(
+    std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) {
+  return signal_.wait_newer(after, timeout);
 }
 
 Eigen::Vector3d SimHapticDevice::rendered_force() const {

@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "devices/api/haptic_device.h"
+#include "devices/api/sample_signal.h"
 
 namespace conav::devices {
 
@@ -10,9 +11,9 @@ namespace conav::devices {
 /// as x' = c_x F_x (the device-space form of seed eq. (10)), sideways as
 /// y' = c_y F_y - y / relax (a hand that relaxes the turn toward the centre: without it the
 /// turn would integrate the heading error twice and the robot would weave), inside the
-/// workspace. It starts pushed forward by `engage_m`: at a centred stylus the guidance renders
-/// no force (Algorithm 1, line 8), so a pilot who never moved it would never start. Time
-/// advances through step().
+/// workspace. Each step() is one sample of the device's servo loop. It starts pushed forward by
+/// `engage_m`: at a centred stylus the guidance renders no force (Algorithm 1, line 8), so a pilot
+/// who never moved it would never start. Time advances through step().
 class SimHapticDevice final : public HapticDevice {
  public:
   struct Params {
@@ -25,6 +26,8 @@ class SimHapticDevice final : public HapticDevice {
   explicit SimHapticDevice(Params params);
 
   std::optional<StylusSample> latest_sample() override;
+  std::optional<StylusSample> wait_for_sample(std::chrono::steady_clock::time_point after,
+                                              std::chrono::milliseconds timeout) override;
   void command_force(const Eigen::Vector3d& force_n) override;
 
   void step(double dt_s, std::chrono::steady_clock::time_point now);
@@ -38,6 +41,7 @@ class SimHapticDevice final : public HapticDevice {
   StylusSample sample_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
   bool released_ = false;
+  SampleSignal signal_;  ///< Each step's sample, for wait_for_sample.
 };
 
 }  // namespace conav::devices

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -44,6 +45,7 @@ struct Endpoint::Impl {
   bool fixed_peer = false;
   Kind receives;
   mutable std::mutex mutex;
+  mutable std::condition_variable arrived;  ///< Notified on each accepted datagram.
   Receiver receiver;
   std::optional<std::pair<Datagram, std::chrono::steady_clock::time_point>> latest;
   std::array<std::uint8_t, 512> buffer{};
@@ -57,12 +59,17 @@ struct Endpoint::Impl {
     socket.async_receive_from(asio::buffer(buffer), sender, [this](auto ec, std::size_t n) {
       if (ec == asio::error::operation_aborted) return;
       if (!ec) {
-        const std::lock_guard lock(mutex);
-        const auto d = receiver.accept(std::span(buffer.data(), n), receives, now_ns());
-        if (d) {
-          latest = {{*d, std::chrono::steady_clock::now()}};
-          if (!fixed_peer) peer = sender;
+        bool accepted = false;
+        {
+          const std::lock_guard lock(mutex);
+          const auto d = receiver.accept(std::span(buffer.data(), n), receives, now_ns());
+          if (d) {
+            latest = {{*d, std::chrono::steady_clock::now()}};
+            if (!fixed_peer) peer = sender;
+            accepted = true;
+          }
         }
+        if (accepted) arrived.notify_all();
       }
       receive();
     });
@@ -115,6 +122,14 @@ std::optional<std::pair<Datagram, std::chrono::steady_clock::time_point>> Endpoi
   return impl_->latest;
 }
 
+std::optional<std::pair<Datagram, std::chrono::steady_clock::time_point>> Endpoint::wait_newer(
+    std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(impl_->mutex);
+  const bool fresh = impl_->arrived.wait_for(
+      lock, timeout, [&] { return impl_->latest && impl_->latest->second > after; });
+  return fresh ? impl_->latest : std::nullopt;
+}
+
 Receiver::Counts Endpoint::counts() const {
   const std::lock_guard lock(impl_->mutex);
   return impl_->receiver.counts();
@@ -126,6 +141,13 @@ UdpHapticDevice::UdpHapticDevice(const std::string& local, const std::string& pe
 
 std::optional<StylusSample> UdpHapticDevice::latest_sample() {
   const auto l = endpoint_.latest();
+  if (!l) return std::nullopt;
+  return StylusSample{l->first.payload, l->first.button, l->second};
+}
+
+std::optional<StylusSample> UdpHapticDevice::wait_for_sample(
+    std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) {
+  const auto l = endpoint_.wait_newer(after, timeout);
   if (!l) return std::nullopt;
   return StylusSample{l->first.payload, l->first.button, l->second};
 }

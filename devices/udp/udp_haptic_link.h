@@ -29,6 +29,9 @@ class Endpoint {
   void send(Kind kind, const Eigen::Vector3d& payload, bool button);
   /// The latest accepted datagram and when it arrived.
   std::optional<std::pair<Datagram, std::chrono::steady_clock::time_point>> latest() const;
+  /// The latest once one arrived after `after`, or nothing after `timeout`.
+  std::optional<std::pair<Datagram, std::chrono::steady_clock::time_point>> wait_newer(
+      std::chrono::steady_clock::time_point after, std::chrono::milliseconds timeout) const;
   Receiver::Counts counts() const;
 
  private:
@@ -42,6 +45,8 @@ class UdpHapticDevice final : public HapticDevice {
   UdpHapticDevice(const std::string& local, const std::string& peer,
                   std::int64_t max_delay_ns = 50'000'000);
   std::optional<StylusSample> latest_sample() override;
+  std::optional<StylusSample> wait_for_sample(std::chrono::steady_clock::time_point after,
+                                              std::chrono::milliseconds timeout) override;
   void command_force(const Eigen::Vector3d& force_n) override;
   Receiver::Counts counts() const { return endpoint_.counts(); }
   std::uint16_t local_port() const { return endpoint_.local_port(); }
