@@ -8,6 +8,8 @@
 #     conav-station over UDP, driving one more session to the goal (figure: out/system.svg);
 #  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
+# --station-delay-ms D runs the station's link to the server through conav-relay with D ms
+# one-way delay each way (and D/5 ms jitter): a station far from the server.
 # Figures and per-trial results go to ./out. Exits non-zero when a mock session missed the
 # goal or collided, or when the seed's method (clf-cbf) had a collision in the study.
 set -euo pipefail
@@ -15,6 +17,16 @@ cd "$(dirname "$0")/.."
 bin=build/bin
 mkdir -p out
 trials=${CONAV_DEMO_TRIALS:-50}
+station_delay_ms=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --station-delay-ms)
+      station_delay_ms=${2:?--station-delay-ms needs a number of milliseconds}
+      [[ "$station_delay_ms" =~ ^[0-9]+$ ]] || { echo "demo.sh: --station-delay-ms takes whole milliseconds, not '$station_delay_ms'" >&2; exit 2; }
+      shift 2 ;;
+    *) echo "demo.sh: unknown argument '$1' (known: --station-delay-ms D)" >&2; exit 2 ;;
+  esac
+done
 
 echo "== conav-server over TLS with API keys (a throwaway CA and key, made now), and conav-mock =="
 bash deploy/make-test-pki.sh out/pki
@@ -56,7 +68,22 @@ sim_robot_pid=$!
 "$bin/conav-robot" --server "$address" "${tls[@]}" --session "$session_id" --token "$token" --base dds \
   > out/robot.log &
 robot_pid=$!
-timeout 90 "$bin/conav-station" --server "$address" "${tls[@]}" --session "$session_id" --token "$token" \
+station_server=$address
+relay_pid=""
+if [ -n "$station_delay_ms" ]; then
+  echo "   (the station's link through conav-relay: $station_delay_ms ms each way, +-$((station_delay_ms / 5)) ms jitter)"
+  "$bin/conav-relay" --target "$address" --delay-ms "$station_delay_ms" \
+    --jitter-ms "$((station_delay_ms / 5))" > out/relay.log &
+  relay_pid=$!
+  station_server=""
+  for _ in $(seq 100); do  # The relay says where it listens.
+    station_server=$(sed -nE 's/^conav-relay: listening on (.+)$/\1/p' out/relay.log)
+    [ -n "$station_server" ] && break
+    sleep 0.05
+  done
+  [ -n "$station_server" ] || { echo "FAILED: conav-relay did not start" >&2; exit 1; }
+fi
+timeout 90 "$bin/conav-station" --server "$station_server" "${tls[@]}" --session "$session_id" --token "$token" \
   --device udp --udp-listen 127.0.0.1:0 --exit-at-goal > out/station.log &
 station_pid=$!
 udp_port=""
@@ -77,6 +104,7 @@ kill -TERM "$sim_robot_pid" 2>/dev/null || true
 wait "$sim_robot_pid" || true
 wait "$watch_pid" || true
 grep -h "conav-robot: odometry" out/robot.log || true
+if [ -n "$relay_pid" ]; then kill -TERM "$relay_pid" 2>/dev/null || true; wait "$relay_pid" || true; fi
 kill -INT "$server_pid"
 wait "$server_pid" || true
 trap - EXIT

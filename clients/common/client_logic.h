@@ -39,10 +39,10 @@ struct StylusMapping {
   Eigen::Vector3d to_stylus_force(double force_linear_n, double force_angular_n) const;
 };
 
-/// The share of the last force to render `now`: 1 while replies are fresh, then a linear ramp
-/// to 0 over `ramp` once the last reply is older than `stale_after` (never a jump: the stylus
-/// is in the pilot's hand).
-double force_scale(std::optional<Clock::time_point> last_reply, Clock::time_point now,
+/// The share of a force to render `now` whose source was `born` (the station: the robot state
+/// behind its set-point): 1 while it is fresh, then a linear ramp to 0 over `ramp` once it is
+/// older than `stale_after` (never a jump: the stylus is in the pilot's hand); 0 with none.
+double force_scale(std::optional<Clock::time_point> born, Clock::time_point now,
                    std::chrono::milliseconds stale_after, std::chrono::milliseconds ramp);
 
 /// The robot's deadman: the last command holds while it is younger than the timeout; after

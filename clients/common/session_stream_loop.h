@@ -46,8 +46,9 @@ struct SessionLogin {
 };
 
 /// The device clients' loop: until `stop`, wait for the link, open the session's stream with
-/// its credentials (`open(stub, ctx)` returns the stream), run `body(stream)` until the stream
-/// breaks or `stop` (it returns whether the stream carried anything), end the stream, say why
+/// its credentials (`open(stub, ctx)` returns the stream), run `body(stream, ctx)` until the
+/// stream breaks or `stop` (it returns whether the stream carried anything; it may cancel
+/// `ctx` to unblock a Read or Write of its own threads), end the stream, say why
 /// on stderr, back off (Backoff) and resume the same session.
 template <class Open, class Body>
 void run_session_stream(const std::shared_ptr<grpc::Channel>& channel, const SessionLogin& login,
@@ -59,7 +60,7 @@ void run_session_stream(const std::shared_ptr<grpc::Channel>& channel, const Ses
     grpc::ClientContext ctx;
     authorize(ctx, login.session_id, login.token);
     auto stream = open(*stub, ctx);
-    const bool streamed = body(*stream);
+    const bool streamed = body(*stream, ctx);
     ctx.TryCancel();
     const grpc::Status status = stream->Finish();
     if (stop) return;

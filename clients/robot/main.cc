@@ -77,11 +77,24 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "Odometry rate")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  std::string drive_log_path;
+  app.add_option("--drive-log", drive_log_path,
+                 "Write every drive command received here, a JSON object a line (t_s on the "
+                 "steady clock, the twist, pilot_stale, and the pilot command's seq and stamp)");
   if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-robot")) {
     return *code;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> drive_log(nullptr, &std::fclose);
+  if (!drive_log_path.empty()) {
+    drive_log.reset(std::fopen(drive_log_path.c_str(), "w"));
+    if (!drive_log) {
+      std::fprintf(stderr, "conav-robot: error: cannot write --drive-log %s\n",
+                   drive_log_path.c_str());
+      return 2;
+    }
+  }
 
   std::shared_ptr<grpc::Channel> channel;
   conav::geometry::Pose2 origin;
@@ -177,7 +190,7 @@ int main(int argc, char** argv) {
   const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {
     return stub.Robot(&ctx);
   };
-  const auto stream_odometry = [&](auto& stream) {
+  const auto stream_odometry = [&](auto& stream, grpc::ClientContext&) {
     bool streamed = false;
     auto next = Clock::now();
     while (!g_stop) {
@@ -198,6 +211,16 @@ int main(int argc, char** argv) {
       round_trips_us.push_back(
           std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
       streamed = true;
+      if (drive_log) {
+        std::fprintf(drive_log.get(),
+                     "{\"t_s\":%.6f,\"speed_mps\":%.6f,\"yaw_rate_radps\":%.6f,"
+                     "\"pilot_stale\":%s,\"rejected\":%s,\"pilot_seq\":%llu,"
+                     "\"pilot_stamp_s\":%.6f}\n",
+                     std::chrono::duration<double>(Clock::now().time_since_epoch()).count(),
+                     cmd.speed_mps(), cmd.yaw_rate_radps(), cmd.pilot_stale() ? "true" : "false",
+                     cmd.rejected() ? "true" : "false",
+                     static_cast<unsigned long long>(cmd.pilot_seq()), cmd.pilot_stamp_s());
+      }
       const std::lock_guard lock(deadman_mutex);
       deadman.on_command(cmd.rejected() ? 0.0 : cmd.speed_mps(),
                          cmd.rejected() ? 0.0 : cmd.yaw_rate_radps(), Clock::now());

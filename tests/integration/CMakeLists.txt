@@ -1,12 +1,13 @@
 # Tests that run conav's executables as real processes.
 conav_add_test(conav_integration_test
   SOURCES conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc
-          conav_stale_state_test.cc conav_tls_test.cc process.cc
+          conav_slow_link_test.cc conav_stale_state_test.cc conav_tls_test.cc process.cc
+          whole_system.cc
   LIBS conav::test_support conav::config conav::devices_dds nlohmann_json::nlohmann_json
   LOCK conav_processes
   LABEL integration)
 add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot
-                 conav-station conav-sim-haptic conav-sim-robot)
+                 conav-station conav-sim-haptic conav-sim-robot conav-relay)
 target_compile_definitions(conav_integration_test PRIVATE
   CONAV_SIM_PATH="$<TARGET_FILE:conav-sim>"
   CONAV_SERVER_PATH="$<TARGET_FILE:conav-server>"
@@ -17,4 +18,5 @@ target_compile_definitions(conav_integration_test PRIVATE
   CONAV_STATION_PATH="$<TARGET_FILE:conav-station>"
   CONAV_SIM_HAPTIC_PATH="$<TARGET_FILE:conav-sim-haptic>"
   CONAV_SIM_ROBOT_PATH="$<TARGET_FILE:conav-sim-robot>"
+  CONAV_RELAY_PATH="$<TARGET_FILE:conav-relay>"
   CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

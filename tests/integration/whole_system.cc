@@ -1,0 +1,148 @@
+// The whole system as processes, for the device and slow-link tests.
+#include "tests/integration/whole_system.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+
+namespace conav::testing {
+namespace {
+
+using nlohmann::json;
+
+const std::string kServer = CONAV_SERVER_PATH;
+const std::string kCtl = CONAV_CTL_PATH;
+const std::string kRobot = CONAV_ROBOT_PATH;
+const std::string kStation = CONAV_STATION_PATH;
+const std::string kSimHaptic = CONAV_SIM_HAPTIC_PATH;
+const std::string kSimRobot = CONAV_SIM_ROBOT_PATH;
+const std::string kRelay = CONAV_RELAY_PATH;
+
+}  // namespace
+
+WholeSystemRun run_whole_system(const Wiring& w) {
+  WholeSystemRun run;
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const ProcessResult made = run_process(kCtl + " --server " + address +
+                                         " --json create-session --turn-toward-safe-velocity");
+  EXPECT_EQ(made.exit_code, 0) << made.err;
+  const json j = json::parse(made.out);
+  const std::string id = j["session_id"], token = j["token"], watch_token = j["watch_token"];
+  ChildProcess watch({kCtl, "--server", address, "--json", "watch", id, "--token", watch_token});
+  std::unique_ptr<ChildProcess> sim_robot, haptic;
+  std::vector<std::string> robot_args{kRobot, "--server", address, "--session",
+                                      id,     "--token",  token};
+  if (w.dds_robot) {
+    sim_robot = std::make_unique<ChildProcess>(std::vector<std::string>{kSimRobot});
+    robot_args.insert(robot_args.end(), {"--base", "dds"});
+  }
+  if (!w.robot_drive_log.empty()) {
+    robot_args.insert(robot_args.end(), {"--drive-log", w.robot_drive_log});
+  }
+  ChildProcess robot(robot_args);
+  std::unique_ptr<ChildProcess> relay;
+  std::string station_server = address;
+  if (w.use_relay) {
+    std::vector<std::string> relay_args{kRelay, "--listen", "127.0.0.1:0", "--target", address};
+    relay_args.insert(relay_args.end(), w.relay_args.begin(), w.relay_args.end());
+    relay = std::make_unique<ChildProcess>(relay_args);
+    const std::string listening = relay->read_line(5000);
+    run.relay_lines.push_back(listening);
+    station_server = listening.substr(listening.rfind(' ') + 1);
+    for (int i = 0; i < 2; ++i) run.relay_lines.push_back(relay->read_line(200));
+  }
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::string> station_args{kStation, "--server", station_server, "--session",
+                                        id,       "--token",  token,          "--exit-at-goal"};
+  if (w.udp_stylus)
+    station_args.insert(station_args.end(), {"--device", "udp", "--udp-listen", "127.0.0.1:0"});
+  if (w.dds_stylus) station_args.insert(station_args.end(), {"--device", "dds"});
+  ChildProcess station(station_args);
+  if (w.dds_stylus) {
+    haptic =
+        std::make_unique<ChildProcess>(std::vector<std::string>{kSimHaptic, "--transport", "dds"});
+  }
+  if (w.udp_stylus) {
+    const std::string announce = station.read_line(5000);
+    unsigned port = 0;
+    EXPECT_EQ(std::sscanf(announce.c_str(), "conav-station: udp listening on %u", &port), 1)
+        << announce;
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(port));
+    ::inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    for (int i = 0; i < w.junk_datagrams; ++i) {
+      const char junk[] = "junk junk junk";
+      ::sendto(fd, junk, sizeof(junk), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+    }
+    ::close(fd);
+    haptic = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kSimHaptic, "--station", "127.0.0.1:" + std::to_string(port)});
+  }
+  // The default map's obstacles: the robot (radius 0.2 m) must keep clear of them.
+  const std::vector<std::array<double, 3>> obstacles{
+      {3.0, 5.2, 0.7}, {5.0, 4.5, 0.6}, {7.0, 5.4, 0.7}, {2.5, 2.5, 0.6}, {5.0, 2.2, 0.7},
+      {7.5, 2.8, 0.6}, {2.8, 7.6, 0.6}, {5.2, 7.2, 0.7}, {7.4, 7.8, 0.6}};
+  double& min_clearance = run.min_clearance_m;
+  bool& at_goal = run.at_goal;
+  for (int i = 0; i < 10 * w.timeout_s && !at_goal; ++i) {  // 10 Hz snapshots.
+    const std::string line = watch.read_line(2000);
+    if (line.empty()) break;
+    const json snap = json::parse(line);
+    const json& pose = snap["info"]["robot_pose"];
+    for (const auto& o : obstacles) {
+      min_clearance = std::min(min_clearance, std::hypot(pose["x_m"].get<double>() - o[0],
+                                                         pose["y_m"].get<double>() - o[1]) -
+                                                  o[2] - 0.2);
+    }
+    at_goal = snap["info"]["state"] == "SESSION_STATE_AT_GOAL";
+  }
+  run.seconds_to_goal =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_TRUE(at_goal) << "the session reached its goal";
+  EXPECT_GT(min_clearance, 0.0) << "no collision on the way";
+  for (std::string line; !(line = station.read_line(10000)).empty();) {
+    run.station_lines.push_back(line);
+  }
+  EXPECT_EQ(station.wait(5000), 0) << "the station saw the goal";
+  std::fprintf(stderr, "whole system (dds robot %d, udp stylus %d): min clearance %.3f m\n",
+               w.dds_robot, w.udp_stylus, min_clearance);
+  if (haptic) {
+    haptic->signal(SIGTERM);
+    EXPECT_EQ(haptic->wait(5000), 0);
+  }
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+  if (sim_robot) {
+    sim_robot->signal(SIGTERM);
+    EXPECT_EQ(sim_robot->wait(5000), 0);
+  }
+  if (relay) {
+    relay->signal(SIGTERM);
+    for (std::string line; !(line = relay->read_line(2000)).empty();)
+      run.relay_lines.push_back(line);
+    EXPECT_EQ(relay->wait(5000), 0);
+  }
+  watch.signal(SIGTERM);
+  watch.wait(2000);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
+  return run;
+}
+
+}  // namespace conav::testing

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace conav::testing {
+
+/// How the robot and the stylus are attached in a whole-system run.
+struct Wiring {
+  bool dds_robot = false;   ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
+  bool udp_stylus = false;  ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
+  bool dds_stylus = false;  ///< conav-sim-haptic <-DDS-> conav-station.
+  int junk_datagrams = 0;   ///< Sent to the station's UDP port before the device starts.
+  /// When set, the station reaches the server through conav-relay with these arguments
+  /// (besides --listen and --target).
+  std::vector<std::string> relay_args;
+  bool use_relay = false;
+  std::string robot_drive_log;  ///< conav-robot --drive-log, when set.
+  int timeout_s = 90;           ///< The longest the run may take to reach the goal.
+};
+
+/// What a whole-system run saw.
+struct WholeSystemRun {
+  bool at_goal = false;
+  double min_clearance_m = 1e9;  ///< From the Watch snapshots: robot (0.2 m) to the obstacles.
+  double seconds_to_goal = 0.0;  ///< From the station's start to the at-goal snapshot.
+  std::vector<std::string> station_lines;  ///< Its stdout, after the goal.
+  std::vector<std::string> relay_lines;    ///< conav-relay's stdout.
+};
+
+/// Runs server, robot and station (and the device processes and the relay the wiring asks
+/// for) until the station reports the goal, watching the session's snapshots.
+WholeSystemRun run_whole_system(const Wiring& wiring);
+
+}  // namespace conav::testing
