@@ -137,3 +137,23 @@ TEST(ConavSimStudyTest, BadInputGetsOneLineAndExitTwo) {
 
 }  // namespace
 }  // namespace conav::testing
+
+namespace conav::testing {
+namespace {
+
+// The study's per-trial results are pinned: speed-ups of the planner or the guidance must not
+// change one bit (trees regrown from stored parameters must come out the same). The golden
+// file was written by conav-sim at 1415de3 (before any speed-up); a change that means to alter
+// results replaces it and says why.
+TEST(ConavSimStudyTest, TrialResultsAreBitForBitThoseOfTheGoldenRun) {
+  const std::string out = temp_path("golden-check.jsonl");
+  ASSERT_EQ(run_process(kSim + " study --mode clf-cbf --trials 6 --seed 424242 --trials-out " + out)
+                .exit_code,
+            0);
+  EXPECT_EQ(
+      read_text(out),
+      read_text(CONAV_SOURCE_DIR "/tests/integration/golden/study-clf-cbf-seed424242-6.jsonl"));
+}
+
+}  // namespace
+}  // namespace conav::testing

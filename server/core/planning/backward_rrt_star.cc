@@ -66,7 +66,11 @@ std::unique_ptr<Tree> BackwardRrtStar::release_tree() {
 double BackwardRrtStar::pos_distance(NodeId a, NodeId b) const {
   const Pose2& pa = a == kQueryId ? query_ : tree_->node(a).pose;
   const Pose2& pb = b == kQueryId ? query_ : tree_->node(b).pose;
-  return std::hypot(pa.x - pb.x, pa.y - pb.y);
+  // Only the nearest-neighbour structure uses this, to find candidates whose Park-Kuipers
+  // distance then decides; sqrt of the sum is several times cheaper than std::hypot (which
+  // guards against overflow no map coordinate can reach).
+  const double dx = pa.x - pb.x, dy = pa.y - pb.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 Pose2 BackwardRrtStar::sample(const Pose2& start) {
