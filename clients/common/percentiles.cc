@@ -35,4 +35,23 @@ std::string latency_summary(std::vector<double> samples_us) {
   return out;
 }
 
+void SampleReservoir::add(double sample) {
+  ++seen_;
+  if (kept_.size() < capacity_) {
+    kept_.push_back(sample);
+    return;
+  }
+  const std::uint64_t j = std::uniform_int_distribution<std::uint64_t>(0, seen_ - 1)(rng_);
+  if (j < capacity_) kept_[j] = sample;
+}
+
+std::string latency_summary(const SampleReservoir& samples_us) {
+  if (samples_us.seen() == 0) return "no samples";
+  const Percentiles p = percentiles(samples_us.kept());
+  char out[96];
+  std::snprintf(out, sizeof(out), "p50 %.0f us, p99 %.0f us (%llu samples)", p.p50, p.p99,
+                static_cast<unsigned long long>(samples_us.seen()));
+  return out;
+}
+
 }  // namespace conav::clients

@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
   });
 
   std::uint64_t seq = 0;
-  std::vector<double> round_trips_us;
+  conav::clients::SampleReservoir round_trips_us;  // Bounded however long it runs.
   const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {
     return stub.Robot(&ctx);
   };
@@ -208,8 +208,7 @@ int main(int argc, char** argv) {
       const auto sent = Clock::now();
       if (!stream.Write(state) || !stream.Read(&cmd)) break;
       // Odometry in -> drive command back: the robot's side of the chain.
-      round_trips_us.push_back(
-          std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+      round_trips_us.add(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
       streamed = true;
       if (drive_log) {
         std::fprintf(drive_log.get(),
@@ -232,6 +231,6 @@ int main(int argc, char** argv) {
   base_loop.join();
   report_refused();
   std::printf("conav-robot: odometry -> drive command %s\n",
-              conav::clients::latency_summary(std::move(round_trips_us)).c_str());
+              conav::clients::latency_summary(round_trips_us).c_str());
   return 0;
 }

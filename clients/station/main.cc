@@ -39,9 +39,10 @@ struct Options {
 /// What the station measured, for its summary at exit.
 struct Stats {
   std::mutex mutex;
-  std::vector<double> chain_us;         ///< Stylus sample -> force applied on the device.
-  std::vector<double> round_trip_us;    ///< Command sent -> its reply received.
-  std::vector<double> setpoint_age_us;  ///< Age of the set-point rendered, per sample.
+  // Bounded however long the station runs.
+  conav::clients::SampleReservoir chain_us;         ///< Stylus sample -> force on the device.
+  conav::clients::SampleReservoir round_trip_us;    ///< Command sent -> its reply received.
+  conav::clients::SampleReservoir setpoint_age_us;  ///< Age of the set-point rendered.
   std::uint64_t sent = 0, replies = 0, held_back = 0, late = 0;
   std::optional<Clock::time_point> first_sent, last_reply;
 };
@@ -89,8 +90,8 @@ void render_loop(const Options& o, conav::devices::HapticDevice& device,
       const double us =
           std::chrono::duration<double, std::micro>(Clock::now() - sample->stamp).count();
       const std::lock_guard lock(stats.mutex);
-      stats.chain_us.push_back(us);
-      if (age_s >= 0.0) stats.setpoint_age_us.push_back(1e6 * age_s);
+      stats.chain_us.add(us);
+      if (age_s >= 0.0) stats.setpoint_age_us.add(1e6 * age_s);
     }
   }
   device.command_force(Eigen::Vector3d::Zero());
@@ -126,7 +127,7 @@ bool stream_commands(const Options& o, Stream& stream, grpc::ClientContext& ctx,
         ++stats.replies;
         stats.last_reply = received;
         if (reply.late()) ++stats.late;
-        if (round_trip) stats.round_trip_us.push_back(1e6 * *round_trip);
+        if (round_trip) stats.round_trip_us.add(1e6 * *round_trip);
       }
       if (reply.at_goal() && o.exit_at_goal && !g_stop.exchange(true)) {
         std::printf("conav-station: at goal\n");
@@ -179,7 +180,7 @@ void print_summary(Stats& s) {
   const std::lock_guard lock(s.mutex);
   using conav::clients::latency_summary;
   std::printf("conav-station: stylus sample -> force rendered %s\n",
-              latency_summary(std::move(s.chain_us)).c_str());
+              latency_summary(s.chain_us).c_str());
   double span_s = 0.0;
   if (s.first_sent && s.last_reply) {
     span_s = std::chrono::duration<double>(*s.last_reply - *s.first_sent).count();
@@ -191,10 +192,8 @@ void print_summary(Stats& s) {
       static_cast<unsigned long long>(s.sent), per_s * static_cast<double>(s.sent),
       static_cast<unsigned long long>(s.replies), per_s * static_cast<double>(s.replies),
       static_cast<unsigned long long>(s.held_back), static_cast<unsigned long long>(s.late));
-  std::printf("conav-station: round trip %s\n",
-              latency_summary(std::move(s.round_trip_us)).c_str());
-  std::printf("conav-station: set-point age %s\n",
-              latency_summary(std::move(s.setpoint_age_us)).c_str());
+  std::printf("conav-station: round trip %s\n", latency_summary(s.round_trip_us).c_str());
+  std::printf("conav-station: set-point age %s\n", latency_summary(s.setpoint_age_us).c_str());
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "clients/common/client_logic.h"
+#include "clients/common/percentiles.h"
 
 #include <cmath>
 #include <numbers>
@@ -76,6 +77,29 @@ TEST(OdomToMapTest, AppliesTheOriginPose) {
   EXPECT_NEAR(p.y, 7.0, 1e-12);
   EXPECT_NEAR(p.theta, std::numbers::pi / 2 + 0.1, 1e-12);
   EXPECT_EQ(odom_to_map(origin, {0, 0, 0}), origin);
+}
+
+}  // namespace
+}  // namespace conav::clients
+
+namespace conav::clients {
+namespace {
+
+TEST(SampleReservoirTest, KeepsAFixedNumberAndThePercentilesOfTheWholeRun) {
+  SampleReservoir r(10'000);
+  // A run whose second half is slower: a last-N buffer would report only the slow half.
+  for (int i = 0; i < 1'000'000; ++i) r.add(i < 500'000 ? 100.0 + i % 100 : 1000.0 + i % 100);
+  EXPECT_EQ(r.seen(), 1'000'000u);
+  EXPECT_EQ(r.kept().size(), 10'000u);
+  const Percentiles p = percentiles(r.kept());
+  EXPECT_GE(p.p50, 150.0 - 1e-9) << "the median sits between the halves";
+  EXPECT_LE(p.p50, 1000.0 + 1e-9);
+  EXPECT_GT(p.p99, 1000.0);
+  EXPECT_NE(latency_summary(r).find("(1000000 samples)"), std::string::npos);
+  SampleReservoir few(10);
+  for (int i = 0; i < 5; ++i) few.add(i);
+  EXPECT_EQ(few.kept().size(), 5u) << "below capacity everything is kept";
+  EXPECT_EQ(latency_summary(SampleReservoir{}), "no samples");
 }
 
 }  // namespace

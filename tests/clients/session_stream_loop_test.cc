@@ -35,7 +35,7 @@ TEST(PercentilesTest, NearestRankAndMedian) {
   EXPECT_EQ(median({3, 1, 2}), 2);
   EXPECT_EQ(median({4, 1, 3, 2}), 2.5);
   EXPECT_EQ(median({}), 0);
-  EXPECT_EQ(latency_summary({}), "no samples");
+  EXPECT_EQ(latency_summary(std::vector<double>{}), "no samples");
   EXPECT_EQ(latency_summary({10, 20, 30}), "p50 20 us, p99 30 us (3 samples)");
 }
 
