@@ -145,16 +145,20 @@ struct LinkRelay::Impl {
     void owner_close();
   };
 
-  struct Connection : std::enable_shared_from_this<Connection> {
+  struct Connection {
     tcp::socket client, server;
     std::unique_ptr<Pipe> up, down;
     explicit Connection(tcp::socket c, asio::io_context& io) : client(std::move(c)), server(io) {}
+    /// Closes both ends and lets go of the pipes' references to this connection (the caller
+    /// holds one of its own through the call).
     void close() {
       boost::system::error_code ignored;
       client.close(ignored);
       server.close(ignored);
       up->timer.cancel();
       down->timer.cancel();
+      up->owner.reset();
+      down->owner.reset();
     }
   };
 
@@ -199,12 +203,7 @@ struct LinkRelay::Impl {
 };
 
 void LinkRelay::Impl::Pipe::owner_close() {
-  if (owner) {
-    auto o = owner;  // close() may drop the last other reference.
-    o->close();
-    o->up->owner.reset();
-    o->down->owner.reset();
-  }
+  if (const auto o = owner) o->close();  // A copy: close() drops the pipes' references.
 }
 
 LinkRelay::LinkRelay(const std::string& listen, const std::string& target,
@@ -246,11 +245,7 @@ LinkRelay::~LinkRelay() {
   impl_->thread.join();
   // The io thread is gone: close what is still open from here, so both ends see the end.
   for (const auto& w : impl_->connections) {
-    if (const auto c = w.lock()) {
-      c->close();
-      c->up->owner.reset();
-      c->down->owner.reset();
-    }
+    if (const auto c = w.lock()) c->close();
   }
 }
 

@@ -17,6 +17,7 @@
 #include "clients/common/pilot_link.h"
 #include "clients/common/session_stream_loop.h"
 #include "clients/station/station_device.h"
+#include "proto/convert/wire_limits.h"
 
 namespace {
 
@@ -163,7 +164,7 @@ bool stream_commands(const Options& o, Stream& stream, grpc::ClientContext& ctx,
     cmd.set_speed_mps(c.speed_mps);
     cmd.set_yaw_rate_radps(c.yaw_rate_radps);
     // Ask for the set-point of where the robot will be when the pilot's answer lands.
-    if (o.predict) cmd.set_predict_s(std::min(link.round_trip_s(), 10.0));
+    if (o.predict) cmd.set_predict_s(std::min(link.round_trip_s(), conav::convert::kMaxPredictS));
     link.on_sent(cmd.seq(), cmd.stamp_s());
     if (!stream.Write(cmd)) break;
     const std::lock_guard lock(stats.mutex);

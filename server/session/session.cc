@@ -124,16 +124,9 @@ PilotResult Session::guide(const PilotInput& in) {
     r.planning = true;
     return r;
   }
-  r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_);
-  if (r.out.at_goal && r.predicted_s > 0.0 &&
-      (robot_pose_.position() - scenario_.goal.position()).norm() >=
-          settings_.guidance.goal_tolerance_m) {
-    // Only predicted there: the goal is the robot's, not the prediction's (line 2 returned
-    // before the path tracker moved, so stepping again at the pose now is clean).
-    pose = robot_pose_;
-    r.predicted_s = 0.0;
-    r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_);
-  }
+  std::optional<Eigen::Vector2d> measured;  // Line 2 is the robot's, not the prediction's.
+  if (r.predicted_s > 0.0) measured = robot_pose_.position();
+  r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_, measured);
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
   r.output_invalid = bound.invalid;

@@ -32,11 +32,13 @@ ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_targ
   return s;
 }
 
-GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles) {
+GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles,
+                              const std::optional<Eigen::Vector2d>& measured_position_m) {
   GuidanceOutput out;
   out.min_barrier_m2 = std::numeric_limits<double>::infinity();
-  bool finite =
-      in.position_m.allFinite() && std::isfinite(in.heading_rad) && in.u_ref_mps.allFinite();
+  bool finite = in.position_m.allFinite() && std::isfinite(in.heading_rad) &&
+                in.u_ref_mps.allFinite() &&
+                (!measured_position_m || measured_position_m->allFinite());
   for (const MovingCircle& o : obstacles) {
     finite =
         finite && o.center.allFinite() && std::isfinite(o.radius_m) && o.velocity_mps.allFinite();
@@ -46,7 +48,8 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
     return out;
   }
   const Eigen::Vector2d& x = in.position_m;
-  if ((x - goal_).norm() < params_.goal_tolerance_m) {  // Line 2: done.
+  const Eigen::Vector2d& measured = measured_position_m ? *measured_position_m : x;
+  if ((measured - goal_).norm() < params_.goal_tolerance_m) {  // Line 2: done.
     out.at_goal = true;
     out.temp_goal_m = goal_;
     return out;

@@ -73,8 +73,11 @@ class Guidance {
            planning::NodeId first_node = planning::kNoNode);
 
   /// One pass of Algorithm 1's loop, lines 3-12. `obstacles` is every obstacle the CBF must
-  /// respect (the map's and the dynamic ones).
-  GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles);
+  /// respect (the map's and the dynamic ones). When input.position_m is a prediction of where
+  /// the robot will be (a far station's set-point), `measured_position_m` is where it is:
+  /// line 2 (at the goal) is judged there, never on the prediction.
+  GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles,
+                      const std::optional<Eigen::Vector2d>& measured_position_m = std::nullopt);
 
   const GuidanceParams& params() const { return params_; }
   /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.

@@ -2,6 +2,7 @@
 #include "server/service/conav_service.h"
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -47,8 +48,10 @@ class ServiceTest : public ::testing::Test {
     server_->Shutdown(std::chrono::system_clock::now() + 2s);
   }
 
-  v1::CreateSessionResponse create(double start_y = 5.0, std::uint32_t nodes = 800,
-                                   grpc::Status* status = nullptr, const std::string& key = "") {
+  v1::CreateSessionResponse create(
+      double start_y = 5.0, std::uint32_t nodes = 800, grpc::Status* status = nullptr,
+      const std::string& key = "",
+      const std::function<void(v1::CreateSessionRequest&)>& adjust = nullptr) {
     v1::CreateSessionRequest req;
     req.set_map_id("default");
     req.mutable_start()->set_x_m(1.0);
@@ -56,6 +59,7 @@ class ServiceTest : public ::testing::Test {
     req.mutable_goal()->set_x_m(9.0);
     req.mutable_goal()->set_y_m(5.0);
     req.mutable_planner()->set_max_nodes(nodes);
+    if (adjust) adjust(req);
     grpc::ClientContext ctx;
     if (!key.empty()) ctx.AddMetadata("x-conav-api-key", key);
     v1::CreateSessionResponse resp;
@@ -806,76 +810,64 @@ v1::PilotCommand unicycle_command(std::uint64_t seq, double speed, double yaw_ra
   return c;
 }
 
-/// The slow-link station renders F itself from a reply's set-point and the stylus now; with
-/// no delay (the same u_ref the server saw) it must be the server's F, on both turn cues,
-/// along a drive with the robot moving and the path changing.
-void expect_local_force_is_the_servers(v1::CoNav::Stub& stub, const v1::CreateSessionResponse& s,
-                                       bool toward_safe_velocity) {
-  grpc::ClientContext pctx, rctx;
-  for (auto* c : {&pctx, &rctx}) {
-    c->AddMetadata("x-conav-session", s.session_id());
-    c->AddMetadata("x-conav-token", s.token());
-  }
-  auto pilot = stub.Pilot(&pctx);
-  auto robot = stub.Robot(&rctx);
-  double x = 1.0, y = 5.0, theta = 0.3;
-  int compared = 0;
-  for (std::uint64_t i = 1; i <= 200; ++i) {
-    v1::RobotState state;
-    state.set_seq(i);
-    state.mutable_pose()->set_x_m(x);
-    state.mutable_pose()->set_y_m(y);
-    state.mutable_pose()->set_theta_rad(theta);
-    v1::DriveCommand drive;
-    ASSERT_TRUE(robot->Write(state));
-    ASSERT_TRUE(robot->Read(&drive));
-    const double speed = i % 17 == 0 ? 0.0 : 0.2 + 0.3 * std::sin(0.05 * i);  // Some zero.
-    const double yaw = 0.8 * std::cos(0.07 * i);
-    v1::GuidanceReply r;
-    ASSERT_TRUE(pilot->Write(unicycle_command(i, speed, yaw, 100.0 + 0.01 * i)));
-    ASSERT_TRUE(pilot->Read(&r));
-    ASSERT_FALSE(r.planning());
-    EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
-    EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
-    const guidance::ForceSetpoint sp = convert::setpoint(r);
-    const guidance::SetpointForce f =
-        guidance::force_at(sp, guidance::unicycle_u_ref(speed, sp.heading_rad));
-    EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
-    EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
-    EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
-    EXPECT_NEAR(f.haptic.angular_n, r.force_angular_n(), 1e-9);
-    EXPECT_EQ(f.zero_command, r.zero_command());
-    if (f.force_n.norm() > 0.0) ++compared;
-    // The robot moves as told, so the heading and the set-point change along the way.
-    x += 0.02 * drive.speed_mps() * std::cos(theta);
-    y += 0.02 * drive.speed_mps() * std::sin(theta);
-    theta += 0.02 * drive.yaw_rate_radps();
-  }
-  EXPECT_GT(compared, 150) << "most steps had a force to compare";
-  pilot->WritesDone();
-  pilot->Finish();
-  robot->WritesDone();
-  robot->Finish();
-}
-
 TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
-  const auto first = create();
-  wait_ready(first.session_id());
-  expect_local_force_is_the_servers(*stub_, first, false);
-  v1::CreateSessionRequest req;
-  req.set_map_id("default");
-  req.mutable_start()->set_x_m(1.0);
-  req.mutable_start()->set_y_m(5.0);
-  req.mutable_goal()->set_x_m(9.0);
-  req.mutable_goal()->set_y_m(5.0);
-  req.mutable_planner()->set_max_nodes(800);
-  req.mutable_guidance()->set_turn_toward_safe_velocity(true);
-  grpc::ClientContext ctx;
-  v1::CreateSessionResponse made;
-  ASSERT_TRUE(stub_->CreateSession(&ctx, req, &made).ok());
-  made_[made.session_id()] = made;
-  wait_ready(made.session_id());
-  expect_local_force_is_the_servers(*stub_, made, true);
+  // The slow-link station renders F itself from a reply's set-point and the stylus now; with
+  // no delay (the same u_ref the server saw) it must be the server's F, on both turn cues,
+  // along a drive with the robot moving and the path changing.
+  const auto expect_local_force_is_the_servers = [&](const v1::CreateSessionResponse& s,
+                                                     bool toward_safe_velocity) {
+    wait_ready(s.session_id());
+    grpc::ClientContext pctx, rctx;
+    authorize(&pctx, s);
+    authorize(&rctx, s);
+    auto pilot = stub_->Pilot(&pctx);
+    auto robot = stub_->Robot(&rctx);
+    double x = 1.0, y = 5.0, theta = 0.3;
+    int compared = 0;
+    for (std::uint64_t i = 1; i <= 200; ++i) {
+      v1::RobotState state;
+      state.set_seq(i);
+      state.mutable_pose()->set_x_m(x);
+      state.mutable_pose()->set_y_m(y);
+      state.mutable_pose()->set_theta_rad(theta);
+      v1::DriveCommand drive;
+      ASSERT_TRUE(robot->Write(state));
+      ASSERT_TRUE(robot->Read(&drive));
+      const double speed = i % 17 == 0 ? 0.0 : 0.2 + 0.3 * std::sin(0.05 * i);  // Some zero.
+      const double yaw = 0.8 * std::cos(0.07 * i);
+      v1::GuidanceReply r;
+      ASSERT_TRUE(pilot->Write(unicycle_command(i, speed, yaw, 100.0 + 0.01 * i)));
+      ASSERT_TRUE(pilot->Read(&r));
+      ASSERT_FALSE(r.planning());
+      EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
+      EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
+      const guidance::ForceSetpoint sp = convert::setpoint(r);
+      const guidance::SetpointForce f =
+          guidance::force_at(sp, guidance::unicycle_u_ref(speed, sp.heading_rad));
+      EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
+      EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
+      EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
+      EXPECT_NEAR(f.haptic.angular_n, r.force_angular_n(), 1e-9);
+      EXPECT_EQ(f.zero_command, r.zero_command());
+      if (f.force_n.norm() > 0.0) ++compared;
+      // The robot moves as told, so the heading and the set-point change along the way.
+      x += 0.02 * drive.speed_mps() * std::cos(theta);
+      y += 0.02 * drive.speed_mps() * std::sin(theta);
+      theta += 0.02 * drive.yaw_rate_radps();
+    }
+    EXPECT_GT(compared, 150) << "most steps had a force to compare";
+    pilot->WritesDone();
+    pilot->Finish();
+    robot->WritesDone();
+    robot->Finish();
+  };
+  expect_local_force_is_the_servers(create(), false);
+  expect_local_force_is_the_servers(
+      create(5.0, 800, nullptr, "",
+             [](v1::CreateSessionRequest& req) {
+               req.mutable_guidance()->set_turn_toward_safe_velocity(true);
+             }),
+      true);
 }
 
 TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {

@@ -169,3 +169,30 @@ TEST(GuidanceTest, RejectsBadConstruction) {
 
 }  // namespace
 }  // namespace conav::guidance
+
+namespace conav::guidance {
+namespace {
+
+TEST(GuidanceTest, AtTheGoalIsJudgedOnTheMeasuredPoseNotOnAPrediction) {
+  const Eigen::Vector2d goal = world().scenario.goal.position();
+  const Eigen::Vector2d near_goal = goal + Eigen::Vector2d(0.05, 0);
+  const Eigen::Vector2d away = goal - Eigen::Vector2d(0.8, 0);
+  {
+    Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+    // Predicted at the goal, but the robot is not there yet: keep guiding.
+    const GuidanceOutput out = g.step({near_goal, 0.0, {0.4, 0}}, world().obstacles, away);
+    EXPECT_FALSE(out.at_goal);
+    EXPECT_NE(out.force_n, Eigen::Vector2d::Zero());
+  }
+  {
+    Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
+    // The robot is at the goal, wherever the prediction puts it.
+    EXPECT_TRUE(g.step({away, 0.0, {0.4, 0}}, world().obstacles, near_goal).at_goal);
+    // A non-finite measured position is refused like any non-finite input.
+    EXPECT_TRUE(
+        g.step({away, 0.0, {0.4, 0}}, world().obstacles, Eigen::Vector2d(NAN, 0.0)).invalid_input);
+  }
+}
+
+}  // namespace
+}  // namespace conav::guidance
