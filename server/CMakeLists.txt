@@ -1,6 +1,7 @@
 add_subdirectory(core/common)
 add_subdirectory(core/geometry)
 add_subdirectory(core/planning)
+add_subdirectory(core/stylus)
 add_subdirectory(core/guidance)
 add_subdirectory(core/sim)
 add_subdirectory(config)

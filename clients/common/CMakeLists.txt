@@ -3,5 +3,5 @@
 add_library(conav_client_common client_logic.cc connection.cc percentiles.cc pilot_link.cc)
 add_library(conav::client_common ALIAS conav_client_common)
 target_include_directories(conav_client_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(conav_client_common PUBLIC conav::proto conav::proto_convert conav::geometry conav::guidance
+target_link_libraries(conav_client_common PUBLIC conav::proto conav::proto_convert conav::geometry conav::guidance conav::stylus
                       PRIVATE conav::warnings)

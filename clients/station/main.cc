@@ -85,7 +85,8 @@ void render_loop(const Options& o, conav::devices::HapticDevice& device,
     }
     const auto command = o.mapping.to_command(sample->position_m);
     const auto f = conav::guidance::force_at(
-        c.setpoint, conav::guidance::unicycle_u_ref(command.speed_mps, c.setpoint.heading_rad));
+        c.setpoint,
+        conav::guidance::command_velocity(c.setpoint, command.speed_mps, command.yaw_rate_radps));
     device.command_force(scale * o.mapping.to_stylus_force(f.haptic.linear_n, f.haptic.angular_n));
     if (fresh) {
       const double us =

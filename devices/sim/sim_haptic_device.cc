@@ -1,12 +1,9 @@
 #include "devices/sim/sim_haptic_device.h"
 
-#include <algorithm>
-#include <cmath>
-
 namespace conav::devices {
 
 SimHapticDevice::SimHapticDevice(Params params) : params_(params) {
-  sample_.position_m = Eigen::Vector3d(params_.engage_m, 0.0, 0.0);
+  sample_.position_m = params_.initial_position();
   sample_.stamp = std::chrono::steady_clock::now();
 }
 
@@ -22,13 +19,10 @@ void SimHapticDevice::command_force(const Eigen::Vector3d& force_n) {
 
 void SimHapticDevice::step(double dt_s, std::chrono::steady_clock::time_point now) {
   const std::lock_guard lock(mutex_);
-  Eigen::Vector3d& p = sample_.position_m;
   if (released_) {
-    p.setZero();
+    sample_.position_m.setZero();
   } else {
-    p.x() += dt_s * params_.forward_compliance * force_.x();
-    p.y() += dt_s * (params_.lateral_compliance * force_.y() - p.y() / params_.lateral_relax_s);
-    for (int i = 0; i < 2; ++i) p[i] = std::clamp(p[i], -params_.workspace_m, params_.workspace_m);
+    params_.step(sample_.position_m, force_, dt_s);
   }
   sample_.stamp = now;
   signal_.publish(sample_);

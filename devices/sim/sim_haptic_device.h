@@ -4,25 +4,16 @@
 
 #include "devices/api/haptic_device.h"
 #include "devices/api/sample_signal.h"
+#include "server/core/stylus/stylus_hand.h"
 
 namespace conav::devices {
 
-/// A stylus held by a virtual agreeable pilot who lets it yield to the rendered force: forward
-/// as x' = c_x F_x (the device-space form of seed eq. (10)), sideways as
-/// y' = c_y F_y - y / relax (a hand that relaxes the turn toward the centre: without it the
-/// turn would integrate the heading error twice and the robot would weave), inside the
-/// workspace. Each step() is one sample of the device's servo loop. It starts pushed forward by
-/// `engage_m`: at a centred stylus the guidance renders no force (Algorithm 1, line 8), so a pilot
-/// who never moved it would never start. Time advances through step().
+/// A stylus held by a virtual agreeable pilot's hand (stylus::StylusHand, the model the
+/// unicycle study uses too) that lets it yield to the rendered force. Each step() is one sample
+/// of the device's servo loop. Time advances through step().
 class SimHapticDevice final : public HapticDevice {
  public:
-  struct Params {
-    double forward_compliance = 0.02;  ///< c_x: stylus speed per newton (m/s per N).
-    double lateral_compliance = 0.1;   ///< c_y.
-    double lateral_relax_s = 0.3;      ///< relax.
-    double workspace_m = 0.08;         ///< |x|, |y| limit.
-    double engage_m = 0.03;            ///< Initial forward push.
-  };
+  using Params = stylus::StylusHand;
   explicit SimHapticDevice(Params params);
 
   std::optional<StylusSample> latest_sample() override;

@@ -79,6 +79,10 @@ void apply_overrides(const v1::GuidanceOverrides& overrides, guidance::GuidanceP
   if (overrides.mode() == v1::GUIDANCE_MODE_CLF_ONLY) {
     params.mode = guidance::GuidanceMode::kClfOnly;
   }
+  if (overrides.cbf_model() == v1::CBF_MODEL_POINT) params.cbf_model = guidance::CbfModel::kPoint;
+  if (overrides.cbf_model() == v1::CBF_MODEL_LOOKAHEAD) {
+    params.cbf_model = guidance::CbfModel::kLookahead;
+  }
 }
 
 }  // namespace conav::convert

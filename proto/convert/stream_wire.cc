@@ -78,6 +78,8 @@ void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
                                                  : v1::TURN_CUE_SEED);
   out->set_zero_command_mps(sp.zero_command_mps);
   out->set_no_force(sp.no_force);
+  out->set_cbf_model(sp.lookahead_m > 0.0 ? v1::CBF_MODEL_LOOKAHEAD : v1::CBF_MODEL_POINT);
+  out->set_cbf_lookahead_m(sp.lookahead_m);
   if (r.planning) return;
   const guidance::GuidanceOutput& o = r.out;
   *out->mutable_force_n() = to_proto(o.force_n);
@@ -127,8 +129,13 @@ guidance::ForceSetpoint setpoint(const v1::GuidanceReply& r) {
   sp.k_omega = r.k_omega();
   sp.zero_command_mps = r.zero_command_mps();
   sp.turn_toward_safe_velocity = r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY;
-  // Anything not finite renders nothing rather than a wrong force.
-  const bool finite = sp.u_target_mps.allFinite() && std::isfinite(sp.heading_rad) &&
+  sp.lookahead_m = r.cbf_model() == v1::CBF_MODEL_LOOKAHEAD ? r.cbf_lookahead_m() : 0.0;
+  // Anything not finite renders nothing rather than a wrong force (nor a look-ahead model
+  // without a positive l).
+  const bool lookahead_ok = r.cbf_model() != v1::CBF_MODEL_LOOKAHEAD ||
+                            (std::isfinite(sp.lookahead_m) && sp.lookahead_m > 0.0);
+  const bool finite = lookahead_ok && sp.u_target_mps.allFinite() &&
+                      std::isfinite(sp.heading_rad) &&
                       std::isfinite(sp.k_f) && std::isfinite(sp.k_v) && std::isfinite(sp.k_omega) &&
                       std::isfinite(sp.zero_command_mps);
   sp.no_force = r.no_force() || r.planning() || r.rejected() || r.at_goal() || r.output_invalid() ||
@@ -160,6 +167,7 @@ void fill(const session::DriveResult& d, v1::DriveCommand* out) {
   out->set_pilot_stale(d.pilot_stale);
   out->set_pilot_seq(d.pilot_seq);
   out->set_pilot_stamp_s(d.pilot_stamp_s);
+  out->set_shielded(d.shielded);
 }
 
 }  // namespace conav::convert

@@ -45,6 +45,8 @@ inline constexpr OverrideRange kOverrideRanges[] = {
     {"d_max_m", 0, 10, false},        // m
     {"q", 0, 100, false},             // 1/s
     {"d_safe_m2", 0, 25, true},       // m^2
+    {"cbf_lookahead_m", 0, 2, false},     // m
+    {"max_yaw_rate_radps", 0, 20, false},  // rad/s
 };
 
 }  // namespace conav::convert

@@ -50,6 +50,14 @@ void visit_sim_params(P& p, F&& f) {
   f("unknown_radius_m", p.unknown_radius_m);
 }
 
+template <class P, class F>
+void visit_robot_params(P& p, F&& f) {
+  f("max_speed_mps", p.max_speed_mps);
+  f("max_yaw_rate_radps", p.max_yaw_rate_radps);
+  f("max_accel_mps2", p.max_accel_mps2);
+  f("max_yaw_accel_radps2", p.max_yaw_accel_radps2);
+}
+
 /// `g(section, visit)` for each section of a study file, where visit(f) runs the section's
 /// visitor with `f`.
 template <class P, class G>
@@ -59,6 +67,7 @@ void visit_study_sections(P& p, G&& g) {
   g("sim", [&](auto&& f) { visit_sim_params(p.sim, f); });
   g("planner", [&](auto&& f) { visit_planner_params(p.planner, f); });
   g("guidance", [&](auto&& f) { visit_guidance_params(p.guidance, f); });
+  g("robot", [&](auto&& f) { visit_robot_params(p.robot, f); });
 }
 
 }  // namespace conav::config

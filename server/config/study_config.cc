@@ -26,7 +26,7 @@ sim::StudyParams parse_study_yaml(const std::string& text, const std::string& so
     const std::string name = detail::key_of(kv.first, source, "the study config");
     if (!sections.contains(name)) {
       fail(source, "unknown section '" + name +
-                       "' (sections: arena, dynamic_obstacle, sim, planner, guidance)");
+                       "' (sections: arena, dynamic_obstacle, sim, planner, guidance, robot)");
     }
   }
   try {

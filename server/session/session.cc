@@ -21,6 +21,7 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       clock_(clock),
       robot_pose_(scenario_.start),
       idle_since_(clock.now()) {
+  if (settings_.guidance.shield) shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();
 }
 
@@ -118,14 +119,16 @@ PilotResult Session::guide(const PilotInput& in) {
         guidance::predict_pose(robot_pose_, robot_speed_mps_, robot_yaw_rate_radps_, r.predicted_s);
   }
   const Eigen::Vector2d u_ref =
-      in.planar ? in.velocity_mps : Eigen::Vector2d(in.speed_mps * pose.heading());
+      in.planar ? in.velocity_mps
+                : guidance::command_velocity(guidance::setpoint_of(settings_.guidance, {}, pose.theta),
+                                             in.speed_mps, in.yaw_rate_radps);
   last_u_ref_ = u_ref;
   if (!guidance_) {
     r.planning = true;
     return r;
   }
-  std::optional<Eigen::Vector2d> measured;  // Line 2 is the robot's, not the prediction's.
-  if (r.predicted_s > 0.0) measured = robot_pose_.position();
+  std::optional<geometry::Pose2> measured;  // Line 2 is the robot's, not the prediction's.
+  if (r.predicted_s > 0.0) measured = robot_pose_;
   r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_, measured);
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
@@ -174,6 +177,17 @@ DriveResult Session::drive(const RobotInput& in) {
     d.yaw_rate_radps = c.yaw_rate_radps;
     d.velocity_mps = c.speed_mps * in.pose.heading();
   }
+  if (shield_) {
+    // The same CBF, at the pose just received: what the robot will act on.
+    const guidance::ShieldResult s =
+        shield_->filter(in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_);
+    d.shielded = s.shielded;
+    if (s.shielded) {
+      d.speed_mps = s.twist.speed_mps;
+      d.yaw_rate_radps = s.twist.yaw_rate_radps;
+      d.velocity_mps = d.speed_mps * in.pose.heading();
+    }
+  }
   return d;
 }
 
@@ -190,6 +204,7 @@ void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::Movin
   dynamic_ = std::move(obs);
   rebuild_obstacles();
   if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
+  if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
 }
 
 Snapshot Session::snapshot() {

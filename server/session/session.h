@@ -11,6 +11,7 @@
 #include "server/core/common/windowed_min.h"
 #include "server/core/geometry/scenario.h"
 #include "server/core/guidance/guidance.h"
+#include "server/core/guidance/shield.h"
 #include "server/core/planning/planner_params.h"
 #include "server/session/clock.h"
 #include "server/session/credentials.h"
@@ -92,6 +93,7 @@ struct DriveResult {
   bool pilot_stale = true;
   std::uint64_t pilot_seq = 0;  ///< The pilot command it carries (when not stale).
   double pilot_stamp_s = 0.0;   ///< That command's stamp, on the pilot's clock.
+  bool shielded = false;        ///< The safety shield changed the pilot's command into this.
 };
 
 struct Snapshot {
@@ -186,6 +188,7 @@ class Session {
   SessionState state_ = SessionState::kPlanning;
   std::shared_ptr<const TreeOutcome> outcome_;
   std::optional<guidance::Guidance> guidance_;
+  std::optional<guidance::Shield> shield_;  ///< With guidance.shield only.
   bool shared_tree_ = false;
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;

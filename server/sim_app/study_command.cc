@@ -15,6 +15,24 @@
 
 namespace conav::sim_app {
 
+namespace {
+
+void add_robot_options(CLI::App* c, RobotOptions& o) {
+  c->add_option("--robot", o.robot,
+                "point (x' = u, the seed's) or unicycle (speed, turn-rate and acceleration "
+                "limits, driven through the stylus)")
+      ->capture_default_str();
+  c->add_option("--cbf-model", o.cbf_model,
+                "point or lookahead (the unicycle's look-ahead point); default: lookahead for "
+                "the unicycle, point for the point robot");
+  c->add_option("--turn-cue", o.turn_cue,
+                "seed (F_omega of seed §IV-B) or toward-safe-velocity; default: the config's");
+  c->add_flag("--shield", o.shield,
+              "The safety shield: the CBF filters the pilot's command before it drives");
+}
+
+}  // namespace
+
 CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   CLI::App* c = app.add_subcommand(
       "study", "Run the seed's simulation study: N random trials of one guidance mode");
@@ -26,7 +44,9 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   c->add_option("--seed", o.seed, "Study seed (trial i uses a seed mixed from it and i)")
       ->capture_default_str();
   c->add_option("--scenario", o.scenario, "random, trap or disagreement")->capture_default_str();
-  c->add_option("--pilot", o.pilot, "agreeable or disagreeing")->capture_default_str();
+  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")
+      ->capture_default_str();
+  add_robot_options(c, o);
   c->add_option("--config", o.config, "Study constants (YAML); default: the built-in set")
       ->check(CLI::ExistingFile);
   c->add_option("--threads", o.threads, "Worker threads")
@@ -44,7 +64,9 @@ CLI::App* add_trial_command(CLI::App& app, TrialCommandOptions& o) {
   c->add_option("--seed", o.seed, "The trial's seed (as in a --trials-out line)")
       ->capture_default_str();
   c->add_option("--mode", o.mode, "direct, clf or clf-cbf")->capture_default_str();
-  c->add_option("--pilot", o.pilot, "agreeable or disagreeing")->capture_default_str();
+  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")
+      ->capture_default_str();
+  add_robot_options(c, o);
   c->add_option("--scenario", o.scenario,
                 "random, trap or disagreement; default: disagreement for a disagreeing pilot, "
                 "else random");
@@ -56,8 +78,26 @@ CLI::App* add_trial_command(CLI::App& app, TrialCommandOptions& o) {
 
 namespace {
 
-sim::StudyParams load_params(const std::string& config) {
-  return config.empty() ? sim::StudyParams::defaults() : config::load_study_file(config);
+/// The study constants of --config with the robot options applied.
+sim::StudyParams load_params(const std::string& config, const RobotOptions& r) {
+  sim::StudyParams p =
+      config.empty() ? sim::StudyParams::defaults() : config::load_study_file(config);
+  p.robot.kind = sim::parse_robot_kind(r.robot);
+  p.guidance.cbf_model = !r.cbf_model.empty() ? guidance::parse_cbf_model(r.cbf_model)
+                         : p.robot.kind == sim::RobotKind::kUnicycle
+                             ? guidance::CbfModel::kLookahead
+                             : guidance::CbfModel::kPoint;
+  if (r.turn_cue == "seed") {
+    p.guidance.turn_toward_safe_velocity = false;
+  } else if (r.turn_cue == "toward-safe-velocity") {
+    p.guidance.turn_toward_safe_velocity = true;
+  } else if (!r.turn_cue.empty()) {
+    throw std::invalid_argument("unknown turn cue '" + r.turn_cue +
+                                "'; cues are: seed, toward-safe-velocity");
+  }
+  if (r.shield) p.guidance.shield = true;
+  sim::validate(p);
+  return p;
 }
 
 /// A progress bar on the terminal, for people; nothing when stderr is not a terminal.
@@ -79,13 +119,19 @@ class ProgressBar {
   bool enabled_;
 };
 
-void print_table(const sim::StudyOptions& o, const sim::StudySummary& s) {
+void print_table(const sim::StudyOptions& o, const sim::StudySummary& s,
+                 const sim::StudyParams& p) {
   const double n = static_cast<double>(s.trials);
   std::printf("conav-sim study: mode %s, scenario %s, pilot %s, seed %llu\n",
               std::string(guidance::to_string(o.mode)).c_str(),
               std::string(sim::to_string(o.scenario)).c_str(),
               std::string(sim::to_string(o.pilot)).c_str(),
               static_cast<unsigned long long>(o.seed));
+  std::printf("  robot %s, CBF model %s, turn cue %s, shield %s\n",
+              std::string(sim::to_string(p.robot.kind)).c_str(),
+              std::string(guidance::to_string(p.guidance.cbf_model)).c_str(),
+              p.guidance.turn_toward_safe_velocity ? "toward-safe-velocity" : "seed",
+              p.guidance.shield ? "on" : "off");
   std::printf("  trials              %zu\n", s.trials);
   std::printf("  reached the goal    %zu (%.1f %%)\n", s.reached_goal, 100.0 * s.reached_goal / n);
   std::printf("  collisions          %zu (%.1f %%)\n", s.collisions, 100.0 * s.collisions / n);
@@ -94,6 +140,7 @@ void print_table(const sim::StudyOptions& o, const sim::StudySummary& s) {
   std::printf("  min clearance       %.3f m\n", s.min_clearance_m);
   std::printf("  new paths offered   %zu\n", s.path_switches);
   std::printf("  mean |F|            %.3f N\n", s.mean_force_n);
+  if (p.guidance.shield) std::printf("  shielded steps      %zu\n", s.shielded_steps);
   std::printf("  wall time           %.1f s on %u thread(s)\n", s.wall_time_s, o.threads);
 }
 
@@ -115,7 +162,7 @@ int run_study_command(const StudyCommandOptions& c) {
   o.trials = c.trials;
   o.seed = c.seed;
   o.threads = c.threads;
-  const sim::StudyParams params = load_params(c.config);
+  const sim::StudyParams params = load_params(c.config, c);
   std::ofstream trials_out;
   if (!c.trials_out.empty()) {
     trials_out.open(c.trials_out);
@@ -146,7 +193,7 @@ int run_study_command(const StudyCommandOptions& c) {
   if (c.json) {
     std::cout << report::study_json(o, result.summary, params).dump() << '\n';
   } else {
-    print_table(o, result.summary);
+    print_table(o, result.summary, params);
   }
   return 0;
 }
@@ -158,7 +205,7 @@ int run_trial_command(const TrialCommandOptions& c) {
                                      : pilot == sim::PilotKind::kDisagreeing
                                          ? sim::ScenarioKind::kDisagreement
                                          : sim::ScenarioKind::kRandom;
-  const sim::StudyParams params = load_params(c.config);
+  const sim::StudyParams params = load_params(c.config, c);
   const sim::TrialEnvironment env = sim::make_environment(scenario, c.seed, params);
   const sim::TrialResult trial = sim::run_trial(env, mode, pilot, params, !c.svg.empty());
   if (!c.svg.empty()) report::write_file(c.svg, report::trial_svg(env, trial, params));
@@ -182,6 +229,7 @@ int run_trial_command(const TrialCommandOptions& c) {
     std::printf("  min barrier h     %.3f m^2\n", m.min_barrier_m2);
     std::printf("  new paths offered %zu\n", m.path_switches);
     std::printf("  mean / peak |F|   %.3f / %.3f N\n", m.mean_force_n, m.peak_force_n);
+    if (m.shielded_steps) std::printf("  shielded steps    %zu\n", *m.shielded_steps);
     if (!c.svg.empty()) std::printf("  wrote %s\n", c.svg.c_str());
   }
   return m.reached_goal ? 0 : 1;

@@ -7,8 +7,16 @@
 
 namespace conav::sim_app {
 
+/// The robot and the safety options shared by `study` and `trial`.
+struct RobotOptions {
+  std::string robot = "point";
+  std::string cbf_model;  ///< Empty: "lookahead" for the unicycle, "point" for the point robot.
+  std::string turn_cue;   ///< Empty: the config's; "seed" or "toward-safe-velocity".
+  bool shield = false;
+};
+
 /// Options of `conav-sim study`.
-struct StudyCommandOptions {
+struct StudyCommandOptions : RobotOptions {
   std::string mode = "clf-cbf";
   std::size_t trials = 50;
   std::uint64_t seed = 1;
@@ -22,7 +30,7 @@ struct StudyCommandOptions {
 };
 
 /// Options of `conav-sim trial`.
-struct TrialCommandOptions {
+struct TrialCommandOptions : RobotOptions {
   std::uint64_t seed = 1;
   std::string mode = "clf-cbf";
   std::string pilot = "agreeable";

@@ -6,9 +6,11 @@ add_library(conav_guidance
   guidance.cc
   guidance_params.cc
   haptic_split.cc
+  lookahead.cc
   path_tracker.cc
   qp2d.cc
   setpoint_force.cc
+  shield.cc
   tree_path.cc
 )
 add_library(conav::guidance ALIAS conav_guidance)

@@ -1,5 +1,6 @@
 #include "server/core/guidance/cbf_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -16,6 +17,11 @@ void validate(const CbfParams& p) {
                      "cbf: max_speed_mps must be > 0, got " << p.max_speed_mps);
   CONAV_THROW_UNLESS(p.speed_polygon_sides >= 4 && p.speed_polygon_sides <= 64,
                      "cbf: speed_polygon_sides must be in [4, 64], got " << p.speed_polygon_sides);
+  CONAV_THROW_UNLESS(std::isfinite(p.lookahead_m) && p.lookahead_m > 0.0 && p.lookahead_m <= 2.0,
+                     "cbf: lookahead_m must be in (0, 2], got " << p.lookahead_m);
+  CONAV_THROW_UNLESS(std::isfinite(p.max_yaw_rate_radps) && p.max_yaw_rate_radps > 0.0 &&
+                         p.max_yaw_rate_radps <= 20.0,
+                     "cbf: max_yaw_rate_radps must be in (0, 20], got " << p.max_yaw_rate_radps);
 }
 
 CbfFilter::CbfFilter(const CbfParams& params, std::size_t expected_obstacles) : params_(params) {
@@ -31,7 +37,7 @@ CbfFilter::CbfFilter(const CbfParams& params, std::size_t expected_obstacles) : 
 }
 
 void CbfFilter::reserve(std::size_t obstacles) {
-  constraints_.reserve(obstacles + polygon_.size());
+  constraints_.reserve(obstacles + std::max<std::size_t>(polygon_.size(), 4));
 }
 
 double CbfFilter::barrier(const Eigen::Vector2d& x, const MovingCircle& o) const {
@@ -53,7 +59,45 @@ CbfResult CbfFilter::filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_n
   }
   const std::size_t num_obstacles = constraints_.size();
   for (const Eigen::Vector2d& n : polygon_) constraints_.push_back(HalfPlane{-n, -polygon_offset_});
+  solve(u_nominal, num_obstacles, result);
+  return result;
+}
 
+double CbfFilter::lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o) const {
+  const double rho_l =
+      std::sqrt(o.radius_m * o.radius_m + params_.d_safe_m2) + params_.lookahead_m;
+  return (p - o.center).squaredNorm() - rho_l * rho_l;
+}
+
+CbfResult CbfFilter::filter_lookahead(const Eigen::Vector2d& position_m, double heading_rad,
+                                      const Eigen::Vector2d& u_nominal,
+                                      std::span<const MovingCircle> obstacles) {
+  CbfResult result;
+  result.min_barrier = std::numeric_limits<double>::infinity();
+  constraints_.clear();
+  const Eigen::Vector2d e(std::cos(heading_rad), std::sin(heading_rad));
+  const Eigen::Vector2d left(-e.y(), e.x());
+  const Eigen::Vector2d p = position_m + params_.lookahead_m * e;
+  for (const MovingCircle& o : obstacles) {
+    const double h = lookahead_barrier(p, o);
+    result.min_barrier = std::min(result.min_barrier, h);
+    const Eigen::Vector2d a = 2.0 * (p - o.center);
+    const double b = (params_.use_obstacle_velocity ? a.dot(o.velocity_mps) : 0.0) - params_.q * h;
+    constraints_.push_back(HalfPlane{a, b});
+  }
+  const std::size_t num_obstacles = constraints_.size();
+  // U at p: e . u = v in [-max_speed, max_speed], left . u = l omega in +-l max_yaw_rate.
+  const double lateral = params_.lookahead_m * params_.max_yaw_rate_radps;
+  constraints_.push_back(HalfPlane{-e, -params_.max_speed_mps});
+  constraints_.push_back(HalfPlane{e, -params_.max_speed_mps});
+  constraints_.push_back(HalfPlane{-left, -lateral});
+  constraints_.push_back(HalfPlane{left, -lateral});
+  solve(u_nominal, num_obstacles, result);
+  return result;
+}
+
+void CbfFilter::solve(const Eigen::Vector2d& u_nominal, std::size_t num_obstacles,
+                      CbfResult& result) const {
   QpSolution s = solve_qp2d(u_nominal, constraints_);
   if (s.status == QpStatus::kInfeasible) {
     result.outcome = CbfOutcome::kSpeedLimitDropped;
@@ -61,14 +105,13 @@ CbfResult CbfFilter::filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_n
   }
   if (s.status == QpStatus::kInfeasible) {
     result.outcome = CbfOutcome::kStopped;
-    return result;  // u = 0.
+    return;  // u = 0.
   }
   result.u = s.u;
   result.num_active = s.num_active;
   for (int i = 0; i < s.num_active; ++i) {
     result.active[i] = s.active[i] < num_obstacles ? s.active[i] : kSpeedLimitConstraint;
   }
-  return result;
 }
 
 }  // namespace conav::guidance

@@ -25,6 +25,11 @@ struct CbfParams {
   /// Include the obstacles' velocities: 2(x - o)^T (u - v_o) + q h >= 0 holds h >= 0 for
   /// moving obstacles too. Off is the seed's form (v_o taken as 0).
   bool use_obstacle_velocity = false;
+  /// The look-ahead model only (CbfModel::kLookahead): the distance l of the controlled point
+  /// p = x + l [cos theta, sin theta] ahead of the axle (m), and the unicycle's turn-rate
+  /// limit, which with max_speed_mps makes its input set: |v| <= max_speed, |omega| <= this.
+  double lookahead_m = 0.2;
+  double max_yaw_rate_radps = 2.0;
 };
 
 /// @throws std::invalid_argument when a value is outside its documented range.
@@ -74,7 +79,26 @@ class CbfFilter {
   CbfResult filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_nominal,
                    std::span<const MovingCircle> obstacles);
 
+  /// The look-ahead barrier of obstacle `o` at the look-ahead point p (README, "A CBF for the
+  /// unicycle"): h_p = |p - o|^2 - (rho + l)^2 with rho = sqrt(r^2 + d_safe), eq. (7)'s zero
+  /// level. h_p >= 0 keeps the robot's centre x = p - l e(theta) at least rho from o, the point
+  /// model's guarantee; with l = 0 it is eq. (7) itself.
+  double lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o) const;
+
+  /// The CBF-QP for a unicycle at `pose` through its look-ahead point p, which is fully
+  /// actuated: p' = R(theta) [v, l omega]. Solves
+  ///   min 1/2 |u - u_nominal|^2  s.t.  2 (p - o_i)^T (u - v_i) + q h_p,i >= 0,  u in U_p,
+  /// where U_p is the unicycle's box |v| <= max_speed, |omega| <= max_yaw_rate seen at p (four
+  /// half-planes along and across the heading). u is p's velocity; lookahead_twist() maps it
+  /// to (v, omega) exactly. Same fallbacks and contract as filter(), for h_p.
+  CbfResult filter_lookahead(const Eigen::Vector2d& position_m, double heading_rad,
+                             const Eigen::Vector2d& u_nominal,
+                             std::span<const MovingCircle> obstacles);
+
  private:
+  /// Solves over constraints_ (the first `num_obstacles` are obstacles) with the fallbacks.
+  void solve(const Eigen::Vector2d& u_nominal, std::size_t num_obstacles, CbfResult& result) const;
+
   CbfParams params_;
   std::vector<HalfPlane> constraints_;    ///< Obstacles first, then U's sides.
   std::vector<Eigen::Vector2d> polygon_;  ///< Outward normals of U's sides.

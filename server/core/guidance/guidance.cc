@@ -5,6 +5,7 @@
 
 #include "server/core/common/check.h"
 #include "server/core/guidance/clf.h"
+#include "server/core/guidance/lookahead.h"
 
 namespace conav::guidance {
 
@@ -29,16 +30,18 @@ ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_targ
   s.k_omega = p.k_omega;
   s.zero_command_mps = p.zero_command_mps;
   s.turn_toward_safe_velocity = p.turn_toward_safe_velocity;
+  s.lookahead_m = p.cbf_model == CbfModel::kLookahead ? p.cbf.lookahead_m : 0.0;
   return s;
 }
 
 GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles,
-                              const std::optional<Eigen::Vector2d>& measured_position_m) {
+                              const std::optional<geometry::Pose2>& measured_pose) {
   GuidanceOutput out;
   out.min_barrier_m2 = std::numeric_limits<double>::infinity();
+  out.setpoint.no_force = true;  // Until line 8 is reached.
   bool finite = in.position_m.allFinite() && std::isfinite(in.heading_rad) &&
                 in.u_ref_mps.allFinite() &&
-                (!measured_position_m || measured_position_m->allFinite());
+                (!measured_pose || measured_pose->is_finite());
   for (const MovingCircle& o : obstacles) {
     finite =
         finite && o.center.allFinite() && std::isfinite(o.radius_m) && o.velocity_mps.allFinite();
@@ -47,8 +50,16 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
     out.invalid_input = true;
     return out;
   }
-  const Eigen::Vector2d& x = in.position_m;
-  const Eigen::Vector2d& measured = measured_position_m ? *measured_position_m : x;
+  const bool lookahead = params_.cbf_model == CbfModel::kLookahead;
+  const Eigen::Vector2d x =
+      lookahead ? lookahead_point(in.position_m, in.heading_rad, params_.cbf.lookahead_m)
+                : in.position_m;
+  out.control_point_m = x;
+  const Eigen::Vector2d measured =
+      !measured_pose ? x
+      : lookahead    ? lookahead_point(measured_pose->position(), measured_pose->theta,
+                                       params_.cbf.lookahead_m)
+                     : measured_pose->position();
   if ((measured - goal_).norm() < params_.goal_tolerance_m) {  // Line 2: done.
     out.at_goal = true;
     out.temp_goal_m = goal_;
@@ -72,10 +83,13 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   if (params_.mode == GuidanceMode::kClfOnly) {
     out.u_cbf_mps = out.u_clf_mps;
     for (const MovingCircle& o : obstacles) {
-      out.min_barrier_m2 = std::min(out.min_barrier_m2, cbf_.barrier(x, o));
+      out.min_barrier_m2 = std::min(
+          out.min_barrier_m2, lookahead ? cbf_.lookahead_barrier(x, o) : cbf_.barrier(x, o));
     }
   } else {
-    const CbfResult c = cbf_.filter(x, out.u_clf_mps, obstacles);
+    const CbfResult c =
+        lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad, out.u_clf_mps, obstacles)
+                  : cbf_.filter(x, out.u_clf_mps, obstacles);
     out.u_cbf_mps = c.u;
     out.min_barrier_m2 = c.min_barrier;
     out.num_active = c.num_active;
@@ -85,8 +99,8 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   }
 
   // Lines 8-11: the force, none while the pilot commands zero.
-  const SetpointForce f =
-      force_at(setpoint_of(params_, out.u_cbf_mps, in.heading_rad), in.u_ref_mps);
+  out.setpoint = setpoint_of(params_, out.u_cbf_mps, in.heading_rad);
+  const SetpointForce f = force_at(out.setpoint, in.u_ref_mps);
   out.raw_force_n = f.raw_force_n;
   out.force_n = f.force_n;
   out.haptic = f.haptic;

@@ -22,8 +22,9 @@ namespace conav::guidance {
 struct GuidanceInput {
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
   double heading_rad = 0.0;
-  /// The pilot's command u_ref as a planar velocity (a unicycle's (v, omega) at heading theta
-  /// enters as v [cos theta, sin theta]).
+  /// The pilot's command u_ref as a planar velocity of the point the CBF model keeps safe: a
+  /// unicycle's (v, omega) enters through command_velocity() (v e(theta) for the point model,
+  /// R(theta) [v, l omega] for the look-ahead point).
   Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
 };
 
@@ -40,6 +41,9 @@ struct GuidanceOutput {
   /// u_cbf of eq. (8); equals u_clf in kClfOnly (no QP is solved there).
   Eigen::Vector2d u_cbf_mps = Eigen::Vector2d::Zero();
   Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();  ///< x_tg (x_f in kDirect).
+  /// The point guided and kept safe: the robot's centre, or its look-ahead point.
+  Eigen::Vector2d control_point_m = Eigen::Vector2d::Zero();
+  ForceSetpoint setpoint;  ///< What the force was computed from (for stations and pilots).
   planning::NodeId path_id = planning::kNoNode;           ///< First node of P; kNoNode in kDirect.
   double distance_to_path_m = 0.0;
   double min_barrier_m2 = 0.0;  ///< min_i h_i(x); +infinity without obstacles.
@@ -54,7 +58,7 @@ struct GuidanceOutput {
 };
 
 /// The set-point of a step whose target velocity is `u_target_mps` (u_cbf; u_clf in kClfOnly),
-/// with the force constants of `params`.
+/// with the force constants and the CBF model's look-ahead of `params`.
 ForceSetpoint setpoint_of(const GuidanceParams& params, const Eigen::Vector2d& u_target_mps,
                           double heading_rad);
 
@@ -73,11 +77,13 @@ class Guidance {
            planning::NodeId first_node = planning::kNoNode);
 
   /// One pass of Algorithm 1's loop, lines 3-12. `obstacles` is every obstacle the CBF must
-  /// respect (the map's and the dynamic ones). When input.position_m is a prediction of where
-  /// the robot will be (a far station's set-point), `measured_position_m` is where it is:
-  /// line 2 (at the goal) is judged there, never on the prediction.
+  /// respect (the map's and the dynamic ones). With CbfModel::kLookahead, Algorithms 1-3 run
+  /// at the look-ahead point p of (position, heading), and the QP is filter_lookahead(). When input.position_m is a prediction of where
+  /// the robot will be (a far station's set-point), `measured_pose` is where it is: line 2
+  /// (at the goal) is judged there, never on the prediction (at the guided point: the centre,
+  /// or the look-ahead point, which is what the CLF brings to the goal).
   GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles,
-                      const std::optional<Eigen::Vector2d>& measured_position_m = std::nullopt);
+                      const std::optional<geometry::Pose2>& measured_pose = std::nullopt);
 
   const GuidanceParams& params() const { return params_; }
   /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.

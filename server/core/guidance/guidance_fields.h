@@ -5,7 +5,7 @@ namespace conav::guidance {
 /// The one list of guidance parameter names: config files, JSON output, the example files and
 /// the API's GuidanceOverrides all go through it. `f(key, field)` is called with a reference
 /// to each field (double, std::size_t, int or bool). Units are in the key names.
-/// The guidance constants; `mode` is not among them (it is chosen per run).
+/// The guidance constants; `mode` and `cbf_model` are not among them (chosen per run).
 template <class P, class F>
 void visit_guidance_params(P& p, F&& f) {
   f("k_f", p.k_f);
@@ -23,6 +23,9 @@ void visit_guidance_params(P& p, F&& f) {
   f("k_omega", p.k_omega);
   f("turn_toward_safe_velocity", p.turn_toward_safe_velocity);
   f("max_force_n", p.max_force_n);
+  f("cbf_lookahead_m", p.cbf.lookahead_m);
+  f("max_yaw_rate_radps", p.cbf.max_yaw_rate_radps);
+  f("shield", p.shield);
 }
 
 }  // namespace conav::guidance

@@ -27,6 +27,18 @@ GuidanceMode parse_guidance_mode(std::string_view name) {
                               "'; modes are: direct, clf, clf-cbf");
 }
 
+std::string_view to_string(CbfModel model) {
+  return model == CbfModel::kLookahead ? "lookahead" : "point";
+}
+
+CbfModel parse_cbf_model(std::string_view name) {
+  for (CbfModel m : {CbfModel::kPoint, CbfModel::kLookahead}) {
+    if (name == to_string(m)) return m;
+  }
+  throw std::invalid_argument("unknown CBF model '" + std::string(name) +
+                              "'; models are: point, lookahead");
+}
+
 void validate(const GuidanceParams& p) {
   validate(p.cbf);
   CONAV_THROW_UNLESS(std::isfinite(p.k_f) && p.k_f > 0.0,

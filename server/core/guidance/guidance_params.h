@@ -19,9 +19,22 @@ std::string_view to_string(GuidanceMode mode);
 /// @throws std::invalid_argument for any other name, listing the known ones.
 GuidanceMode parse_guidance_mode(std::string_view name);
 
+/// What the CBF keeps safe (README, "A CBF for the unicycle").
+enum class CbfModel {
+  kPoint,      ///< The seed's: the robot's centre, x' = u (exact for a point robot).
+  kLookahead,  ///< A unicycle's look-ahead point p = x + l e(theta), fully actuated.
+};
+
+/// "point", "lookahead".
+std::string_view to_string(CbfModel model);
+/// @throws std::invalid_argument for any other name, listing the known ones.
+CbfModel parse_cbf_model(std::string_view name);
+
 /// Constants of Algorithm 1 and eq. (5)-(11). Units in the names; ranges in validate().
 struct GuidanceParams {
   GuidanceMode mode = GuidanceMode::kClfCbf;
+  /// Chosen per run or session, like mode (not a key of the parameter lists).
+  CbfModel cbf_model = CbfModel::kPoint;
   /// Force gain k_f of eq. (9) (N per m/s). > 0.
   double k_f = 10.0;
   /// CLF decay rate p of eq. (2)/(6) (1/s). > 0.
@@ -50,6 +63,10 @@ struct GuidanceParams {
   /// study's virtual pilots follow the unbounded force). Above k_f * 2 * max speed by default,
   /// so it bounds only what is wrong. > 0.
   double max_force_n = 25.0;
+  /// The safety shield, off by default (the seed's pilot has full authority): the pilot's
+  /// command is filtered by the same CBF at the robot's latest pose before it drives the
+  /// robot (Shield). The force is the same either way.
+  bool shield = false;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.

@@ -2,21 +2,37 @@
 
 #include <cmath>
 
+#include "server/core/guidance/lookahead.h"
+
 namespace conav::guidance {
+
+HapticForce haptic_of(const ForceSetpoint& sp, const Eigen::Vector2d& force_n) {
+  if (sp.lookahead_m > 0.0) {
+    // At the look-ahead point the force's lateral part is k_f l (omega_target - omega): a
+    // spring on the turn-rate axis, like the longitudinal part on the speed axis.
+    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
+    return {sp.k_v * (c * force_n.x() + s * force_n.y()),
+            sp.k_omega * (-s * force_n.x() + c * force_n.y())};
+  }
+  HapticForce h = split_force(force_n, sp.heading_rad, sp.k_v, sp.k_omega);
+  if (sp.turn_toward_safe_velocity) {
+    // Turn toward the safe velocity, and not at all once heading along it.
+    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
+    const double lon = c * sp.u_target_mps.x() + s * sp.u_target_mps.y();
+    const double lat = -s * sp.u_target_mps.x() + c * sp.u_target_mps.y();
+    h.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : sp.k_omega * std::atan2(lat, lon);
+  }
+  return h;
+}
 
 SetpointForce force_at(const ForceSetpoint& sp, const Eigen::Vector2d& u_ref) {
   SetpointForce out;
   if (sp.no_force) return out;
   out.raw_force_n = sp.k_f * (sp.u_target_mps - u_ref);
   out.zero_command = u_ref.norm() <= sp.zero_command_mps;
-  if (!out.zero_command) out.force_n = out.raw_force_n;
-  out.haptic = split_force(out.force_n, sp.heading_rad, sp.k_v, sp.k_omega);
-  if (sp.turn_toward_safe_velocity && !out.zero_command) {
-    // Turn toward the safe velocity, and not at all once heading along it.
-    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
-    const double lon = c * sp.u_target_mps.x() + s * sp.u_target_mps.y();
-    const double lat = -s * sp.u_target_mps.x() + c * sp.u_target_mps.y();
-    out.haptic.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : sp.k_omega * std::atan2(lat, lon);
+  if (!out.zero_command) {
+    out.force_n = out.raw_force_n;
+    out.haptic = haptic_of(sp, out.force_n);
   }
   return out;
 }
@@ -32,6 +48,11 @@ geometry::Pose2 predict_pose(const geometry::Pose2& p, double v, double w, doubl
 
 Eigen::Vector2d unicycle_u_ref(double speed_mps, double heading_rad) {
   return speed_mps * Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad));
+}
+
+Eigen::Vector2d command_velocity(const ForceSetpoint& sp, double v, double w) {
+  if (sp.lookahead_m > 0.0) return lookahead_velocity(v, w, sp.heading_rad, sp.lookahead_m);
+  return unicycle_u_ref(v, sp.heading_rad);
 }
 
 }  // namespace conav::guidance

@@ -21,6 +21,10 @@ struct ForceSetpoint {
   double k_omega = 1.0;
   double zero_command_mps = 1e-6;  ///< Algorithm 1, line 8.
   bool turn_toward_safe_velocity = false;
+  /// The CBF model's look-ahead distance l (m): 0 for the point model, where a unicycle
+  /// command enters as u_ref = v e(theta); > 0 for the look-ahead model, where it enters as
+  /// p's velocity R(theta) [v, l omega] (command_velocity()).
+  double lookahead_m = 0.0;
   /// No force at all: at the goal (Algorithm 1, line 2), or nothing usable behind it.
   bool no_force = false;
 };
@@ -37,11 +41,21 @@ struct SetpointForce {
 /// only implementation, used by the server's step and by stations that render locally.
 SetpointForce force_at(const ForceSetpoint& setpoint, const Eigen::Vector2d& u_ref_mps);
 
+/// A planar force `force_n` on the stylus axes as `setpoint` splits it: the §IV-B split at its
+/// heading, and the turn cue it asks for.
+HapticForce haptic_of(const ForceSetpoint& setpoint, const Eigen::Vector2d& force_n);
+
 /// Where a unicycle at `pose` moving at (speed, yaw rate) is `horizon_s` later (the exact arc).
 geometry::Pose2 predict_pose(const geometry::Pose2& pose, double speed_mps, double yaw_rate_radps,
                              double horizon_s);
 
 /// A unicycle command's u_ref in the point model: v [cos theta, sin theta].
 Eigen::Vector2d unicycle_u_ref(double speed_mps, double heading_rad);
+
+/// The unicycle command (v, omega)'s u_ref for `setpoint`'s model at its heading: the point
+/// model's v e(theta), or the look-ahead point's R(theta) [v, l omega]. The server's step and
+/// a station rendering locally both take u_ref from here, so they feel the same force.
+Eigen::Vector2d command_velocity(const ForceSetpoint& setpoint, double speed_mps,
+                                 double yaw_rate_radps);
 
 }  // namespace conav::guidance

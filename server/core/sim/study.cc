@@ -31,6 +31,7 @@ StudySummary summarize(const std::vector<TrialResult>& trials) {
     s.min_clearance_m = std::min(s.min_clearance_m, m.min_clearance_m);
     s.path_switches += m.path_switches;
     force_sum += m.mean_force_n;
+    s.shielded_steps += m.shielded_steps.value_or(0);
   }
   s.mean_time_to_goal_s = s.reached_goal > 0 ? time_sum / static_cast<double>(s.reached_goal) : 0.0;
   s.mean_force_n = trials.empty() ? 0.0 : force_sum / static_cast<double>(trials.size());

@@ -28,6 +28,7 @@ struct StudySummary {
   double min_clearance_m = 0.0;      ///< The smallest of any trial.
   std::size_t path_switches = 0;     ///< Summed over the trials.
   double mean_force_n = 0.0;         ///< Mean of the trials' mean |F|.
+  std::size_t shielded_steps = 0;    ///< Summed over the trials (with the shield on).
   double wall_time_s = 0.0;
 };
 

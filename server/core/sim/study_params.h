@@ -5,6 +5,7 @@
 #include "server/core/geometry/map.h"
 #include "server/core/guidance/guidance_params.h"
 #include "server/core/planning/planner_params.h"
+#include "server/core/sim/unicycle.h"
 
 namespace conav::sim {
 
@@ -50,6 +51,7 @@ struct StudyParams {
   SimParams sim;
   planning::PlannerParams planner;
   guidance::GuidanceParams guidance;
+  UnicycleParams robot;  ///< Its kind (point, the default, or unicycle) and the unicycle's limits.
 
   /// The defaults used for the seed's reproduction: planner clearance covering the CBF's safe
   /// ring, 2,000-node trees, and the guidance constants the seed leaves unstated.

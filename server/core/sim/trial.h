@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,6 +27,8 @@ struct TrialMetrics {
   double mean_force_n = 0.0;      ///< Mean |F| over the steps.
   double peak_force_n = 0.0;
   std::size_t infeasible_steps = 0;  ///< Steps where the CBF-QP needed a fallback.
+  /// With the safety shield on: the steps where it changed the pilot's command.
+  std::optional<std::size_t> shielded_steps;
 };
 
 /// What a figure of the trial needs (recorded only on request).
@@ -37,6 +41,8 @@ struct TrialTrace {
   };
   std::vector<ForceSample> forces;      ///< Twice a second.
   std::vector<planning::NodeId> paths;  ///< Path ids in the order they were offered.
+  std::vector<Eigen::Vector2d> shielded;  ///< Where the shield changed the command (unicycle).
+  std::vector<double> headings;           ///< The robot's heading at each `robot` point.
 };
 
 struct TrialResult {
@@ -45,11 +51,26 @@ struct TrialResult {
   TrialTrace trace;
 };
 
-/// Runs Algorithm 1 in closed loop with a virtual pilot in `env`: the point robot x' = u_ref,
-/// the pilot's u_ref' from eq. (10) (VirtualPilot), a fixed step dt, until the goal, a
-/// collision or the time limit.
+/// Runs Algorithm 1 in closed loop with a virtual pilot in `env`, a fixed step dt, until the
+/// goal, a collision or the time limit. params.robot.kind picks the robot: the seed's point
+/// robot x' = u_ref with the pilot's u_ref' from eq. (10) (VirtualPilot), or a unicycle driven
+/// through the stylus (run_unicycle_trial). With params.guidance.shield the pilot's command
+/// passes the CBF before it moves the robot.
 /// @throws std::invalid_argument for invalid params.
 TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode, PilotKind pilot,
                       const StudyParams& params, bool record_trace = false);
+
+/// The closed loop the hardware runs: the unicycle of params.robot (speed, turn-rate and
+/// acceleration limits), the pilot acting in device space (StylusPilot), u_ref from the
+/// command through command_velocity() for the CBF model, the force back through F_v/F_omega.
+TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
+                               PilotKind pilot, const StudyParams& params, bool record_trace);
+
+/// min over every physical obstacle of |x - c| - r - robot radius at time `t` (the dynamic
+/// obstacle, if any, is the last of `known`, placed by `env` at t).
+double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
+                          std::span<const guidance::MovingCircle> known,
+                          std::span<const guidance::MovingCircle> unknown, double robot_radius_m,
+                          double t);
 
 }  // namespace conav::sim

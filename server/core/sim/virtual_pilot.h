@@ -14,10 +14,12 @@ namespace conav::sim {
 enum class PilotKind {
   kAgreeable,    ///< Follows the force: u_ref' = F (seed eq. (10)).
   kDisagreeing,  ///< Follows it except around obstacles only it sees (seed Fig. 6c).
+  kAdversarial,  ///< Ignores the force and steers at the nearest obstacle at full speed.
 };
 
 std::string_view to_string(PilotKind kind);
-/// @throws std::invalid_argument for a name other than "agreeable" or "disagreeing".
+/// @throws std::invalid_argument for a name other than "agreeable", "disagreeing" or
+///   "adversarial".
 PilotKind parse_pilot_kind(std::string_view name);
 
 /// The virtual pilot's command u_ref (m/s, map frame), starting at 0 (seed §IV-A).
@@ -34,6 +36,10 @@ PilotKind parse_pilot_kind(std::string_view name);
 /// alone would only stop it at the buffer's edge, still pulled straight at the obstacle and
 /// never far enough from the path to be offered another one. Stuck (under 0.15 m/s for 3 s)
 /// while going round, it tries the other side, as a person would.
+///
+/// The adversarial pilot ignores the force: its u_ref tracks full speed toward the nearest
+/// obstacle it sees (by surface distance), at the agreeable pilot's rate k_f. It is what the
+/// safety shield is tested against.
 class VirtualPilot {
  public:
   /// `own_d_safe_m2` is the disagreeing pilot's buffer; `k_f` the guidance's force gain.
@@ -47,6 +53,21 @@ class VirtualPilot {
   void update(const guidance::GuidanceOutput& out, const Eigen::Vector2d& x,
               std::span<const guidance::MovingCircle> known,
               std::span<const guidance::MovingCircle> seen_only_by_pilot, double dt_s);
+
+  /// The disagreeing pilot's own push beyond the force, k_f (u_own - u_cbf) (zero while no
+  /// obstacle only it sees is near; always zero for the other pilots). Advances its detour
+  /// state by dt_s (`speed_mps`, how fast it is going, tells it when it is stuck): call it
+  /// once per step.
+  Eigen::Vector2d detour_push(const guidance::GuidanceOutput& out, const Eigen::Vector2d& x,
+                              std::span<const guidance::MovingCircle> known,
+                              std::span<const guidance::MovingCircle> seen_only_by_pilot,
+                              double speed_mps, double dt_s);
+
+  /// The unit direction from x to the nearest of all the obstacles (by surface distance);
+  /// zero without any.
+  static Eigen::Vector2d toward_nearest(const Eigen::Vector2d& x,
+                                        std::span<const guidance::MovingCircle> known,
+                                        std::span<const guidance::MovingCircle> others);
 
  private:
   PilotKind kind_;

@@ -30,13 +30,14 @@ std::map<std::string, double> values(Params& p, Visit visit) {
 
 /// Sets every field of `m` (but `skip`) to a value that differs from the defaults, and
 /// returns what each was set to.
-std::map<std::string, double> set_all(google::protobuf::Message& m, const std::string& skip) {
+std::map<std::string, double> set_all(google::protobuf::Message& m,
+                                      const std::set<std::string>& skip) {
   std::map<std::string, double> set;
   const auto* d = m.GetDescriptor();
   const auto* r = m.GetReflection();
   for (int i = 0; i < d->field_count(); ++i) {
     const FieldDescriptor* f = d->field(i);
-    if (f->name() == skip) continue;
+    if (skip.contains(f->name())) continue;
     switch (f->cpp_type()) {
       case FieldDescriptor::CPPTYPE_DOUBLE:
         r->SetDouble(&m, f, 0.125 * (i + 3));
@@ -58,7 +59,7 @@ std::map<std::string, double> set_all(google::protobuf::Message& m, const std::s
 }
 
 template <class Message, class Params, class Visit>
-void check_every_field_sets_its_parameter(const std::string& skip, Visit visit) {
+void check_every_field_sets_its_parameter(const std::set<std::string>& skip, Visit visit) {
   Message m;
   const std::map<std::string, double> set = set_all(m, skip);
   ASSERT_FALSE(set.empty());
@@ -80,12 +81,30 @@ void check_every_field_sets_its_parameter(const std::string& skip, Visit visit) 
 
 TEST(OverridesWireTest, EveryPlannerOverrideSetsTheParameterOfItsName) {
   check_every_field_sets_its_parameter<v1::PlannerOverrides, planning::PlannerParams>(
-      "", [](auto& p, auto&& f) { planning::visit_planner_params(p, f); });
+      {}, [](auto& p, auto&& f) { planning::visit_planner_params(p, f); });
 }
 
 TEST(OverridesWireTest, EveryGuidanceOverrideSetsTheParameterOfItsName) {
   check_every_field_sets_its_parameter<v1::GuidanceOverrides, guidance::GuidanceParams>(
-      "mode", [](auto& p, auto&& f) { guidance::visit_guidance_params(p, f); });
+      {"mode", "cbf_model"}, [](auto& p, auto&& f) { guidance::visit_guidance_params(p, f); });
+}
+
+TEST(OverridesWireTest, TheCbfModelMapsToTheCoreAndUnspecifiedKeepsTheServers) {
+  guidance::GuidanceParams p;
+  v1::GuidanceOverrides o;
+  apply_overrides(o, p);
+  EXPECT_EQ(p.cbf_model, guidance::CbfModel::kPoint);
+  o.set_cbf_model(v1::CBF_MODEL_LOOKAHEAD);
+  apply_overrides(o, p);
+  EXPECT_EQ(p.cbf_model, guidance::CbfModel::kLookahead);
+  o.set_cbf_model(v1::CBF_MODEL_UNSPECIFIED);
+  apply_overrides(o, p);
+  EXPECT_EQ(p.cbf_model, guidance::CbfModel::kLookahead);
+  o.set_cbf_model(v1::CBF_MODEL_POINT);
+  apply_overrides(o, p);
+  EXPECT_EQ(p.cbf_model, guidance::CbfModel::kPoint);
+  o.set_cbf_lookahead_m(2.5);  // Past its range: refused, nothing applied.
+  EXPECT_THROW(apply_overrides(o, p), session::ServiceError);
 }
 
 TEST(OverridesWireTest, UnsetFieldsKeepTheServersValuesAndModeMapsToTheCore) {

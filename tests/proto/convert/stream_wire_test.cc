@@ -102,12 +102,30 @@ TEST(StreamWireTest, DriveResultsGoOutAsTheyAre) {
   d.yaw_rate_radps = -0.25;
   d.velocity_mps = {0.5, 0};
   d.pilot_stale = false;
+  d.shielded = true;
   v1::DriveCommand c;
   fill(d, &c);
+  EXPECT_TRUE(c.shielded());
   EXPECT_EQ(c.speed_mps(), 0.5);
   EXPECT_EQ(c.yaw_rate_radps(), -0.25);
   EXPECT_EQ(c.velocity_mps().x(), 0.5);
   EXPECT_FALSE(c.pilot_stale());
+}
+
+TEST(StreamWireTest, TheSetPointsCbfModelAndLookaheadComeBackForTheStation) {
+  session::PilotResult r;
+  r.setpoint.lookahead_m = 0.2;
+  r.setpoint.heading_rad = 0.5;
+  v1::GuidanceReply reply;
+  fill(r, &reply);
+  EXPECT_EQ(reply.cbf_model(), v1::CBF_MODEL_LOOKAHEAD);
+  EXPECT_EQ(setpoint(reply).lookahead_m, 0.2);
+  EXPECT_FALSE(setpoint(reply).no_force);
+  reply.set_cbf_lookahead_m(-1.0);  // A look-ahead model without a usable l renders nothing.
+  EXPECT_TRUE(setpoint(reply).no_force);
+  reply.set_cbf_model(v1::CBF_MODEL_POINT);  // The point model ignores l.
+  EXPECT_EQ(setpoint(reply).lookahead_m, 0.0);
+  EXPECT_FALSE(setpoint(reply).no_force);
 }
 
 }  // namespace

@@ -101,6 +101,38 @@ TEST(SessionTest, APlanarCommandTurnsTheRobotWithTheDefaultHeadingGain) {
   EXPECT_TRUE(r.session->drive({{1.0, 5.0, 0.0}, 0, 0}).pilot_stale);
 }
 
+TEST(SessionTest, TheShieldFiltersThePilotsCommandBeforeItDrivesTheRobot) {
+  // The default map's obstacles; a robot 0.1 m outside the CBF ring of the first one, facing
+  // it, commanded at full speed.
+  const geometry::Circle o = geometry::builtin_scenario("default").map.obstacles.front();
+  const double rho = std::sqrt(o.radius_m * o.radius_m + guidance::GuidanceParams{}.cbf.d_safe_m2);
+  const geometry::Pose2 facing{o.center.x() - rho - 0.1, o.center.y(), 0.0};
+  for (const bool on : {false, true}) {
+    Ready r;
+    Session::Settings s = r.settings;
+    s.guidance.shield = on;
+    Session shielded("s2-abcd", "token", "watch", "open", "default", r.scenario, s, r.clock);
+    PilotInput in;
+    in.speed_mps = 1.0;
+    in.yaw_rate_radps = 0.5;
+    shielded.guide(in);  // Planning: no force, but the command drives.
+    const DriveResult d = shielded.drive({facing, 0, 0});
+    ASSERT_FALSE(d.pilot_stale);
+    EXPECT_EQ(d.shielded, on);
+    if (on) {
+      EXPECT_LT(d.speed_mps, 1.0);
+      EXPECT_GE(d.speed_mps, 0.0);
+      EXPECT_EQ(d.yaw_rate_radps, 0.5) << "the point model's shield never changes the turn";
+    } else {
+      EXPECT_EQ(d.speed_mps, 1.0) << "off by default: the pilot has full authority";
+    }
+    // Facing away it lets the command through.
+    const DriveResult away = shielded.drive({{facing.x, facing.y, M_PI}, 0, 0});
+    EXPECT_FALSE(away.shielded);
+    EXPECT_EQ(away.speed_mps, 1.0);
+  }
+}
+
 TEST(SessionRobotTest, ARobotThatFallsSilentIsLostAndTheForceGoesToZero) {
   Ready r;
   PilotInput in;

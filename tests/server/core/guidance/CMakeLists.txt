@@ -4,6 +4,7 @@ conav_add_test(conav_guidance_test
     clf_test.cc
     guidance_test.cc
     haptic_split_test.cc
+    lookahead_cbf_test.cc
     path_tracker_test.cc
     qp2d_test.cc
     setpoint_force_test.cc

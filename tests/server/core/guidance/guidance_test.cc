@@ -180,17 +180,21 @@ TEST(GuidanceTest, AtTheGoalIsJudgedOnTheMeasuredPoseNotOnAPrediction) {
   {
     Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
     // Predicted at the goal, but the robot is not there yet: keep guiding.
-    const GuidanceOutput out = g.step({near_goal, 0.0, {0.4, 0}}, world().obstacles, away);
+    const GuidanceOutput out = g.step({near_goal, 0.0, {0.4, 0}}, world().obstacles,
+                                      geometry::Pose2{away.x(), away.y(), 0.0});
     EXPECT_FALSE(out.at_goal);
     EXPECT_NE(out.force_n, Eigen::Vector2d::Zero());
   }
   {
     Guidance g(GuidanceParams{}, world().tree, world().scenario.goal);
     // The robot is at the goal, wherever the prediction puts it.
-    EXPECT_TRUE(g.step({away, 0.0, {0.4, 0}}, world().obstacles, near_goal).at_goal);
+    EXPECT_TRUE(g.step({away, 0.0, {0.4, 0}}, world().obstacles,
+                       geometry::Pose2{near_goal.x(), near_goal.y(), 0.0})
+                    .at_goal);
     // A non-finite measured position is refused like any non-finite input.
     EXPECT_TRUE(
-        g.step({away, 0.0, {0.4, 0}}, world().obstacles, Eigen::Vector2d(NAN, 0.0)).invalid_input);
+        g.step({away, 0.0, {0.4, 0}}, world().obstacles, geometry::Pose2{NAN, 0.0, 0.0})
+            .invalid_input);
   }
 }
 

@@ -87,17 +87,24 @@ TEST_F(StudyTest, SummaryCountsEachOutcome) {
                        .time_s = 10.0,
                        .min_clearance_m = 0.3,
                        .path_switches = 1,
-                       .mean_force_n = 1.0};
+                       .mean_force_n = 1.0,
+                       .shielded_steps = 4};
   trials[1].metrics = {
-      .reached_goal = true, .time_s = 20.0, .min_clearance_m = 0.2, .mean_force_n = 3.0};
+      .reached_goal = true,
+      .time_s = 20.0,
+      .min_clearance_m = 0.2,
+      .mean_force_n = 3.0,
+      .shielded_steps = std::nullopt};
   trials[2].metrics = {.collided = true,
                        .time_s = 4.0,
                        .min_clearance_m = -0.1,
                        .path_switches = 2,
-                       .mean_force_n = 2.0};
+                       .mean_force_n = 2.0,
+                       .shielded_steps = 3};
   const StudySummary s = summarize(trials);
   EXPECT_EQ(s.reached_goal, 2u);
   EXPECT_EQ(s.collisions, 1u);
+  EXPECT_EQ(s.shielded_steps, 7u);  // Trials without the shield count nothing.
   EXPECT_EQ(s.timeouts, 0u);
   EXPECT_DOUBLE_EQ(s.mean_time_to_goal_s, 15.0);
   EXPECT_DOUBLE_EQ(s.min_clearance_m, -0.1);

@@ -1,0 +1,65 @@
+#include "server/core/guidance/shield.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace conav::guidance {
+namespace {
+
+/// A command the shield moved by less than this is the pilot's own (round-off).
+constexpr double kUnchanged = 1e-9;
+
+}  // namespace
+
+Shield::Shield(const GuidanceParams& params, std::size_t expected_obstacles)
+    : model_(params.cbf_model), cbf_(params.cbf, expected_obstacles) {}
+
+ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
+                            std::span<const MovingCircle> obstacles) {
+  const CbfParams& p = cbf_.params();
+  ShieldResult r;
+  r.min_barrier = std::numeric_limits<double>::infinity();
+  if (!pose.is_finite() || !std::isfinite(v) || !std::isfinite(w)) {
+    r.shielded = true;  // Nothing safe can come of it: stop.
+    return r;
+  }
+  const Eigen::Vector2d x = pose.position();
+  if (model_ == CbfModel::kLookahead) {
+    const Twist pilot{std::clamp(v, -p.max_speed_mps, p.max_speed_mps),
+                      std::clamp(w, -p.max_yaw_rate_radps, p.max_yaw_rate_radps)};
+    const Eigen::Vector2d u_ref =
+        lookahead_velocity(pilot.speed_mps, pilot.yaw_rate_radps, pose.theta, p.lookahead_m);
+    const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles);
+    r.min_barrier = c.min_barrier;
+    if (c.outcome == CbfOutcome::kSolved) r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
+    r.shielded = std::abs(r.twist.speed_mps - pilot.speed_mps) > kUnchanged ||
+                 std::abs(r.twist.yaw_rate_radps - pilot.yaw_rate_radps) > kUnchanged;
+    return r;
+  }
+  // The point model: a_i v >= b_i with a_i = 2 (x - o_i)^T e, b_i = 2 (x - o_i)^T v_i - q h_i.
+  const Eigen::Vector2d e = pose.heading();
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool feasible = true;
+  for (const MovingCircle& o : obstacles) {
+    const double h = cbf_.barrier(x, o);
+    r.min_barrier = std::min(r.min_barrier, h);
+    const Eigen::Vector2d d = 2.0 * (x - o.center);
+    const double a = d.dot(e);
+    const double b = (p.use_obstacle_velocity ? d.dot(o.velocity_mps) : 0.0) - p.q * h;
+    if (a > 1e-12) {
+      lo = std::max(lo, b / a);
+    } else if (a < -1e-12) {
+      hi = std::min(hi, b / a);
+    } else if (b > 0.0) {
+      feasible = false;  // Sideways to it and already inside: no speed helps.
+    }
+  }
+  r.twist = {0.0, w};
+  if (feasible && lo <= hi) r.twist.speed_mps = std::clamp(v, lo, hi);
+  r.shielded = std::abs(r.twist.speed_mps - v) > kUnchanged;
+  return r;
+}
+
+}  // namespace conav::guidance

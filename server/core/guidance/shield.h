@@ -1,0 +1,46 @@
+#pragma once
+
+#include <span>
+
+#include "server/core/geometry/pose2.h"
+#include "server/core/guidance/cbf_filter.h"
+#include "server/core/guidance/guidance_params.h"
+#include "server/core/guidance/lookahead.h"
+#include "server/core/guidance/obstacle.h"
+
+namespace conav::guidance {
+
+/// What the shield let through.
+struct ShieldResult {
+  Twist twist;            ///< The command that drives the robot.
+  bool shielded = false;  ///< It differs from the pilot's (beyond the robot's own limits).
+  double min_barrier = 0.0;
+};
+
+/// The safety shield (off by default: GuidanceParams::shield): the pilot's unicycle command is
+/// filtered by the guidance's CBF at the robot's latest pose before it becomes a drive command,
+/// so a pilot who ignores the force still cannot drive into what the CBF knows. The nominal
+/// is the pilot's command, not u_clf: the shield changes the least it must.
+///  - kLookahead: the command, clamped to |v| <= max_speed, |omega| <= max_yaw_rate (what the
+///    base does anyway), is p's velocity R(theta) [v, l omega]; filter_lookahead() projects it
+///    onto the safe set and lookahead_twist() maps the answer back, so turning is shielded too.
+///  - kPoint: h of eq. (7) at the centre changes only with v (h' = 2 (x - o)^T e(theta) v), so
+///    each obstacle bounds v from one side; v is clamped into the bounds and omega passes.
+/// When no command satisfies every constraint the robot stops (which keeps every static
+/// obstacle's h where it is). Allocates only when the obstacle list outgrows its buffers.
+class Shield {
+ public:
+  /// @throws std::invalid_argument for invalid params.
+  explicit Shield(const GuidanceParams& params, std::size_t expected_obstacles = 64);
+
+  ShieldResult filter(const geometry::Pose2& pose, double speed_mps, double yaw_rate_radps,
+                      std::span<const MovingCircle> obstacles);
+  /// Sizes the buffers so that filter() allocates nothing for up to `obstacles` obstacles.
+  void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }
+
+ private:
+  CbfModel model_;
+  CbfFilter cbf_;
+};
+
+}  // namespace conav::guidance
