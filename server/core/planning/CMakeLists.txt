@@ -10,6 +10,7 @@ add_library(conav_planning
   plan_tree.cc
   planned_tree.cc
   planner_params.cc
+  position_grid.cc
   steering_law.cc
   tree.cc
 )

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include "server/core/common/check.h"
@@ -20,8 +20,9 @@ using geometry::Pose2;
 
 namespace {
 
-/// Pseudo-id standing for the pose being queried, so neighbour queries need no tree node.
-constexpr NodeId kQueryId = kNoNode - 1;
+/// The neighbour grid's cell (m): about a third of the rewiring radius of a 2,000-node tree
+/// in the study's room, so a query scans a few dozen cells.
+constexpr double kGridCellM = 0.5;
 
 /// Writes a pose into an SE(2) state.
 void set_state(ob::State* state, const Pose2& p) {
@@ -52,7 +53,7 @@ BackwardRrtStar::~BackwardRrtStar() = default;
 void BackwardRrtStar::clear() {
   ob::Planner::clear();
   tree_.reset();
-  nn_.reset();
+  grid_.reset();
   start_node_ = kNoNode;
   iterations_ = 0;
 }
@@ -61,16 +62,6 @@ std::unique_ptr<Tree> BackwardRrtStar::release_tree() {
   auto tree = std::move(tree_);
   clear();
   return tree;
-}
-
-double BackwardRrtStar::pos_distance(NodeId a, NodeId b) const {
-  const Pose2& pa = a == kQueryId ? query_ : tree_->node(a).pose;
-  const Pose2& pb = b == kQueryId ? query_ : tree_->node(b).pose;
-  // Only the nearest-neighbour structure uses this, to find candidates whose Park-Kuipers
-  // distance then decides; sqrt of the sum is several times cheaper than std::hypot (which
-  // guards against overflow no map coordinate can reach).
-  const double dx = pa.x - pb.x, dy = pa.y - pb.y;
-  return std::sqrt(dx * dx + dy * dy);
 }
 
 Pose2 BackwardRrtStar::sample(const Pose2& start) {
@@ -84,11 +75,10 @@ Pose2 BackwardRrtStar::sample(const Pose2& start) {
 }
 
 NodeId BackwardRrtStar::nearest(const Pose2& q) {
-  query_ = q;
-  nn_->nearestK(kQueryId, params_.nearest_candidates, near_);
+  grid_->nearest_k(q.x, q.y, params_.nearest_candidates, near_);
   NodeId best = kNoNode;
   double best_dist = 0.0;
-  for (NodeId id : near_) {
+  for (const auto& [r, id] : near_) {
     const double d = park_kuipers_distance(q, tree_->node(id).pose, params_.steering.metric);
     if (best == kNoNode || d < best_dist || (d == best_dist && id < best)) {
       best = id;
@@ -116,24 +106,48 @@ std::vector<Pose2> BackwardRrtStar::stored_edge() const {
 
 NodeId BackwardRrtStar::connect(const Pose2& q, NodeId fallback) {
   const double radius = neighbourhood_radius();
-  query_ = q;
-  nn_->nearestR(kQueryId, radius, near_);
-  if (std::find(near_.begin(), near_.end(), fallback) == near_.end()) near_.push_back(fallback);
-  candidates_.clear();
-  for (NodeId id : near_) {
-    const double d = park_kuipers_distance(q, tree_->node(id).pose, params_.steering.metric);
-    if (d > 0.0 && (d <= radius || id == fallback)) {
-      candidates_.push_back(Candidate{id, d, tree_->node(id).cost + d});
-    }
+  grid_->nearest_r(q.x, q.y, radius, near_);
+  fallback_appended_ =
+      std::none_of(near_.begin(), near_.end(), [&](const auto& n) { return n.second == fallback; });
+  if (fallback_appended_) {
+    const Pose2& f = tree_->node(fallback).pose;
+    near_.emplace_back(std::hypot(q.x - f.x, q.y - f.y), fallback);
   }
-  // Cheapest first; ties by id so the result does not depend on the GNAT's order.
-  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
-    return a.total != b.total ? a.total < b.total : a.id < b.id;
-  });
-  for (const Candidate& c : candidates_) {
+  // The parent is the first collision-free neighbour in (cost + Dist, id) order. Dist >= r, so
+  // cost + r bounds each neighbour's total from below: the metric is computed, in that order,
+  // only for neighbours whose bound could still beat the best total known, which is the same
+  // order as computing it for all and sorting (kSlack covers the last bits in which r and the
+  // metric's own distance may differ, so no neighbour that could tie is left out).
+  constexpr double kSlack = 1e-9;
+  bounds_.clear();
+  for (const auto& [r, id] : near_) bounds_.push_back(Bound{tree_->node(id).cost + r, id});
+  // A heap, not a sort: only the first few bounds are ever looked at.
+  const auto bound_after = [](const Bound& a, const Bound& b) { return a.total > b.total; };
+  std::make_heap(bounds_.begin(), bounds_.end(), bound_after);
+  // candidates_ is a min-heap on (total, id).
+  const auto after = [](const Candidate& a, const Candidate& b) {
+    return a.total != b.total ? a.total > b.total : a.id > b.id;
+  };
+  candidates_.clear();
+  while (true) {
+    while (!bounds_.empty() &&
+           (candidates_.empty() || bounds_.front().total - kSlack <= candidates_.front().total)) {
+      std::pop_heap(bounds_.begin(), bounds_.end(), bound_after);
+      const NodeId id = bounds_.back().id;
+      bounds_.pop_back();
+      const double d = park_kuipers_distance(q, tree_->node(id).pose, params_.steering.metric);
+      if (d > 0.0 && (d <= radius || id == fallback)) {
+        candidates_.push_back(Candidate{id, d, tree_->node(id).cost + d});
+        std::push_heap(candidates_.begin(), candidates_.end(), after);
+      }
+    }
+    if (candidates_.empty()) break;
+    std::pop_heap(candidates_.begin(), candidates_.end(), after);
+    const Candidate c = candidates_.back();
+    candidates_.pop_back();
     if (steer_free(q, tree_->node(c.id).pose)) {
       const NodeId id = tree_->add(q, c.id, c.dist, stored_edge());
-      nn_->add(id);
+      grid_->add(id, q.x, q.y);
       return id;
     }
   }
@@ -145,8 +159,22 @@ void BackwardRrtStar::rewire(NodeId added) {
   const double radius = neighbourhood_radius();
   const Pose2 pose = tree_->node(added).pose;
   const NodeId parent = tree_->node(added).parent;
-  for (NodeId m : near_) {
+  const double added_cost = tree_->node(added).cost;
+  // Dist >= r, so a node that r already cannot make cheaper is skipped without the metric (the
+  // margin covers the last bits in which r and the metric's own distance may differ: the exact
+  // test below would skip it too). Reparenting only lowers costs, so a node skipped now would
+  // be skipped at its turn as well: only the others need the order the test has always run
+  // in, ascending distance with the fallback (when connect() added it) last.
+  rewire_order_.clear();
+  const std::size_t grid_part = near_.size() - (fallback_appended_ ? 1 : 0);
+  for (std::size_t i = 0; i < near_.size(); ++i) {
+    const auto [r, m] = near_[i];
     if (m == parent || m == tree_->root() || m == added) continue;
+    if (added_cost + r - 1e-12 >= tree_->node(m).cost - 1e-9) continue;
+    rewire_order_.push_back({i < grid_part ? r : std::numeric_limits<double>::infinity(), m});
+  }
+  std::sort(rewire_order_.begin(), rewire_order_.end());
+  for (const auto& [r, m] : rewire_order_) {
     const TreeNode& node = tree_->node(m);
     const double d = park_kuipers_distance(node.pose, pose, params_.steering.metric);
     if (d <= 0.0 || d > radius) continue;
@@ -178,9 +206,8 @@ ob::PlannerStatus BackwardRrtStar::solve(const ob::PlannerTerminationCondition& 
   if (!checker_->is_free(goal_pose.position())) return ob::PlannerStatus::INVALID_GOAL;
 
   tree_ = std::make_unique<Tree>(goal_pose);
-  nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<NodeId>>();
-  nn_->setDistanceFunction([this](const NodeId& a, const NodeId& b) { return pos_distance(a, b); });
-  nn_->add(tree_->root());
+  grid_.emplace(checker_->map().bounds, kGridCellM);
+  grid_->add(tree_->root(), goal_pose.x, goal_pose.y);
   rng_.setLocalSeed(params_.seed);
   start_node_ = start == goal_pose ? tree_->root() : kNoNode;
   iterations_ = 0;

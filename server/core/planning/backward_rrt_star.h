@@ -1,14 +1,15 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <ompl/base/Planner.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include "server/core/planning/collision_checker.h"
 #include "server/core/planning/planner_params.h"
+#include "server/core/planning/position_grid.h"
 #include "server/core/planning/steering_law.h"
 #include "server/core/planning/tree.h"
 
@@ -28,9 +29,9 @@ namespace conav::planning {
 ///    sample by position (not over the whole tree: a positional query, then the metric);
 ///  * choose parent: argmin cost(n) + Dist(new -> n) over the near set, first collision-free;
 ///  * rewire: node m takes `new` as parent when cost(new) + Dist(m -> new) < cost(m).
-/// Neighbour queries go to a GNAT over positions: Dist >= r (the positional distance), so a
-/// Euclidean ball of radius R holds every node within metric radius R, which are then
-/// filtered exactly.
+/// Neighbour queries go to a grid over positions (PositionGrid): Dist >= r (the positional
+/// distance), so a Euclidean ball of radius R holds every node within metric radius R, which
+/// are then filtered exactly.
 ///
 /// Growth stops once x(t0) is a node and the tree has max_nodes nodes, or when the
 /// termination condition fires. The same map, parameters and seed give the same tree.
@@ -62,6 +63,11 @@ class BackwardRrtStar : public ompl::base::Planner {
     double total;  ///< cost(id) + dist, for choosing a parent.
   };
 
+  struct Bound {
+    double total;  ///< cost(id) + r: no more than cost(id) + Dist.
+    NodeId id;
+  };
+
   geometry::Pose2 sample(const geometry::Pose2& start);
   NodeId nearest(const geometry::Pose2& q);
   double neighbourhood_radius() const;
@@ -73,20 +79,21 @@ class BackwardRrtStar : public ompl::base::Planner {
   /// Steers into trajectory_; true when the law arrives and every point is free.
   bool steer_free(const geometry::Pose2& from, const geometry::Pose2& to);
   std::vector<geometry::Pose2> stored_edge() const;
-  double pos_distance(NodeId a, NodeId b) const;
 
   std::shared_ptr<const CollisionChecker> checker_;
   PlannerParams params_;
   SteeringLaw law_;
   ompl::RNG rng_;
   std::unique_ptr<Tree> tree_;
-  std::shared_ptr<ompl::NearestNeighbors<NodeId>> nn_;
-  geometry::Pose2 query_;  ///< The pose the pseudo-id kQueryId stands for in nn_ queries.
+  std::optional<PositionGrid> grid_;
   NodeId start_node_ = kNoNode;
   std::size_t iterations_ = 0;
   // Scratch kept between iterations so the loop does not allocate once warmed up.
-  std::vector<NodeId> near_;
+  std::vector<PositionGrid::Neighbour> near_;  ///< (positional distance, node).
   std::vector<Candidate> candidates_;
+  std::vector<Bound> bounds_;
+  std::vector<PositionGrid::Neighbour> rewire_order_;
+  bool fallback_appended_ = false;  ///< near_'s last entry is connect()'s fallback, not the grid's.
   std::vector<geometry::Pose2> trajectory_;
 };
 

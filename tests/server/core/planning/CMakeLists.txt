@@ -6,6 +6,7 @@ conav_add_test(conav_planning_test
     egopolar_test.cc
     entry_node_test.cc
     plan_tree_test.cc
+    position_grid_test.cc
     planned_tree_test.cc
     planner_params_test.cc
     steering_law_test.cc
