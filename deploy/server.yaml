@@ -79,6 +79,7 @@ guidance:
   k_omega: 1
   turn_toward_safe_velocity: false  # true: F_omega toward u_cbf (forward-only stations).
   max_force_n: 25                # Replies carry at most this force (N); the study never bounds it.
-  cbf_lookahead_m: 0.2      # l, for sessions that ask for the look-ahead CBF (cbf_model).
+  cbf_lookahead_m: 0.1      # l, for sessions that ask for the look-ahead CBF (cbf_model).
   max_yaw_rate_radps: 2     # The look-ahead CBF's turn-rate limit: the robot's.
+  braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # true: every session's pilot commands pass the CBF (a shield).

@@ -67,8 +67,9 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   k_omega: 1
   turn_toward_safe_velocity: false  # The seed's F_omega; true turns toward u_cbf instead.
   max_force_n: 25                # Replies carry at most this force (N); the study never bounds it.
-  cbf_lookahead_m: 0.2      # l: the look-ahead CBF's point, ahead of the axle (--cbf-model lookahead).
+  cbf_lookahead_m: 0.1      # l: the look-ahead CBF's point, ahead of the axle (--cbf-model lookahead).
   max_yaw_rate_radps: 2     # The look-ahead CBF's turn-rate limit (keep it the robot's).
+  braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # The safety shield (--shield): the CBF filters the pilot's command.
 
 robot:                      # The unicycle of --robot unicycle (the point robot has no limits).

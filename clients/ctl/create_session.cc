@@ -14,6 +14,8 @@ struct Options {
   std::string scenario = "default", map_file, start, goal;
   std::uint32_t seed = 0, nodes = 0;
   bool forward_turn = false;
+  std::string cbf_model;  ///< Empty: the server's.
+  bool shield = false;
 };
 
 /// Uploads the map file; returns its id, and the file's start and goal where it has them.
@@ -50,6 +52,9 @@ int run(Ctl& ctl, const Options& o) {
   if (o.seed != 0) req.mutable_planner()->set_seed(o.seed);
   if (o.nodes != 0) req.mutable_planner()->set_max_nodes(o.nodes);
   if (o.forward_turn) req.mutable_guidance()->set_turn_toward_safe_velocity(true);
+  if (o.cbf_model == "point") req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_POINT);
+  if (o.cbf_model == "lookahead") req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_LOOKAHEAD);
+  if (o.shield) req.mutable_guidance()->set_shield(true);
   grpc::ClientContext ctx;
   ctl.server_call(ctx);
   v1::CreateSessionResponse resp;
@@ -77,6 +82,12 @@ Command add_create_session(CLI::App& app) {
   c->add_option("--nodes", o->nodes, "Tree size");
   c->add_flag("--turn-toward-safe-velocity", o->forward_turn,
               "Haptic turn cue toward u_cbf (for forward-only stations)");
+  c->add_option("--cbf-model", o->cbf_model,
+                "point (the seed's) or lookahead (a unicycle's look-ahead point); default: the "
+                "server's")
+      ->check(CLI::IsMember({"point", "lookahead"}));
+  c->add_flag("--shield", o->shield,
+              "The safety shield: the pilot's commands pass the CBF before they drive the robot");
   return {c, [o](Ctl& ctl) { return run(ctl, *o); }};
 }
 

@@ -50,6 +50,16 @@ std::string trial_svg(const sim::TrialEnvironment& env, const sim::TrialResult& 
   std::vector<geometry::Pose2> robot;
   for (const Eigen::Vector2d& p : trial.trace.robot) robot.push_back({p.x(), p.y(), 0.0});
   svg.polyline(robot, R"(stroke="#2ca02c" stroke-width="2.5")");
+  // The unicycle's heading every second, and where the shield changed the pilot's command.
+  const bool unicycle = params.robot.kind == sim::RobotKind::kUnicycle;
+  for (std::size_t i = 0; unicycle && i < trial.trace.headings.size() && i < trial.trace.robot.size();
+       i += 20) {
+    const Eigen::Vector2d& p = trial.trace.robot[i];
+    const double th = trial.trace.headings[i];
+    svg.line(p, p + 0.3 * Eigen::Vector2d(std::cos(th), std::sin(th)),
+             R"(stroke="#2ca02c" stroke-width="1.5")");
+  }
+  for (const Eigen::Vector2d& p : trial.trace.shielded) svg.dot(p, 2.5, "#e377c2");
   // Force arrows, scaled so the largest is 0.8 m long.
   double peak = 0.0;
   for (const auto& f : trial.trace.forces) peak = std::max(peak, f.force_n.norm());
@@ -70,6 +80,7 @@ std::string trial_svg(const sim::TrialEnvironment& env, const sim::TrialResult& 
                              : "timed out")
           << " at t = " << m.time_s << " s; min clearance " << m.min_clearance_m << " m; "
           << m.path_switches << " new path(s)";
+  if (m.shielded_steps) caption << "; shield changed " << *m.shielded_steps << " commands";
   svg.text({map.bounds.x_min + 0.1, map.bounds.y_max - 0.3}, caption.str(),
            R"(font-family="sans-serif" font-size="14" fill="black")");
   return svg.str();

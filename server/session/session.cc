@@ -129,7 +129,9 @@ PilotResult Session::guide(const PilotInput& in) {
   }
   std::optional<geometry::Pose2> measured;  // Line 2 is the robot's, not the prediction's.
   if (r.predicted_s > 0.0) measured = robot_pose_;
-  r.out = guidance_->step({pose.position(), pose.theta, u_ref}, cbf_obstacles_, measured);
+  r.out = guidance_->step(
+      {pose.position(), pose.theta, u_ref, robot_speed_mps_, robot_yaw_rate_radps_},
+      cbf_obstacles_, measured);
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
   r.output_invalid = bound.invalid;
@@ -180,7 +182,8 @@ DriveResult Session::drive(const RobotInput& in) {
   if (shield_) {
     // The same CBF, at the pose just received: what the robot will act on.
     const guidance::ShieldResult s =
-        shield_->filter(in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_);
+        shield_->filter(in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_,
+                        {in.speed_mps, in.yaw_rate_radps});
     d.shielded = s.shielded;
     if (s.shielded) {
       d.speed_mps = s.twist.speed_mps;

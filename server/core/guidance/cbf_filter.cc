@@ -19,6 +19,8 @@ void validate(const CbfParams& p) {
                      "cbf: speed_polygon_sides must be in [4, 64], got " << p.speed_polygon_sides);
   CONAV_THROW_UNLESS(std::isfinite(p.lookahead_m) && p.lookahead_m > 0.0 && p.lookahead_m <= 2.0,
                      "cbf: lookahead_m must be in (0, 2], got " << p.lookahead_m);
+  CONAV_THROW_UNLESS(std::isfinite(p.braking_decel_mps2) && p.braking_decel_mps2 >= 0.0,
+                     "cbf: braking_decel_mps2 must be >= 0, got " << p.braking_decel_mps2);
   CONAV_THROW_UNLESS(std::isfinite(p.max_yaw_rate_radps) && p.max_yaw_rate_radps > 0.0 &&
                          p.max_yaw_rate_radps <= 20.0,
                      "cbf: max_yaw_rate_radps must be in (0, 20], got " << p.max_yaw_rate_radps);
@@ -63,15 +65,24 @@ CbfResult CbfFilter::filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_n
   return result;
 }
 
-double CbfFilter::lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o) const {
-  const double rho_l =
-      std::sqrt(o.radius_m * o.radius_m + params_.d_safe_m2) + params_.lookahead_m;
-  return (p - o.center).squaredNorm() - rho_l * rho_l;
+double CbfFilter::lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o,
+                                    const Eigen::Vector2d& p_velocity) const {
+  double rho_l = std::sqrt(o.radius_m * o.radius_m + params_.d_safe_m2) + params_.lookahead_m;
+  const Eigen::Vector2d d = p - o.center;
+  const double distance = d.norm();
+  if (params_.braking_decel_mps2 > 0.0 && distance > 0.0) {
+    // The closing speed counts the obstacle's own motion: a unicycle cannot step aside, so
+    // it must start to keep away from what comes at it as early as from what it drives at.
+    const double closing = std::max(0.0, -d.dot(p_velocity - o.velocity_mps) / distance);
+    rho_l += closing * closing / (2.0 * params_.braking_decel_mps2);
+  }
+  return d.squaredNorm() - rho_l * rho_l;
 }
 
 CbfResult CbfFilter::filter_lookahead(const Eigen::Vector2d& position_m, double heading_rad,
                                       const Eigen::Vector2d& u_nominal,
-                                      std::span<const MovingCircle> obstacles) {
+                                      std::span<const MovingCircle> obstacles,
+                                      const Eigen::Vector2d& p_velocity) {
   CbfResult result;
   result.min_barrier = std::numeric_limits<double>::infinity();
   constraints_.clear();
@@ -79,7 +90,7 @@ CbfResult CbfFilter::filter_lookahead(const Eigen::Vector2d& position_m, double 
   const Eigen::Vector2d left(-e.y(), e.x());
   const Eigen::Vector2d p = position_m + params_.lookahead_m * e;
   for (const MovingCircle& o : obstacles) {
-    const double h = lookahead_barrier(p, o);
+    const double h = lookahead_barrier(p, o, p_velocity);
     result.min_barrier = std::min(result.min_barrier, h);
     const Eigen::Vector2d a = 2.0 * (p - o.center);
     const double b = (params_.use_obstacle_velocity ? a.dot(o.velocity_mps) : 0.0) - params_.q * h;

@@ -28,8 +28,13 @@ struct CbfParams {
   /// The look-ahead model only (CbfModel::kLookahead): the distance l of the controlled point
   /// p = x + l [cos theta, sin theta] ahead of the axle (m), and the unicycle's turn-rate
   /// limit, which with max_speed_mps makes its input set: |v| <= max_speed, |omega| <= this.
-  double lookahead_m = 0.2;
+  double lookahead_m = 0.1;
   double max_yaw_rate_radps = 2.0;
+  /// The look-ahead model only: the deceleration (m/s^2) the loop can count on when it must
+  /// stop (the robot's, and the pilot's hand answering the force); each obstacle's zero level
+  /// grows by the braking distance s^2 / (2 a) of the speed s at which p and the obstacle are
+  /// closing now (README, "Braking margin"). 0: none, a velocity-level barrier only.
+  double braking_decel_mps2 = 0.5;
 };
 
 /// @throws std::invalid_argument when a value is outside its documented range.
@@ -83,7 +88,8 @@ class CbfFilter {
   /// unicycle"): h_p = |p - o|^2 - (rho + l)^2 with rho = sqrt(r^2 + d_safe), eq. (7)'s zero
   /// level. h_p >= 0 keeps the robot's centre x = p - l e(theta) at least rho from o, the point
   /// model's guarantee; with l = 0 it is eq. (7) itself.
-  double lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o) const;
+  double lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o,
+                           const Eigen::Vector2d& p_velocity = Eigen::Vector2d::Zero()) const;
 
   /// The CBF-QP for a unicycle at `pose` through its look-ahead point p, which is fully
   /// actuated: p' = R(theta) [v, l omega]. Solves
@@ -91,9 +97,12 @@ class CbfFilter {
   /// where U_p is the unicycle's box |v| <= max_speed, |omega| <= max_yaw_rate seen at p (four
   /// half-planes along and across the heading). u is p's velocity; lookahead_twist() maps it
   /// to (v, omega) exactly. Same fallbacks and contract as filter(), for h_p.
+  /// `p_velocity` is p's velocity now (the robot's measured twist through lookahead_velocity),
+  /// for the braking margin.
   CbfResult filter_lookahead(const Eigen::Vector2d& position_m, double heading_rad,
                              const Eigen::Vector2d& u_nominal,
-                             std::span<const MovingCircle> obstacles);
+                             std::span<const MovingCircle> obstacles,
+                             const Eigen::Vector2d& p_velocity = Eigen::Vector2d::Zero());
 
  private:
   /// Solves over constraints_ (the first `num_obstacles` are obstacles) with the fallbacks.

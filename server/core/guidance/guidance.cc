@@ -40,6 +40,7 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   out.min_barrier_m2 = std::numeric_limits<double>::infinity();
   out.setpoint.no_force = true;  // Until line 8 is reached.
   bool finite = in.position_m.allFinite() && std::isfinite(in.heading_rad) &&
+                std::isfinite(in.speed_mps) && std::isfinite(in.yaw_rate_radps) &&
                 in.u_ref_mps.allFinite() &&
                 (!measured_pose || measured_pose->is_finite());
   for (const MovingCircle& o : obstacles) {
@@ -55,6 +56,10 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
       lookahead ? lookahead_point(in.position_m, in.heading_rad, params_.cbf.lookahead_m)
                 : in.position_m;
   out.control_point_m = x;
+  const Eigen::Vector2d p_velocity =
+      lookahead ? lookahead_velocity(in.speed_mps, in.yaw_rate_radps, in.heading_rad,
+                                     params_.cbf.lookahead_m)
+                : Eigen::Vector2d::Zero();
   const Eigen::Vector2d measured =
       !measured_pose ? x
       : lookahead    ? lookahead_point(measured_pose->position(), measured_pose->theta,
@@ -83,12 +88,14 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   if (params_.mode == GuidanceMode::kClfOnly) {
     out.u_cbf_mps = out.u_clf_mps;
     for (const MovingCircle& o : obstacles) {
-      out.min_barrier_m2 = std::min(
-          out.min_barrier_m2, lookahead ? cbf_.lookahead_barrier(x, o) : cbf_.barrier(x, o));
+      out.min_barrier_m2 = std::min(out.min_barrier_m2, lookahead
+                                                            ? cbf_.lookahead_barrier(x, o, p_velocity)
+                                                            : cbf_.barrier(x, o));
     }
   } else {
     const CbfResult c =
-        lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad, out.u_clf_mps, obstacles)
+        lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad, out.u_clf_mps, obstacles,
+                                          p_velocity)
                   : cbf_.filter(x, out.u_clf_mps, obstacles);
     out.u_cbf_mps = c.u;
     out.min_barrier_m2 = c.min_barrier;

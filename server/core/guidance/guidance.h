@@ -26,6 +26,9 @@ struct GuidanceInput {
   /// unicycle's (v, omega) enters through command_velocity() (v e(theta) for the point model,
   /// R(theta) [v, l omega] for the look-ahead point).
   Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
+  /// The robot's measured twist, for the look-ahead model's braking margin (0: at rest).
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
 };
 
 /// Everything one step of Algorithm 1 found.

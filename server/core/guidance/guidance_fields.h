@@ -25,6 +25,7 @@ void visit_guidance_params(P& p, F&& f) {
   f("max_force_n", p.max_force_n);
   f("cbf_lookahead_m", p.cbf.lookahead_m);
   f("max_yaw_rate_radps", p.cbf.max_yaw_rate_radps);
+  f("braking_decel_mps2", p.cbf.braking_decel_mps2);
   f("shield", p.shield);
 }
 

@@ -16,7 +16,7 @@ Shield::Shield(const GuidanceParams& params, std::size_t expected_obstacles)
     : model_(params.cbf_model), cbf_(params.cbf, expected_obstacles) {}
 
 ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
-                            std::span<const MovingCircle> obstacles) {
+                            std::span<const MovingCircle> obstacles, const Twist& now) {
   const CbfParams& p = cbf_.params();
   ShieldResult r;
   r.min_barrier = std::numeric_limits<double>::infinity();
@@ -30,9 +30,18 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
                       std::clamp(w, -p.max_yaw_rate_radps, p.max_yaw_rate_radps)};
     const Eigen::Vector2d u_ref =
         lookahead_velocity(pilot.speed_mps, pilot.yaw_rate_radps, pose.theta, p.lookahead_m);
-    const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles);
+    const Eigen::Vector2d p_velocity =
+        std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps)
+            ? lookahead_velocity(now.speed_mps, now.yaw_rate_radps, pose.theta, p.lookahead_m)
+            : Eigen::Vector2d::Zero();
+    const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles, p_velocity);
     r.min_barrier = c.min_barrier;
-    if (c.outcome == CbfOutcome::kSolved) r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
+    if (c.outcome != CbfOutcome::kStopped) r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
+    // Safe only beyond the robot's limits (an obstacle closing in faster than it can give
+    // way): as much of that escape as the robot can do, rather than standing in the way.
+    r.twist.speed_mps = std::clamp(r.twist.speed_mps, -p.max_speed_mps, p.max_speed_mps);
+    r.twist.yaw_rate_radps =
+        std::clamp(r.twist.yaw_rate_radps, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);
     r.shielded = std::abs(r.twist.speed_mps - pilot.speed_mps) > kUnchanged ||
                  std::abs(r.twist.yaw_rate_radps - pilot.yaw_rate_radps) > kUnchanged;
     return r;

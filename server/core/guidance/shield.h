@@ -26,15 +26,18 @@ struct ShieldResult {
 ///    onto the safe set and lookahead_twist() maps the answer back, so turning is shielded too.
 ///  - kPoint: h of eq. (7) at the centre changes only with v (h' = 2 (x - o)^T e(theta) v), so
 ///    each obstacle bounds v from one side; v is clamped into the bounds and omega passes.
-/// When no command satisfies every constraint the robot stops (which keeps every static
-/// obstacle's h where it is). Allocates only when the obstacle list outgrows its buffers.
+/// When no command within the robot's limits satisfies every constraint (an obstacle closing
+/// in faster than the robot can give way), the look-ahead shield does as much of the escape
+/// as the limits allow; when none satisfies them at all, and for the point model, the robot
+/// stops (which keeps every static obstacle's h where it is). Allocates only when the obstacle list outgrows its buffers.
 class Shield {
  public:
   /// @throws std::invalid_argument for invalid params.
   explicit Shield(const GuidanceParams& params, std::size_t expected_obstacles = 64);
 
+  /// `now` is the robot's measured twist (the look-ahead model's braking margin).
   ShieldResult filter(const geometry::Pose2& pose, double speed_mps, double yaw_rate_radps,
-                      std::span<const MovingCircle> obstacles);
+                      std::span<const MovingCircle> obstacles, const Twist& now = {});
   /// Sizes the buffers so that filter() allocates nothing for up to `obstacles` obstacles.
   void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }
 

@@ -41,14 +41,17 @@ TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMo
     const Eigen::Vector2d u_ref =
         guidance::command_velocity(model, cmd.speed_mps, cmd.yaw_rate_radps);
     const guidance::GuidanceOutput out =
-        guide.step({state.pose.position(), state.pose.theta, u_ref}, rec.known);
+        guide.step({state.pose.position(), state.pose.theta, u_ref, state.speed_mps,
+                    state.yaw_rate_radps},
+                   rec.known);
     if (rec.on_step(k, t, out, state.pose.position(), state.pose.theta)) break;
 
     // The command that drives the robot: the pilot's, or what the shield lets through.
     guidance::Twist drive{cmd.speed_mps, cmd.yaw_rate_radps};
     if (shield) {
       const guidance::ShieldResult s =
-          shield->filter(state.pose, cmd.speed_mps, cmd.yaw_rate_radps, rec.known);
+          shield->filter(state.pose, cmd.speed_mps, cmd.yaw_rate_radps, rec.known,
+                         {state.speed_mps, state.yaw_rate_radps});
       drive = s.twist;
       if (s.shielded) rec.on_shielded(k, state.pose.position());
     }

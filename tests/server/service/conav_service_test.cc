@@ -2,6 +2,7 @@
 #include "server/service/conav_service.h"
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <thread>
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "proto/convert/stream_wire.h"
+#include "server/core/geometry/scenario.h"
 #include "server/core/planning/plan_tree.h"
 
 namespace conav::service {
@@ -815,7 +817,8 @@ TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
   // no delay (the same u_ref the server saw) it must be the server's F, on both turn cues,
   // along a drive with the robot moving and the path changing.
   const auto expect_local_force_is_the_servers = [&](const v1::CreateSessionResponse& s,
-                                                     bool toward_safe_velocity) {
+                                                     bool toward_safe_velocity,
+                                                     bool lookahead = false) {
     wait_ready(s.session_id());
     grpc::ClientContext pctx, rctx;
     authorize(&pctx, s);
@@ -840,10 +843,11 @@ TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
       ASSERT_TRUE(pilot->Read(&r));
       ASSERT_FALSE(r.planning());
       EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
+      EXPECT_EQ(r.cbf_model(), lookahead ? v1::CBF_MODEL_LOOKAHEAD : v1::CBF_MODEL_POINT);
       EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
       const guidance::ForceSetpoint sp = convert::setpoint(r);
       const guidance::SetpointForce f =
-          guidance::force_at(sp, guidance::unicycle_u_ref(speed, sp.heading_rad));
+          guidance::force_at(sp, guidance::command_velocity(sp, speed, yaw));
       EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
       EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
       EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
@@ -868,6 +872,56 @@ TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
                req.mutable_guidance()->set_turn_toward_safe_velocity(true);
              }),
       true);
+  // The look-ahead model: u_ref = R(theta) [v, l omega], and its own split of the force.
+  expect_local_force_is_the_servers(
+      create(5.0, 800, nullptr, "",
+             [](v1::CreateSessionRequest& req) {
+               req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_LOOKAHEAD);
+             }),
+      false, true);
+}
+
+TEST_F(ServiceTest, WithTheShieldTheRobotIsToldTheFilteredCommandAndThatItWasFiltered) {
+  const auto s = create(5.0, 800, nullptr, "", [](v1::CreateSessionRequest& req) {
+    req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_LOOKAHEAD);
+    req.mutable_guidance()->set_shield(true);
+  });
+  wait_ready(s.session_id());
+  grpc::ClientContext pctx, rctx;
+  authorize(&pctx, s);
+  authorize(&rctx, s);
+  auto pilot = stub_->Pilot(&pctx);
+  auto robot = stub_->Robot(&rctx);
+  v1::GuidanceReply reply;
+  ASSERT_TRUE(pilot->Write(unicycle_command(1, 1.0, 0.0, 0.0)));  // Full speed ahead.
+  ASSERT_TRUE(pilot->Read(&reply));
+  EXPECT_EQ(reply.cbf_model(), v1::CBF_MODEL_LOOKAHEAD);
+  EXPECT_NE(reply.force_n().x(), 0.0) << "the pilot still gets the force";
+  // Facing the first obstacle of the map, 5 cm outside its CBF ring: slowed; facing away: not.
+  const geometry::Circle o = geometry::builtin_scenario("default").map.obstacles.front();
+  const double rho = std::sqrt(o.radius_m * o.radius_m + guidance::GuidanceParams{}.cbf.d_safe_m2);
+  for (const double theta : {0.0, M_PI}) {
+    v1::RobotState state;
+    state.set_seq(theta == 0.0 ? 1 : 2);
+    state.mutable_pose()->set_x_m(o.center.x() - rho - 0.05);
+    state.mutable_pose()->set_y_m(o.center.y());
+    state.mutable_pose()->set_theta_rad(theta);
+    v1::DriveCommand drive;
+    ASSERT_TRUE(robot->Write(state));
+    ASSERT_TRUE(robot->Read(&drive));
+    ASSERT_FALSE(drive.pilot_stale());
+    if (theta == 0.0) {
+      EXPECT_TRUE(drive.shielded());
+      EXPECT_LT(drive.speed_mps(), 0.5);
+    } else {
+      EXPECT_FALSE(drive.shielded());
+      EXPECT_DOUBLE_EQ(drive.speed_mps(), 1.0);
+    }
+  }
+  pilot->WritesDone();
+  pilot->Finish();
+  robot->WritesDone();
+  robot->Finish();
 }
 
 TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {

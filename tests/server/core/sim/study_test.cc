@@ -81,6 +81,39 @@ TEST_F(StudyTest, DisagreeingPilotsMostlyArriveOnNewPaths) {
   }
 }
 
+// The unicycle driven through the stylus (the loop the hardware runs), in small; the README
+// has the 1,000-trial table. The point model's barrier cannot turn a unicycle; the
+// look-ahead point's can.
+TEST_F(StudyTest, TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot) {
+  params.robot.kind = RobotKind::kUnicycle;
+  params.guidance.cbf_model = guidance::CbfModel::kPoint;
+  const StudyResult point = run(GuidanceMode::kClfCbf, 24, 2, 2024);
+  params.guidance.cbf_model = guidance::CbfModel::kLookahead;
+  const StudyResult lookahead = run(GuidanceMode::kClfCbf, 24, 2, 2024);
+  EXPECT_GT(point.summary.collisions, 3u);  // 47 % over 1,000 trials when measured.
+  EXPECT_EQ(lookahead.summary.collisions, 0u);
+  EXPECT_GE(lookahead.summary.reached_goal, 23u);
+  EXPECT_GT(lookahead.summary.min_clearance_m, 0.0);
+}
+
+TEST_F(StudyTest, TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles) {
+  params.robot.kind = RobotKind::kUnicycle;
+  params.guidance.cbf_model = guidance::CbfModel::kLookahead;
+  const StudyResult off = run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom,
+                              PilotKind::kAdversarial);
+  params.guidance.shield = true;
+  const StudyResult on = run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom,
+                             PilotKind::kAdversarial);
+  EXPECT_EQ(off.summary.collisions, 16u) << "it really drives at them";
+  EXPECT_EQ(off.summary.shielded_steps, 0u);
+  EXPECT_EQ(on.summary.collisions, 0u);  // 1 % over 1,000 trials, at the moving obstacle.
+  EXPECT_GT(on.summary.shielded_steps, 1000u);
+  for (const TrialResult& t : on.trials) {
+    ASSERT_TRUE(t.metrics.shielded_steps.has_value());
+    EXPECT_GT(*t.metrics.shielded_steps, 0u);
+  }
+}
+
 TEST_F(StudyTest, SummaryCountsEachOutcome) {
   std::vector<TrialResult> trials(3);
   trials[0].metrics = {.reached_goal = true,
