@@ -21,13 +21,21 @@ void PositionGrid::clear() {
   size_ = 0;
 }
 
-int PositionGrid::column(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - bounds_.x_min) / cell_m_)), 0, columns_ - 1);
+namespace {
+
+/// floor(offset / cell) clamped to [0, count - 1] before the cast (a far or non-finite
+/// coordinate must not overflow the int).
+int cell_index(double offset, double cell_m, int count) {
+  const double i = std::floor(offset / cell_m);
+  if (!(i > 0.0)) return 0;
+  return i >= count - 1 ? count - 1 : static_cast<int>(i);
 }
 
-int PositionGrid::row(double y) const {
-  return std::clamp(static_cast<int>(std::floor((y - bounds_.y_min) / cell_m_)), 0, rows_ - 1);
-}
+}  // namespace
+
+int PositionGrid::column(double x) const { return cell_index(x - bounds_.x_min, cell_m_, columns_); }
+
+int PositionGrid::row(double y) const { return cell_index(y - bounds_.y_min, cell_m_, rows_); }
 
 void PositionGrid::add(NodeId id, double x, double y) {
   if (positions_.size() <= id) positions_.resize(id + 1);

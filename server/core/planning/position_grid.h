@@ -21,7 +21,8 @@ class PositionGrid {
   /// A (distance, node) pair of a query's answer.
   using Neighbour = std::pair<double, NodeId>;
 
-  /// `cell_m` > 0; positions outside `bounds` go to the border cells (still found).
+  /// `cell_m` > 0; positions outside `bounds` go to the border cells (still found). Every
+  /// coordinate given must be finite.
   PositionGrid(const geometry::Bounds& bounds, double cell_m);
 
   void clear();

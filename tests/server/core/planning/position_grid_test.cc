@@ -56,6 +56,13 @@ TEST(PositionGridTest, AnswersAsTheBruteForceScanDoesInsideAndOutsideTheBounds) 
     }
   }
   EXPECT_EQ(grid.size(), 600u);
+  // Far and enormous queries stay defined (the cell index is clamped before the cast).
+  grid.nearest_r(5.0, 3.0, 1e300, out);
+  EXPECT_EQ(out.size(), 600u);
+  grid.nearest_r(1e300, -1e300, 1.0, out);
+  EXPECT_TRUE(out.empty());
+  grid.nearest_k(-1e300, 1.0, 3, out);
+  EXPECT_EQ(out.size(), 3u);
   grid.clear();
   grid.nearest_k(1.0, 1.0, 5, out);
   EXPECT_TRUE(out.empty());
