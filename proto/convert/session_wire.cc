@@ -78,6 +78,7 @@ void fill(const session::Snapshot& s, const std::vector<geometry::Pose2>& path,
   *out->mutable_u_ref_mps() = to_proto(s.u_ref_mps);
   *out->mutable_temp_goal_m() = to_proto(s.temp_goal_m);
   fill(s.obstacles, out->mutable_obstacles());
+  fill(s.sensed, out->mutable_sensed_obstacles());
   for (const session::SessionEvent& e : s.events) out->add_events(describe(e, s.info));
   for (const geometry::Pose2& p : path) *out->add_path() = to_proto(p);
 }

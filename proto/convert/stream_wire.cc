@@ -135,8 +135,8 @@ guidance::ForceSetpoint setpoint(const v1::GuidanceReply& r) {
   const bool lookahead_ok = r.cbf_model() != v1::CBF_MODEL_LOOKAHEAD ||
                             (std::isfinite(sp.lookahead_m) && sp.lookahead_m > 0.0);
   const bool finite = lookahead_ok && sp.u_target_mps.allFinite() &&
-                      std::isfinite(sp.heading_rad) &&
-                      std::isfinite(sp.k_f) && std::isfinite(sp.k_v) && std::isfinite(sp.k_omega) &&
+                      std::isfinite(sp.heading_rad) && std::isfinite(sp.k_f) &&
+                      std::isfinite(sp.k_v) && std::isfinite(sp.k_omega) &&
                       std::isfinite(sp.zero_command_mps);
   sp.no_force = r.no_force() || r.planning() || r.rejected() || r.at_goal() || r.output_invalid() ||
                 r.robot_lost() || !finite;

@@ -37,15 +37,15 @@ struct OverrideRange {
   bool min_included;  ///< [min, max] when true, (min, max] when false.
 };
 inline constexpr OverrideRange kOverrideRanges[] = {
-    {"max_nodes", 2, 1e6, true},      // And at most the server's max_tree_nodes.
-    {"seed", 0, 4294967295.0, true},  //
-    {"clearance_m", 0, 5, true},      // m
-    {"k_f", 0, 100, false},           // N per m/s
-    {"max_speed_mps", 0, 5, false},   // m/s
-    {"d_max_m", 0, 10, false},        // m
-    {"q", 0, 100, false},             // 1/s
-    {"d_safe_m2", 0, 25, true},       // m^2
-    {"cbf_lookahead_m", 0, 2, false},     // m
+    {"max_nodes", 2, 1e6, true},           // And at most the server's max_tree_nodes.
+    {"seed", 0, 4294967295.0, true},       //
+    {"clearance_m", 0, 5, true},           // m
+    {"k_f", 0, 100, false},                // N per m/s
+    {"max_speed_mps", 0, 5, false},        // m/s
+    {"d_max_m", 0, 10, false},             // m
+    {"q", 0, 100, false},                  // 1/s
+    {"d_safe_m2", 0, 25, true},            // m^2
+    {"cbf_lookahead_m", 0, 2, false},      // m
     {"max_yaw_rate_radps", 0, 20, false},  // rad/s
 };
 

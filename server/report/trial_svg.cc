@@ -52,8 +52,8 @@ std::string trial_svg(const sim::TrialEnvironment& env, const sim::TrialResult& 
   svg.polyline(robot, R"(stroke="#2ca02c" stroke-width="2.5")");
   // The unicycle's heading every second, and where the shield changed the pilot's command.
   const bool unicycle = params.robot.kind == sim::RobotKind::kUnicycle;
-  for (std::size_t i = 0; unicycle && i < trial.trace.headings.size() && i < trial.trace.robot.size();
-       i += 20) {
+  for (std::size_t i = 0;
+       unicycle && i < trial.trace.headings.size() && i < trial.trace.robot.size(); i += 20) {
     const Eigen::Vector2d& p = trial.trace.robot[i];
     const double th = trial.trace.headings[i];
     svg.line(p, p + 0.3 * Eigen::Vector2d(std::cos(th), std::sin(th)),

@@ -225,8 +225,15 @@ grpc::ServerUnaryReactor* CoNavService::UpdateObstacles(grpc::CallbackServerCont
   return unary(*this, ctx, [&] {
     const auto s = authorize(*this, ctx, session::Need::kDrive);
     convert::DynamicObstacles obs = convert::from_proto(*req);
-    resp->set_count(static_cast<std::uint32_t>(obs.size()));
-    s->set_obstacles(std::move(obs));
+    const std::size_t n = obs.size();
+    if (req->sensed()) {
+      const std::size_t dropped = s->set_sensed_obstacles(std::move(obs));
+      resp->set_count(static_cast<std::uint32_t>(n - dropped));
+      resp->set_dropped_as_map(static_cast<std::uint32_t>(dropped));
+    } else {
+      resp->set_count(static_cast<std::uint32_t>(n));
+      s->set_obstacles(std::move(obs));
+    }
   });
 }
 

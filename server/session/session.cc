@@ -21,7 +21,8 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       clock_(clock),
       robot_pose_(scenario_.start),
       idle_since_(clock.now()) {
-  if (settings_.guidance.shield) shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
+  if (settings_.guidance.shield)
+    shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();
 }
 
@@ -96,6 +97,7 @@ PilotResult Session::guide(const PilotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
   PilotResult r;
+  expire_sensed(now);
   r.server_stamp_s = seconds(now);
   r.setpoint.no_force = true;
   if (in.stamp_s > 0.0) {
@@ -119,9 +121,10 @@ PilotResult Session::guide(const PilotInput& in) {
         guidance::predict_pose(robot_pose_, robot_speed_mps_, robot_yaw_rate_radps_, r.predicted_s);
   }
   const Eigen::Vector2d u_ref =
-      in.planar ? in.velocity_mps
-                : guidance::command_velocity(guidance::setpoint_of(settings_.guidance, {}, pose.theta),
-                                             in.speed_mps, in.yaw_rate_radps);
+      in.planar
+          ? in.velocity_mps
+          : guidance::command_velocity(guidance::setpoint_of(settings_.guidance, {}, pose.theta),
+                                       in.speed_mps, in.yaw_rate_radps);
   last_u_ref_ = u_ref;
   if (!guidance_) {
     r.planning = true;
@@ -129,9 +132,9 @@ PilotResult Session::guide(const PilotInput& in) {
   }
   std::optional<geometry::Pose2> measured;  // Line 2 is the robot's, not the prediction's.
   if (r.predicted_s > 0.0) measured = robot_pose_;
-  r.out = guidance_->step(
-      {pose.position(), pose.theta, u_ref, robot_speed_mps_, robot_yaw_rate_radps_},
-      cbf_obstacles_, measured);
+  r.out =
+      guidance_->step({pose.position(), pose.theta, u_ref, robot_speed_mps_, robot_yaw_rate_radps_},
+                      cbf_obstacles_, measured);
   const ForceBound bound = bound_force(r.out, settings_.guidance.max_force_n);
   r.force_limited = bound.limited;
   r.output_invalid = bound.invalid;
@@ -155,6 +158,7 @@ PilotResult Session::guide(const PilotInput& in) {
 DriveResult Session::drive(const RobotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
+  expire_sensed(now);
   robot_pose_ = in.pose;
   robot_speed_mps_ = in.speed_mps;
   robot_yaw_rate_radps_ = in.yaw_rate_radps;
@@ -181,9 +185,8 @@ DriveResult Session::drive(const RobotInput& in) {
   }
   if (shield_) {
     // The same CBF, at the pose just received: what the robot will act on.
-    const guidance::ShieldResult s =
-        shield_->filter(in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_,
-                        {in.speed_mps, in.yaw_rate_radps});
+    const guidance::ShieldResult s = shield_->filter(
+        in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_, {in.speed_mps, in.yaw_rate_radps});
     d.shielded = s.shielded;
     if (s.shielded) {
       d.speed_mps = s.twist.speed_mps;
@@ -200,6 +203,37 @@ void Session::rebuild_obstacles() {
     cbf_obstacles_.push_back({c.center, c.radius_m, Eigen::Vector2d::Zero()});
   }
   for (const auto& [id, o] : dynamic_) cbf_obstacles_.push_back(o);
+  for (const auto& [id, o] : sensed_) cbf_obstacles_.push_back(o);
+}
+
+void Session::expire_sensed(TimePoint now) {
+  if (sensed_.empty()) return;
+  if (std::chrono::duration<double>(now - sensed_at_).count() <= settings_.sensed_obstacle_ttl_s) {
+    return;
+  }
+  sensed_.clear();
+  rebuild_obstacles();  // Smaller: no allocation.
+}
+
+std::size_t Session::set_sensed_obstacles(
+    std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
+  // The map's own obstacles, seen by the laser, are already known: keep only the others.
+  const auto is_map = [&](const guidance::MovingCircle& o) {
+    for (const geometry::Circle& m : scenario_.map.obstacles) {
+      if ((o.center - m.center).norm() <= m.radius_m + kMapMatchM) return true;
+    }
+    return false;
+  };
+  const std::size_t before = obs.size();
+  std::erase_if(obs, [&](const auto& entry) { return is_map(entry.second); });
+  const TimePoint now = clock_.now();
+  const std::lock_guard lock(mutex_);
+  sensed_ = std::move(obs);
+  sensed_at_ = now;
+  rebuild_obstacles();
+  if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
+  if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
+  return before - sensed_.size();
 }
 
 void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
@@ -218,6 +252,8 @@ Snapshot Session::snapshot() {
   s.u_ref_mps = last_u_ref_;
   s.temp_goal_m = last_output_.temp_goal_m;
   s.obstacles = dynamic_;
+  expire_sensed(clock_.now());
+  s.sensed = sensed_;
   s.events = events_.drain();
   return s;
 }

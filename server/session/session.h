@@ -102,6 +102,7 @@ struct Snapshot {
   Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
   Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles;
+  std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> sensed;  ///< Unexpired only.
   std::vector<SessionEvent> events;  ///< Since the previous snapshot() that drained them.
 };
 
@@ -121,6 +122,8 @@ class Session {
     /// The longest look-ahead a pilot command may ask for (PilotInput::predict_s, plus the
     /// robot state's age): past it the prediction is worth less than the pose.
     double max_prediction_s = 1.0;
+    /// The sensed set (set_sensed_obstacles) is dropped this long after its last update.
+    double sensed_obstacle_ttl_s = 0.5;
   };
 
   /// What a token lets its holder do with this session.
@@ -152,6 +155,13 @@ class Session {
   DriveResult drive(const RobotInput& input);
   /// Replaces the dynamic obstacles (and grows the CBF's buffers to fit, here, not in guide()).
   void set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
+  /// Replaces the sensed set (the robot's own sensors), never the obstacles of set_obstacles():
+  /// circles whose centre lies within a map obstacle grown by kMapMatchM are the map's own
+  /// (the planner and the CBF have them already) and are dropped. The set expires
+  /// sensed_obstacle_ttl_s after this call. Returns how many were dropped.
+  std::size_t set_sensed_obstacles(
+      std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
+  static constexpr double kMapMatchM = 0.1;
   Snapshot snapshot();
   /// The tree and the current path (empty while planning).
   std::shared_ptr<const planning::PlannedTree> tree() const;
@@ -173,7 +183,9 @@ class Session {
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
-  void note_detached();      // Requires mutex_.
+  /// Drops the sensed set once it is older than sensed_obstacle_ttl_s. Requires mutex_.
+  void expire_sensed(TimePoint now);
+  void note_detached();  // Requires mutex_.
 
   const std::string id_;
   const SecretHash token_hash_;
@@ -189,6 +201,8 @@ class Session {
   std::shared_ptr<const TreeOutcome> outcome_;
   std::optional<guidance::Guidance> guidance_;
   std::optional<guidance::Shield> shield_;  ///< With guidance.shield only.
+  std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> sensed_;
+  TimePoint sensed_at_{};
   bool shared_tree_ = false;
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;

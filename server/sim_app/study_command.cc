@@ -44,8 +44,7 @@ CLI::App* add_study_command(CLI::App& app, StudyCommandOptions& o) {
   c->add_option("--seed", o.seed, "Study seed (trial i uses a seed mixed from it and i)")
       ->capture_default_str();
   c->add_option("--scenario", o.scenario, "random, trap or disagreement")->capture_default_str();
-  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")
-      ->capture_default_str();
+  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")->capture_default_str();
   add_robot_options(c, o);
   c->add_option("--config", o.config, "Study constants (YAML); default: the built-in set")
       ->check(CLI::ExistingFile);
@@ -64,8 +63,7 @@ CLI::App* add_trial_command(CLI::App& app, TrialCommandOptions& o) {
   c->add_option("--seed", o.seed, "The trial's seed (as in a --trials-out line)")
       ->capture_default_str();
   c->add_option("--mode", o.mode, "direct, clf or clf-cbf")->capture_default_str();
-  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")
-      ->capture_default_str();
+  c->add_option("--pilot", o.pilot, "agreeable, disagreeing or adversarial")->capture_default_str();
   add_robot_options(c, o);
   c->add_option("--scenario", o.scenario,
                 "random, trap or disagreement; default: disagreement for a disagreeing pilot, "

@@ -41,8 +41,7 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   out.setpoint.no_force = true;  // Until line 8 is reached.
   bool finite = in.position_m.allFinite() && std::isfinite(in.heading_rad) &&
                 std::isfinite(in.speed_mps) && std::isfinite(in.yaw_rate_radps) &&
-                in.u_ref_mps.allFinite() &&
-                (!measured_pose || measured_pose->is_finite());
+                in.u_ref_mps.allFinite() && (!measured_pose || measured_pose->is_finite());
   for (const MovingCircle& o : obstacles) {
     finite =
         finite && o.center.allFinite() && std::isfinite(o.radius_m) && o.velocity_mps.allFinite();
@@ -88,15 +87,14 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   if (params_.mode == GuidanceMode::kClfOnly) {
     out.u_cbf_mps = out.u_clf_mps;
     for (const MovingCircle& o : obstacles) {
-      out.min_barrier_m2 = std::min(out.min_barrier_m2, lookahead
-                                                            ? cbf_.lookahead_barrier(x, o, p_velocity)
-                                                            : cbf_.barrier(x, o));
+      out.min_barrier_m2 =
+          std::min(out.min_barrier_m2,
+                   lookahead ? cbf_.lookahead_barrier(x, o, p_velocity) : cbf_.barrier(x, o));
     }
   } else {
-    const CbfResult c =
-        lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad, out.u_clf_mps, obstacles,
-                                          p_velocity)
-                  : cbf_.filter(x, out.u_clf_mps, obstacles);
+    const CbfResult c = lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad,
+                                                          out.u_clf_mps, obstacles, p_velocity)
+                                  : cbf_.filter(x, out.u_clf_mps, obstacles);
     out.u_cbf_mps = c.u;
     out.min_barrier_m2 = c.min_barrier;
     out.num_active = c.num_active;

@@ -47,7 +47,7 @@ struct GuidanceOutput {
   /// The point guided and kept safe: the robot's centre, or its look-ahead point.
   Eigen::Vector2d control_point_m = Eigen::Vector2d::Zero();
   ForceSetpoint setpoint;  ///< What the force was computed from (for stations and pilots).
-  planning::NodeId path_id = planning::kNoNode;           ///< First node of P; kNoNode in kDirect.
+  planning::NodeId path_id = planning::kNoNode;  ///< First node of P; kNoNode in kDirect.
   double distance_to_path_m = 0.0;
   double min_barrier_m2 = 0.0;  ///< min_i h_i(x); +infinity without obstacles.
   std::uint8_t num_active = 0;  ///< Active CBF constraints (obstacle index or speed limit).
@@ -81,10 +81,11 @@ class Guidance {
 
   /// One pass of Algorithm 1's loop, lines 3-12. `obstacles` is every obstacle the CBF must
   /// respect (the map's and the dynamic ones). With CbfModel::kLookahead, Algorithms 1-3 run
-  /// at the look-ahead point p of (position, heading), and the QP is filter_lookahead(). When input.position_m is a prediction of where
-  /// the robot will be (a far station's set-point), `measured_pose` is where it is: line 2
-  /// (at the goal) is judged there, never on the prediction (at the guided point: the centre,
-  /// or the look-ahead point, which is what the CLF brings to the goal).
+  /// at the look-ahead point p of (position, heading), and the QP is filter_lookahead(). When
+  /// input.position_m is a prediction of where the robot will be (a far station's set-point),
+  /// `measured_pose` is where it is: line 2 (at the goal) is judged there, never on the prediction
+  /// (at the guided point: the centre, or the look-ahead point, which is what the CLF brings to the
+  /// goal).
   GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles,
                       const std::optional<geometry::Pose2>& measured_pose = std::nullopt);
 

@@ -36,7 +36,8 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
             : Eigen::Vector2d::Zero();
     const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles, p_velocity);
     r.min_barrier = c.min_barrier;
-    if (c.outcome != CbfOutcome::kStopped) r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
+    if (c.outcome != CbfOutcome::kStopped)
+      r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
     // Safe only beyond the robot's limits (an obstacle closing in faster than it can give
     // way): as much of that escape as the robot can do, rather than standing in the way.
     r.twist.speed_mps = std::clamp(r.twist.speed_mps, -p.max_speed_mps, p.max_speed_mps);

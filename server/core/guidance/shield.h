@@ -29,7 +29,8 @@ struct ShieldResult {
 /// When no command within the robot's limits satisfies every constraint (an obstacle closing
 /// in faster than the robot can give way), the look-ahead shield does as much of the escape
 /// as the limits allow; when none satisfies them at all, and for the point model, the robot
-/// stops (which keeps every static obstacle's h where it is). Allocates only when the obstacle list outgrows its buffers.
+/// stops (which keeps every static obstacle's h where it is). Allocates only when the obstacle list
+/// outgrows its buffers.
 class Shield {
  public:
   /// @throws std::invalid_argument for invalid params.

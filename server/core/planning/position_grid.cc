@@ -33,7 +33,9 @@ int cell_index(double offset, double cell_m, int count) {
 
 }  // namespace
 
-int PositionGrid::column(double x) const { return cell_index(x - bounds_.x_min, cell_m_, columns_); }
+int PositionGrid::column(double x) const {
+  return cell_index(x - bounds_.x_min, cell_m_, columns_);
+}
 
 int PositionGrid::row(double y) const { return cell_index(y - bounds_.y_min, cell_m_, rows_); }
 
@@ -66,10 +68,10 @@ void PositionGrid::nearest_k(double x, double y, std::size_t k, std::vector<Neig
                        by_distance);
       out.resize(k);
       const double kth = std::max_element(out.begin(), out.end(), by_distance)->first;
-      const double outside = x < bounds_.x_min || x > bounds_.x_max || y < bounds_.y_min ||
-                                     y > bounds_.y_max
-                                 ? 0.0
-                                 : (ring - 1) * cell_m_;
+      const double outside =
+          x < bounds_.x_min || x > bounds_.x_max || y < bounds_.y_min || y > bounds_.y_max
+              ? 0.0
+              : (ring - 1) * cell_m_;
       if (outside > kth) break;
     }
     for (int j = cj - ring; j <= cj + ring; ++j) {

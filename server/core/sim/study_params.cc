@@ -30,9 +30,9 @@ void validate(const StudyParams& p) {
   planning::validate(p.planner);
   guidance::validate(p.guidance);
   validate(p.robot);
-  CONAV_THROW_UNLESS(p.robot.kind == RobotKind::kUnicycle ||
-                         p.guidance.cbf_model == guidance::CbfModel::kPoint,
-                     "the look-ahead CBF model is for a unicycle: it needs the robot 'unicycle'");
+  CONAV_THROW_UNLESS(
+      p.robot.kind == RobotKind::kUnicycle || p.guidance.cbf_model == guidance::CbfModel::kPoint,
+      "the look-ahead CBF model is for a unicycle: it needs the robot 'unicycle'");
   const ArenaParams& a = p.arena;
   geometry::validate_map(geometry::Map{a.bounds, {}});
   CONAV_THROW_UNLESS(a.static_obstacles <= 200,

@@ -18,21 +18,19 @@ StylusPilot::StylusPilot(PilotKind kind, const guidance::GuidanceParams& guidanc
       stylus_m_(hand.initial_position()) {}
 
 void StylusPilot::update(const guidance::GuidanceOutput& out, const Eigen::Vector2d& u_ref,
-                         const UnicycleState& robot,
-                         std::span<const guidance::MovingCircle> known,
-                         std::span<const guidance::MovingCircle> seen_only_by_pilot,
-                         double dt_s) {
+                         const UnicycleState& robot, std::span<const guidance::MovingCircle> known,
+                         std::span<const guidance::MovingCircle> seen_only_by_pilot, double dt_s) {
   if (kind_ == PilotKind::kAdversarial) {
     const Eigen::Vector2d x = robot.pose.position();
     const Eigen::Vector2d dir = VirtualPilot::toward_nearest(x, known, seen_only_by_pilot);
     Eigen::Vector3d target = hand_.initial_position();
     if (dir.squaredNorm() > 0.0) {
       // Full speed ahead, turning at the obstacle with a gain of 3 (rad/s per rad of bearing).
-      const double bearing =
-          geometry::wrap_angle(std::atan2(dir.y(), dir.x()) - robot.pose.theta);
+      const double bearing = geometry::wrap_angle(std::atan2(dir.y(), dir.x()) - robot.pose.theta);
       const double w =
           std::clamp(3.0 * bearing, -mapping_.max_yaw_rate_radps, mapping_.max_yaw_rate_radps);
-      const double y = std::copysign(mapping_.deadband_m + std::abs(w) / mapping_.yaw_rate_per_m, w);
+      const double y =
+          std::copysign(mapping_.deadband_m + std::abs(w) / mapping_.yaw_rate_per_m, w);
       target = Eigen::Vector3d(hand_.workspace_m, y, 0.0);
     }
     hand_.steer_to(stylus_m_, target, 0.1, dt_s);

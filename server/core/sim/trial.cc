@@ -12,8 +12,8 @@ namespace conav::sim {
 using guidance::MovingCircle;
 
 double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
-                          std::span<const MovingCircle> known, std::span<const MovingCircle> unknown,
-                          double robot_radius_m, double t) {
+                          std::span<const MovingCircle> known,
+                          std::span<const MovingCircle> unknown, double robot_radius_m, double t) {
   double clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < known.size(); ++i) {
     const Eigen::Vector2d c =

@@ -39,8 +39,8 @@ struct TrialTrace {
     Eigen::Vector2d at;
     Eigen::Vector2d force_n;
   };
-  std::vector<ForceSample> forces;      ///< Twice a second.
-  std::vector<planning::NodeId> paths;  ///< Path ids in the order they were offered.
+  std::vector<ForceSample> forces;        ///< Twice a second.
+  std::vector<planning::NodeId> paths;    ///< Path ids in the order they were offered.
   std::vector<Eigen::Vector2d> shielded;  ///< Where the shield changed the command (unicycle).
   std::vector<double> headings;           ///< The robot's heading at each `robot` point.
 };

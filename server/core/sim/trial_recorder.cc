@@ -6,8 +6,8 @@
 
 namespace conav::sim {
 
-TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim,
-                             bool record_trace, bool shield)
+TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim, bool record_trace,
+                             bool shield)
     : env_(env),
       sim_(sim),
       record_trace_(record_trace),

@@ -12,8 +12,7 @@
 namespace conav::sim {
 
 TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
-                               PilotKind pilot_kind, const StudyParams& params,
-                               bool record_trace) {
+                               PilotKind pilot_kind, const StudyParams& params, bool record_trace) {
   guidance::GuidanceParams gp = params.guidance;
   gp.mode = mode;
   const SimParams& sim = params.sim;
@@ -40,10 +39,9 @@ TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMo
     model.heading_rad = state.pose.theta;
     const Eigen::Vector2d u_ref =
         guidance::command_velocity(model, cmd.speed_mps, cmd.yaw_rate_radps);
-    const guidance::GuidanceOutput out =
-        guide.step({state.pose.position(), state.pose.theta, u_ref, state.speed_mps,
-                    state.yaw_rate_radps},
-                   rec.known);
+    const guidance::GuidanceOutput out = guide.step(
+        {state.pose.position(), state.pose.theta, u_ref, state.speed_mps, state.yaw_rate_radps},
+        rec.known);
     if (rec.on_step(k, t, out, state.pose.position(), state.pose.theta)) break;
 
     // The command that drives the robot: the pilot's, or what the shield lets through.

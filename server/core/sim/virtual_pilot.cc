@@ -88,11 +88,10 @@ void VirtualPilot::update(const guidance::GuidanceOutput& out, const Eigen::Vect
   u_ref_ += dt_s * push;
 }
 
-Eigen::Vector2d VirtualPilot::detour_push(const guidance::GuidanceOutput& out,
-                                          const Eigen::Vector2d& x,
-                                          std::span<const guidance::MovingCircle> known,
-                                          std::span<const guidance::MovingCircle> seen_only_by_pilot,
-                                          double speed_mps, double dt_s) {
+Eigen::Vector2d VirtualPilot::detour_push(
+    const guidance::GuidanceOutput& out, const Eigen::Vector2d& x,
+    std::span<const guidance::MovingCircle> known,
+    std::span<const guidance::MovingCircle> seen_only_by_pilot, double speed_mps, double dt_s) {
   if (kind_ != PilotKind::kDisagreeing || seen_only_by_pilot.empty()) {
     return Eigen::Vector2d::Zero();
   }

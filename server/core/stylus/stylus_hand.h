@@ -23,8 +23,8 @@ struct StylusHand {
   void step(Eigen::Vector3d& position_m, const Eigen::Vector3d& force_n, double dt_s) const;
   /// Moves the stylus toward `target_m` at rate 1 / `time_constant_s`, ignoring any force (a
   /// pilot with a will of their own), inside the workspace.
-  void steer_to(Eigen::Vector3d& position_m, const Eigen::Vector3d& target_m, double time_constant_s,
-                double dt_s) const;
+  void steer_to(Eigen::Vector3d& position_m, const Eigen::Vector3d& target_m,
+                double time_constant_s, double dt_s) const;
 };
 
 }  // namespace conav::stylus

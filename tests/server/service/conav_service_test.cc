@@ -477,6 +477,24 @@ TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
     authorize(&bad_ctx, s);
     EXPECT_EQ(stub_->UpdateObstacles(&bad_ctx, up, &resp).error_code(),
               grpc::StatusCode::INVALID_ARGUMENT);
+    // The laser's set: one on open floor, one that is the map's first obstacle.
+    v1::UpdateObstaclesRequest sensed;
+    sensed.set_sensed(true);
+    v1::DynamicObstacle* free_one = sensed.add_obstacles();
+    free_one->set_id(1);
+    free_one->mutable_circle()->set_x_m(1.0);
+    free_one->mutable_circle()->set_y_m(8.5);
+    free_one->mutable_circle()->set_radius_m(0.3);
+    v1::DynamicObstacle* map_one = sensed.add_obstacles();
+    map_one->set_id(2);
+    map_one->mutable_circle()->set_x_m(3.0);
+    map_one->mutable_circle()->set_y_m(5.2);
+    map_one->mutable_circle()->set_radius_m(0.7);
+    grpc::ClientContext sensed_ctx;
+    authorize(&sensed_ctx, s);
+    ASSERT_TRUE(stub_->UpdateObstacles(&sensed_ctx, sensed, &resp).ok());
+    EXPECT_EQ(resp.count(), 1u);
+    EXPECT_EQ(resp.dropped_as_map(), 1u);
   }
   grpc::ClientContext ctx;
   watch(&ctx, s);
@@ -493,8 +511,10 @@ TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
   EXPECT_EQ(snap.info().session_id(), s.session_id());
   EXPECT_EQ(snap.info().state(), v1::SESSION_STATE_READY);
   EXPECT_EQ(snap.path_size(), 0) << "the path comes once, in the first snapshot";
-  ASSERT_EQ(snap.obstacles_size(), 1);
+  ASSERT_EQ(snap.obstacles_size(), 1) << "the sensed update left the given ones alone";
   EXPECT_EQ(snap.obstacles(0).id(), 3u);
+  ASSERT_EQ(snap.sensed_obstacles_size(), 1);  // The manual clock: it has not expired.
+  EXPECT_EQ(snap.sensed_obstacles(0).id(), 1u);
   EXPECT_EQ(manager_->find(s.session_id())->info().watchers, 1u);
   ctx.TryCancel();
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
@@ -816,55 +836,54 @@ TEST_F(ServiceTest, TheStationsLocalForceIsTheServersForTheSameCommand) {
   // The slow-link station renders F itself from a reply's set-point and the stylus now; with
   // no delay (the same u_ref the server saw) it must be the server's F, on both turn cues,
   // along a drive with the robot moving and the path changing.
-  const auto expect_local_force_is_the_servers = [&](const v1::CreateSessionResponse& s,
-                                                     bool toward_safe_velocity,
-                                                     bool lookahead = false) {
-    wait_ready(s.session_id());
-    grpc::ClientContext pctx, rctx;
-    authorize(&pctx, s);
-    authorize(&rctx, s);
-    auto pilot = stub_->Pilot(&pctx);
-    auto robot = stub_->Robot(&rctx);
-    double x = 1.0, y = 5.0, theta = 0.3;
-    int compared = 0;
-    for (std::uint64_t i = 1; i <= 200; ++i) {
-      v1::RobotState state;
-      state.set_seq(i);
-      state.mutable_pose()->set_x_m(x);
-      state.mutable_pose()->set_y_m(y);
-      state.mutable_pose()->set_theta_rad(theta);
-      v1::DriveCommand drive;
-      ASSERT_TRUE(robot->Write(state));
-      ASSERT_TRUE(robot->Read(&drive));
-      const double speed = i % 17 == 0 ? 0.0 : 0.2 + 0.3 * std::sin(0.05 * i);  // Some zero.
-      const double yaw = 0.8 * std::cos(0.07 * i);
-      v1::GuidanceReply r;
-      ASSERT_TRUE(pilot->Write(unicycle_command(i, speed, yaw, 100.0 + 0.01 * i)));
-      ASSERT_TRUE(pilot->Read(&r));
-      ASSERT_FALSE(r.planning());
-      EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
-      EXPECT_EQ(r.cbf_model(), lookahead ? v1::CBF_MODEL_LOOKAHEAD : v1::CBF_MODEL_POINT);
-      EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
-      const guidance::ForceSetpoint sp = convert::setpoint(r);
-      const guidance::SetpointForce f =
-          guidance::force_at(sp, guidance::command_velocity(sp, speed, yaw));
-      EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
-      EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
-      EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
-      EXPECT_NEAR(f.haptic.angular_n, r.force_angular_n(), 1e-9);
-      EXPECT_EQ(f.zero_command, r.zero_command());
-      if (f.force_n.norm() > 0.0) ++compared;
-      // The robot moves as told, so the heading and the set-point change along the way.
-      x += 0.02 * drive.speed_mps() * std::cos(theta);
-      y += 0.02 * drive.speed_mps() * std::sin(theta);
-      theta += 0.02 * drive.yaw_rate_radps();
-    }
-    EXPECT_GT(compared, 150) << "most steps had a force to compare";
-    pilot->WritesDone();
-    pilot->Finish();
-    robot->WritesDone();
-    robot->Finish();
-  };
+  const auto expect_local_force_is_the_servers =
+      [&](const v1::CreateSessionResponse& s, bool toward_safe_velocity, bool lookahead = false) {
+        wait_ready(s.session_id());
+        grpc::ClientContext pctx, rctx;
+        authorize(&pctx, s);
+        authorize(&rctx, s);
+        auto pilot = stub_->Pilot(&pctx);
+        auto robot = stub_->Robot(&rctx);
+        double x = 1.0, y = 5.0, theta = 0.3;
+        int compared = 0;
+        for (std::uint64_t i = 1; i <= 200; ++i) {
+          v1::RobotState state;
+          state.set_seq(i);
+          state.mutable_pose()->set_x_m(x);
+          state.mutable_pose()->set_y_m(y);
+          state.mutable_pose()->set_theta_rad(theta);
+          v1::DriveCommand drive;
+          ASSERT_TRUE(robot->Write(state));
+          ASSERT_TRUE(robot->Read(&drive));
+          const double speed = i % 17 == 0 ? 0.0 : 0.2 + 0.3 * std::sin(0.05 * i);  // Some zero.
+          const double yaw = 0.8 * std::cos(0.07 * i);
+          v1::GuidanceReply r;
+          ASSERT_TRUE(pilot->Write(unicycle_command(i, speed, yaw, 100.0 + 0.01 * i)));
+          ASSERT_TRUE(pilot->Read(&r));
+          ASSERT_FALSE(r.planning());
+          EXPECT_EQ(r.turn_cue() == v1::TURN_CUE_TOWARD_SAFE_VELOCITY, toward_safe_velocity);
+          EXPECT_EQ(r.cbf_model(), lookahead ? v1::CBF_MODEL_LOOKAHEAD : v1::CBF_MODEL_POINT);
+          EXPECT_EQ(r.command_stamp_s(), 100.0 + 0.01 * i) << "the stamp is echoed";
+          const guidance::ForceSetpoint sp = convert::setpoint(r);
+          const guidance::SetpointForce f =
+              guidance::force_at(sp, guidance::command_velocity(sp, speed, yaw));
+          EXPECT_NEAR(f.force_n.x(), r.force_n().x(), 1e-9);
+          EXPECT_NEAR(f.force_n.y(), r.force_n().y(), 1e-9);
+          EXPECT_NEAR(f.haptic.linear_n, r.force_linear_n(), 1e-9);
+          EXPECT_NEAR(f.haptic.angular_n, r.force_angular_n(), 1e-9);
+          EXPECT_EQ(f.zero_command, r.zero_command());
+          if (f.force_n.norm() > 0.0) ++compared;
+          // The robot moves as told, so the heading and the set-point change along the way.
+          x += 0.02 * drive.speed_mps() * std::cos(theta);
+          y += 0.02 * drive.speed_mps() * std::sin(theta);
+          theta += 0.02 * drive.yaw_rate_radps();
+        }
+        EXPECT_GT(compared, 150) << "most steps had a force to compare";
+        pilot->WritesDone();
+        pilot->Finish();
+        robot->WritesDone();
+        robot->Finish();
+      };
   expect_local_force_is_the_servers(create(), false);
   expect_local_force_is_the_servers(
       create(5.0, 800, nullptr, "",

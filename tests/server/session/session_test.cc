@@ -133,6 +133,46 @@ TEST(SessionTest, TheShieldFiltersThePilotsCommandBeforeItDrivesTheRobot) {
   }
 }
 
+TEST(SessionTest, SensedObstaclesAreASetOfTheirOwnThatTheCbfRespectsUntilTheyExpire) {
+  Ready r;
+  Session::Settings s = r.settings;
+  s.guidance.shield = true;  // The shield shows what the CBF respects, on the drive command.
+  Session session("s3-abcd", "token", "watch", "open", "default", r.scenario, s, r.clock);
+  const geometry::Circle map_obstacle = r.scenario.map.obstacles.front();
+  // Open floor in the default map, in front of a robot facing +y.
+  const Eigen::Vector2d free_spot(1.0, 8.0);
+  const geometry::Pose2 facing{1.0, 8.0 - 0.9, M_PI / 2};
+  session.set_obstacles({{7, {{9.0, 1.0}, 0.2, Eigen::Vector2d::Zero()}}});
+  const std::size_t dropped = session.set_sensed_obstacles(
+      {{1, {map_obstacle.center + Eigen::Vector2d(0.05, 0.0), map_obstacle.radius_m, {0, 0}}},
+       {2, {free_spot, 0.3, Eigen::Vector2d::Zero()}}});
+  EXPECT_EQ(dropped, 1u) << "the laser's view of a map obstacle is the map's own";
+  Snapshot snap = session.snapshot();
+  ASSERT_EQ(snap.sensed.size(), 1u);
+  EXPECT_EQ(snap.sensed[0].first, 2u);
+  ASSERT_EQ(snap.obstacles.size(), 1u) << "a sensed update never replaces the given ones";
+  PilotInput in;
+  in.speed_mps = 1.0;
+  session.guide(in);
+  EXPECT_TRUE(session.drive({facing, 0, 0}).shielded) << "the CBF respects what was sensed";
+  // A sensed update of nothing clears only the sensed set.
+  session.set_sensed_obstacles({});
+  snap = session.snapshot();
+  EXPECT_TRUE(snap.sensed.empty());
+  EXPECT_EQ(snap.obstacles.size(), 1u);
+  session.guide(in);
+  EXPECT_FALSE(session.drive({facing, 0, 0}).shielded);
+  // And a set that is not renewed expires.
+  session.set_sensed_obstacles({{3, {free_spot, 0.3, Eigen::Vector2d::Zero()}}});
+  session.guide(in);
+  EXPECT_TRUE(session.drive({facing, 0, 0}).shielded);
+  r.clock.advance(std::chrono::milliseconds(600));  // Past the 0.5 s TTL.
+  session.guide(in);
+  EXPECT_FALSE(session.drive({facing, 0, 0}).shielded);
+  EXPECT_TRUE(session.snapshot().sensed.empty());
+  EXPECT_EQ(session.snapshot().obstacles.size(), 1u);
+}
+
 TEST(SessionRobotTest, ARobotThatFallsSilentIsLostAndTheForceGoesToZero) {
   Ready r;
   PilotInput in;

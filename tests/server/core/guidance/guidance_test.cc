@@ -192,9 +192,8 @@ TEST(GuidanceTest, AtTheGoalIsJudgedOnTheMeasuredPoseNotOnAPrediction) {
                        geometry::Pose2{near_goal.x(), near_goal.y(), 0.0})
                     .at_goal);
     // A non-finite measured position is refused like any non-finite input.
-    EXPECT_TRUE(
-        g.step({away, 0.0, {0.4, 0}}, world().obstacles, geometry::Pose2{NAN, 0.0, 0.0})
-            .invalid_input);
+    EXPECT_TRUE(g.step({away, 0.0, {0.4, 0}}, world().obstacles, geometry::Pose2{NAN, 0.0, 0.0})
+                    .invalid_input);
   }
 }
 

@@ -39,7 +39,7 @@ TEST(LookaheadTest, ForStraightMotionItIsThePointModelShiftedByL) {
   // and the speed limits out of reach, both QPs are the same problem.
   CbfParams params;
   params.q = 2.0;
-  params.max_speed_mps = 5.0;       // Neither U binds: only the obstacles' rows compare.
+  params.max_speed_mps = 5.0;  // Neither U binds: only the obstacles' rows compare.
   params.max_yaw_rate_radps = 20.0;
   params.lookahead_m = 0.3;
   CbfFilter lookahead(params), point(params);
@@ -53,10 +53,20 @@ TEST(LookaheadTest, ForStraightMotionItIsThePointModelShiftedByL) {
     const Eigen::Vector2d p = x + params.lookahead_m * e;
     std::vector<MovingCircle> obstacles, shifted;
     for (int k = 0; k < 3; ++k) {
-      MovingCircle o{{4 * u(rng), 4 * u(rng)}, 0.3 + 0.2 * std::abs(u(rng)), Eigen::Vector2d::Zero()};
+      MovingCircle o{
+          {4 * u(rng), 4 * u(rng)}, 0.3 + 0.2 * std::abs(u(rng)), Eigen::Vector2d::Zero()};
+      if (k == 0) {
+        // The first just ahead, a little to one side: the nominal runs into its constraint.
+        const double rho_l = std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2) +
+                             params.lookahead_m;
+        const double side = 0.5 * u(rng);
+        o.center = p + (rho_l + 0.3 + 0.25 * u(rng)) *
+                           Eigen::Vector2d(std::cos(theta + side), std::sin(theta + side));
+      }
       if (lookahead.lookahead_barrier(p, o) < 0.0) continue;  // Start safe.
       obstacles.push_back(o);
-      const double rho_l = std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2) + params.lookahead_m;
+      const double rho_l =
+          std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2) + params.lookahead_m;
       MovingCircle s = o;
       s.radius_m = std::sqrt(rho_l * rho_l - params.d_safe_m2);
       shifted.push_back(s);
@@ -71,7 +81,7 @@ TEST(LookaheadTest, ForStraightMotionItIsThePointModelShiftedByL) {
     EXPECT_NEAR(a.min_barrier, b.min_barrier, 1e-9);
     constrained += a.num_active > 0 ? 1 : 0;
   }
-  EXPECT_GT(constrained, 20) << "the comparison must include constrained cases";
+  EXPECT_GT(constrained, 250) << "the comparison must include constrained cases";
 }
 
 /// Drives a unicycle (exact arcs, small steps) with the twist of filter_lookahead's answer
@@ -83,7 +93,7 @@ struct TrajectoryRun {
 };
 
 TrajectoryRun drive_through(const CbfParams& params, const std::vector<MovingCircle>& obstacles,
-                  geometry::Pose2 pose, const Eigen::Vector2d& goal) {
+                            geometry::Pose2 pose, const Eigen::Vector2d& goal) {
   CbfFilter cbf(params);
   TrajectoryRun run;
   const double dt = 0.002;
@@ -96,7 +106,8 @@ TrajectoryRun drive_through(const CbfParams& params, const std::vector<MovingCir
     run.min_h = std::min(run.min_h, c.min_barrier);
     for (const MovingCircle& o : obstacles) {
       const double rho = std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2);
-      run.min_centre_margin = std::min(run.min_centre_margin, (pose.position() - o.center).norm() - rho);
+      run.min_centre_margin =
+          std::min(run.min_centre_margin, (pose.position() - o.center).norm() - rho);
     }
     const Twist t = lookahead_twist(c.u, pose.theta, params.lookahead_m);
     EXPECT_LE(std::abs(t.speed_mps), params.max_speed_mps + 1e-9);
@@ -117,7 +128,9 @@ TEST(LookaheadCbfTest, TheConstraintHoldsAlongSimulatedTrajectories) {
     // Obstacles between a start on the left and a goal on the right.
     std::vector<MovingCircle> obstacles;
     for (int k = 0; k < 4; ++k) {
-      obstacles.push_back({{2.0 + 1.5 * k + 0.5 * u(rng), 0.8 * u(rng)}, 0.3 + 0.2 * std::abs(u(rng)), Eigen::Vector2d::Zero()});
+      obstacles.push_back({{2.0 + 1.5 * k + 0.5 * u(rng), 0.8 * u(rng)},
+                           0.3 + 0.2 * std::abs(u(rng)),
+                           Eigen::Vector2d::Zero()});
     }
     const geometry::Pose2 start{0.0, 0.5 * u(rng), 0.5 * u(rng)};
     const TrajectoryRun r = drive_through(params, obstacles, start, {9.0, 0.0});
@@ -171,11 +184,13 @@ TEST(ShieldTest, TheLookaheadShieldKeepsAPilotWhoDrivesAtAnObstacleOutOfIt) {
   for (int k = 0; k < 5000; ++k) {
     // The pilot: full speed, turning at the obstacle.
     const double bearing = std::atan2(o.center.y() - pose.y, o.center.x() - pose.x) - pose.theta;
-    const ShieldResult s = shield.filter(pose, 1.0, 3.0 * std::remainder(bearing, 2 * M_PI), obstacles);
+    const ShieldResult s =
+        shield.filter(pose, 1.0, 3.0 * std::remainder(bearing, 2 * M_PI), obstacles);
     shielded += s.shielded ? 1 : 0;
     pose = predict_pose(pose, s.twist.speed_mps, s.twist.yaw_rate_radps, dt);
-    min_h = std::min(min_h, probe.lookahead_barrier(
-                                lookahead_point(pose.position(), pose.theta, params.cbf.lookahead_m), o));
+    min_h = std::min(min_h,
+                     probe.lookahead_barrier(
+                         lookahead_point(pose.position(), pose.theta, params.cbf.lookahead_m), o));
   }
   EXPECT_GT(shielded, 100);
   EXPECT_GT(min_h, -1e-3);

@@ -12,7 +12,8 @@ namespace {
 using Neighbour = PositionGrid::Neighbour;
 
 /// The oracle: every node's distance, sorted.
-std::vector<Neighbour> brute(const std::vector<std::pair<double, double>>& pts, double x, double y) {
+std::vector<Neighbour> brute(const std::vector<std::pair<double, double>>& pts, double x,
+                             double y) {
   std::vector<Neighbour> all;
   for (NodeId id = 0; id < pts.size(); ++id) {
     const double dx = x - pts[id].first, dy = y - pts[id].second;

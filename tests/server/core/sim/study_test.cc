@@ -99,11 +99,11 @@ TEST_F(StudyTest, TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot) 
 TEST_F(StudyTest, TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles) {
   params.robot.kind = RobotKind::kUnicycle;
   params.guidance.cbf_model = guidance::CbfModel::kLookahead;
-  const StudyResult off = run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom,
-                              PilotKind::kAdversarial);
+  const StudyResult off =
+      run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom, PilotKind::kAdversarial);
   params.guidance.shield = true;
-  const StudyResult on = run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom,
-                             PilotKind::kAdversarial);
+  const StudyResult on =
+      run(GuidanceMode::kClfCbf, 16, 2, 2024, ScenarioKind::kRandom, PilotKind::kAdversarial);
   EXPECT_EQ(off.summary.collisions, 16u) << "it really drives at them";
   EXPECT_EQ(off.summary.shielded_steps, 0u);
   EXPECT_EQ(on.summary.collisions, 0u);  // 1 % over 1,000 trials, at the moving obstacle.
@@ -122,12 +122,11 @@ TEST_F(StudyTest, SummaryCountsEachOutcome) {
                        .path_switches = 1,
                        .mean_force_n = 1.0,
                        .shielded_steps = 4};
-  trials[1].metrics = {
-      .reached_goal = true,
-      .time_s = 20.0,
-      .min_clearance_m = 0.2,
-      .mean_force_n = 3.0,
-      .shielded_steps = std::nullopt};
+  trials[1].metrics = {.reached_goal = true,
+                       .time_s = 20.0,
+                       .min_clearance_m = 0.2,
+                       .mean_force_n = 3.0,
+                       .shielded_steps = std::nullopt};
   trials[2].metrics = {.collided = true,
                        .time_s = 4.0,
                        .min_clearance_m = -0.1,

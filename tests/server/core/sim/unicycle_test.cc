@@ -45,10 +45,11 @@ TEST(UnicycleTest, ItMovesOnlyAlongItsHeading) {
 
 TEST(StylusPilotTest, TheAdversarialHandSteersAtTheNearestObstacleAtFullDeflection) {
   guidance::GuidanceParams gp;
-  StylusPilot pilot(PilotKind::kAdversarial, gp, 1.2, stylus::StylusHand{}, stylus::StylusMapping{});
+  StylusPilot pilot(PilotKind::kAdversarial, gp, 1.2, stylus::StylusHand{},
+                    stylus::StylusMapping{});
   UnicycleState robot;  // At the origin facing +x; the obstacle is to its left.
-  const std::vector<guidance::MovingCircle> obstacles{
-      {{0.0, 3.0}, 0.5, Eigen::Vector2d::Zero()}, {{0.0, -6.0}, 0.5, Eigen::Vector2d::Zero()}};
+  const std::vector<guidance::MovingCircle> obstacles{{{0.0, 3.0}, 0.5, Eigen::Vector2d::Zero()},
+                                                      {{0.0, -6.0}, 0.5, Eigen::Vector2d::Zero()}};
   for (int k = 0; k < 100; ++k) pilot.update({}, {}, robot, obstacles, {}, 0.01);
   EXPECT_GT(pilot.command().speed_mps, 0.8);
   EXPECT_GT(pilot.command().yaw_rate_radps, 1.0) << "turning left, at the nearer one";
