@@ -14,9 +14,14 @@ Eigen::Vector2d lookahead_velocity(double v, double w, double theta, double l) {
   return {c * v - s * lw, s * v + c * lw};
 }
 
-Twist lookahead_twist(const Eigen::Vector2d& u, double theta, double l) {
+Eigen::Vector2d in_robot_frame(const Eigen::Vector2d& v, double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
-  return {c * u.x() + s * u.y(), (-s * u.x() + c * u.y()) / l};
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
+
+Twist lookahead_twist(const Eigen::Vector2d& u, double theta, double l) {
+  const Eigen::Vector2d b = in_robot_frame(u, theta);
+  return {b.x(), b.y() / l};
 }
 
 }  // namespace conav::guidance

@@ -11,6 +11,9 @@ namespace conav::guidance {
 Eigen::Vector2d lookahead_point(const Eigen::Vector2d& position_m, double heading_rad,
                                 double lookahead_m);
 
+/// R(theta)^T v: a map-frame vector's parts along and across (to the left of) the heading.
+Eigen::Vector2d in_robot_frame(const Eigen::Vector2d& v, double heading_rad);
+
 /// p' = R(theta) [v, l omega] for the command (v, omega).
 Eigen::Vector2d lookahead_velocity(double speed_mps, double yaw_rate_radps, double heading_rad,
                                    double lookahead_m);

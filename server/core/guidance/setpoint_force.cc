@@ -10,17 +10,14 @@ HapticForce haptic_of(const ForceSetpoint& sp, const Eigen::Vector2d& force_n) {
   if (sp.lookahead_m > 0.0) {
     // At the look-ahead point the force's lateral part is k_f l (omega_target - omega): a
     // spring on the turn-rate axis, like the longitudinal part on the speed axis.
-    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
-    return {sp.k_v * (c * force_n.x() + s * force_n.y()),
-            sp.k_omega * (-s * force_n.x() + c * force_n.y())};
+    const Eigen::Vector2d f = in_robot_frame(force_n, sp.heading_rad);
+    return {sp.k_v * f.x(), sp.k_omega * f.y()};
   }
   HapticForce h = split_force(force_n, sp.heading_rad, sp.k_v, sp.k_omega);
   if (sp.turn_toward_safe_velocity) {
     // Turn toward the safe velocity, and not at all once heading along it.
-    const double c = std::cos(sp.heading_rad), s = std::sin(sp.heading_rad);
-    const double lon = c * sp.u_target_mps.x() + s * sp.u_target_mps.y();
-    const double lat = -s * sp.u_target_mps.x() + c * sp.u_target_mps.y();
-    h.angular_n = lon == 0.0 && lat == 0.0 ? 0.0 : sp.k_omega * std::atan2(lat, lon);
+    const Eigen::Vector2d u = in_robot_frame(sp.u_target_mps, sp.heading_rad);
+    h.angular_n = u.x() == 0.0 && u.y() == 0.0 ? 0.0 : sp.k_omega * std::atan2(u.y(), u.x());
   }
   return h;
 }

@@ -19,7 +19,6 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
                             std::span<const MovingCircle> obstacles, const Twist& now) {
   const CbfParams& p = cbf_.params();
   ShieldResult r;
-  r.min_barrier = std::numeric_limits<double>::infinity();
   if (!pose.is_finite() || !std::isfinite(v) || !std::isfinite(w)) {
     r.shielded = true;  // Nothing safe can come of it: stop.
     return r;
@@ -35,7 +34,6 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
             ? lookahead_velocity(now.speed_mps, now.yaw_rate_radps, pose.theta, p.lookahead_m)
             : Eigen::Vector2d::Zero();
     const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles, p_velocity);
-    r.min_barrier = c.min_barrier;
     if (c.outcome != CbfOutcome::kStopped)
       r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
     // Safe only beyond the robot's limits (an obstacle closing in faster than it can give
@@ -54,7 +52,6 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
   bool feasible = true;
   for (const MovingCircle& o : obstacles) {
     const double h = cbf_.barrier(x, o);
-    r.min_barrier = std::min(r.min_barrier, h);
     const Eigen::Vector2d d = 2.0 * (x - o.center);
     const double a = d.dot(e);
     const double b = (p.use_obstacle_velocity ? d.dot(o.velocity_mps) : 0.0) - p.q * h;

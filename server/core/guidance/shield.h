@@ -14,7 +14,6 @@ namespace conav::guidance {
 struct ShieldResult {
   Twist twist;            ///< The command that drives the robot.
   bool shielded = false;  ///< It differs from the pilot's (beyond the robot's own limits).
-  double min_barrier = 0.0;
 };
 
 /// The safety shield (off by default: GuidanceParams::shield): the pilot's unicycle command is

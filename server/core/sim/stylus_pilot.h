@@ -27,7 +27,6 @@ class StylusPilot {
               const stylus::StylusHand& hand, const stylus::StylusMapping& mapping);
 
   stylus::StylusMapping::Command command() const { return mapping_.to_command(stylus_m_); }
-  const Eigen::Vector3d& stylus_m() const { return stylus_m_; }
 
   /// One step of length dt_s after the guidance step `out`, which was given `u_ref_mps`.
   void update(const guidance::GuidanceOutput& out, const Eigen::Vector2d& u_ref_mps,

@@ -9,23 +9,6 @@
 
 namespace conav::sim {
 
-using guidance::MovingCircle;
-
-double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
-                          std::span<const MovingCircle> known,
-                          std::span<const MovingCircle> unknown, double robot_radius_m, double t) {
-  double clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < known.size(); ++i) {
-    const Eigen::Vector2d c =
-        env.dynamic && i + 1 == known.size() ? env.dynamic->position(t) : known[i].center;
-    clearance = std::min(clearance, (x - c).norm() - known[i].radius_m - robot_radius_m);
-  }
-  for (const MovingCircle& u : unknown) {
-    clearance = std::min(clearance, (x - u.center).norm() - u.radius_m - robot_radius_m);
-  }
-  return clearance;
-}
-
 TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
                       PilotKind pilot_kind, const StudyParams& params, bool record_trace) {
   validate(params);

@@ -2,7 +2,6 @@
 
 #include <cstddef>
 #include <optional>
-#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -65,12 +64,5 @@ TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode, 
 /// command through command_velocity() for the CBF model, the force back through F_v/F_omega.
 TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
                                PilotKind pilot, const StudyParams& params, bool record_trace);
-
-/// min over every physical obstacle of |x - c| - r - robot radius at time `t` (the dynamic
-/// obstacle, if any, is the last of `known`, placed by `env` at t).
-double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
-                          std::span<const guidance::MovingCircle> known,
-                          std::span<const guidance::MovingCircle> unknown, double robot_radius_m,
-                          double t);
 
 }  // namespace conav::sim

@@ -5,6 +5,28 @@
 #include <limits>
 
 namespace conav::sim {
+namespace {
+
+using guidance::MovingCircle;
+
+/// min over every physical obstacle of |x - c| - r - robot radius at time `t` (the dynamic
+/// obstacle, if any, is the last of `known`, placed by `env` at t).
+double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
+                          std::span<const MovingCircle> known,
+                          std::span<const MovingCircle> unknown, double robot_radius_m, double t) {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < known.size(); ++i) {
+    const Eigen::Vector2d c =
+        env.dynamic && i + 1 == known.size() ? env.dynamic->position(t) : known[i].center;
+    clearance = std::min(clearance, (x - c).norm() - known[i].radius_m - robot_radius_m);
+  }
+  for (const MovingCircle& u : unknown) {
+    clearance = std::min(clearance, (x - u.center).norm() - u.radius_m - robot_radius_m);
+  }
+  return clearance;
+}
+
+}  // namespace
 
 TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim, bool record_trace,
                              bool shield)

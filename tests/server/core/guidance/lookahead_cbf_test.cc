@@ -57,8 +57,8 @@ TEST(LookaheadTest, ForStraightMotionItIsThePointModelShiftedByL) {
           {4 * u(rng), 4 * u(rng)}, 0.3 + 0.2 * std::abs(u(rng)), Eigen::Vector2d::Zero()};
       if (k == 0) {
         // The first just ahead, a little to one side: the nominal runs into its constraint.
-        const double rho_l = std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2) +
-                             params.lookahead_m;
+        const double rho_l =
+            std::sqrt(o.radius_m * o.radius_m + params.d_safe_m2) + params.lookahead_m;
         const double side = 0.5 * u(rng);
         o.center = p + (rho_l + 0.3 + 0.25 * u(rng)) *
                            Eigen::Vector2d(std::cos(theta + side), std::sin(theta + side));
