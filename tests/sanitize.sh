@@ -24,9 +24,10 @@ unit_tests=$(sed -nE 's/^conav_add_test\((conav_[a-z_]+_test)$/\1/p' \
 cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 
 # Third-party libraries (gRPC, Cyclone DDS, OMPL) keep process-lifetime state that LSan
-# would report; leaks in our own code are found by the fuzzers, which check for them.
+# would report; leaks in our own code are found by the fuzzers, which check for them. Two at a
+# time: unit tests time nothing, and the sanitized studies alone take a minute serially.
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$build" -L unit --output-on-failure
+  ctest --test-dir "$build" -L unit -j2 --output-on-failure
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -30,9 +30,7 @@ Deadman::Twist Deadman::current(Clock::time_point now) const {
 }
 
 geometry::Pose2 odom_to_map(const geometry::Pose2& origin, const geometry::Pose2& p) {
-  const double c = std::cos(origin.theta), s = std::sin(origin.theta);
-  return {origin.x + c * p.x - s * p.y, origin.y + s * p.x + c * p.y,
-          geometry::wrap_angle(origin.theta + p.theta)};
+  return geometry::compose(origin, p);
 }
 
 }  // namespace conav::clients

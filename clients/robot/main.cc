@@ -1,6 +1,8 @@
 // conav-robot: streams a base's odometry into a session's Robot stream and drives the base
 // with the commands it gets back. Its own deadman stops the base when no fresh command has
 // come within the timeout, or the server is gone; it reconnects with backoff and resumes.
+// With a ROS 2 base (--base dds) it also reads the laser (sensor_msgs/LaserScan on /scan) and
+// sends what it sees to the session as sensed obstacles, from a thread of its own.
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -14,7 +16,10 @@
 #include "clients/common/connection.h"
 #include "clients/common/percentiles.h"
 #include "clients/common/session_stream_loop.h"
+#include "clients/robot/laser_link.h"
+#include "devices/dds/dds_laser_scanner.h"
 #include "devices/dds/dds_robot_base.h"
+#include "devices/dds/ros2_entities.h"
 #include "devices/sim/sim_robot_base.h"
 #include "proto/convert/geometry_wire.h"
 #include "server/config/pose_text.h"
@@ -77,6 +82,14 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "Odometry rate")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  std::string scan_topic = "/scan", laser_pose_text = "0,0,0";
+  app.add_option("--scan-topic", scan_topic,
+                 "With --base dds: sensor_msgs/LaserScan topic whose obstacles go to the session "
+                 "as sensed ones; empty: no laser")
+      ->capture_default_str();
+  app.add_option("--laser-pose", laser_pose_text,
+                 "The laser's mounting pose x,y,theta on the base (m, m, rad)")
+      ->capture_default_str();
   std::string drive_log_path;
   app.add_option("--drive-log", drive_log_path,
                  "Write every drive command received here, a JSON object a line (t_s on the "
@@ -97,8 +110,9 @@ int main(int argc, char** argv) {
   }
 
   std::shared_ptr<grpc::Channel> channel;
-  conav::geometry::Pose2 origin;
+  conav::geometry::Pose2 origin, laser_pose;
   try {
+    laser_pose = conav::config::parse_pose_text(laser_pose_text);
     channel = conav::clients::connect(connection);
     auto stub = conav::v1::CoNav::NewStub(channel);
     grpc::ClientContext ctx;
@@ -120,11 +134,18 @@ int main(int argc, char** argv) {
   std::unique_ptr<conav::devices::RobotBase> base_owner;
   conav::devices::SimRobotBase* sim = nullptr;
   conav::devices::dds::DdsRobotBase* dds = nullptr;
+  std::unique_ptr<conav::devices::dds::DdsLaserScanner> laser;
   try {
     if (base_kind == "dds") {
       auto d = std::make_unique<conav::devices::dds::DdsRobotBase>(odom_topic, cmd_vel_topic);
       dds = d.get();
       base_owner = std::move(d);
+      if (!scan_topic.empty()) {
+        laser = std::make_unique<conav::devices::dds::DdsLaserScanner>(scan_topic);
+        std::printf("conav-robot: laser on %s at %.3f,%.3f,%.3f on the base\n",
+                    conav::devices::dds::dds_topic_name(scan_topic).c_str(), laser_pose.x,
+                    laser_pose.y, laser_pose.theta);
+      }
     } else {
       auto s = std::make_unique<conav::devices::SimRobotBase>(
           conav::geometry::Pose2{0, 0, 0}, conav::devices::SimRobotBase::Limits{1.0, 2.5});
@@ -227,9 +248,36 @@ int main(int argc, char** argv) {
     }
     return streamed;
   };
+  std::thread laser_loop;
+  conav::clients::LaserLinkCounts laser_counts;
+  if (laser) {
+    laser_loop = std::thread([&] {
+      conav::clients::SensedObstacles sensed(laser_pose);
+      auto stub = conav::v1::CoNav::NewStub(channel);
+      laser_counts = conav::clients::relay_scans(
+          *laser, sensed,
+          [&]() -> std::optional<conav::geometry::Pose2> {
+            const auto odom = fresh_odometry();
+            if (!odom) return std::nullopt;
+            return conav::clients::odom_to_map(origin, odom->pose);
+          },
+          *stub, session, token, g_stop);
+    });
+  }
   conav::clients::run_session_stream(channel, {session, token}, g_stop, "conav-robot", open,
                                      stream_odometry);
+  if (laser_loop.joinable()) laser_loop.join();
   base_loop.join();
+  if (laser) {
+    std::printf(
+        "conav-robot: laser: %llu scans sent as sensed obstacles (%llu accepted, %llu "
+        "failed), %llu skipped for stale odometry, %llu refused as malformed\n",
+        static_cast<unsigned long long>(laser_counts.scans),
+        static_cast<unsigned long long>(laser_counts.sent),
+        static_cast<unsigned long long>(laser_counts.failed),
+        static_cast<unsigned long long>(laser_counts.skipped),
+        static_cast<unsigned long long>(laser->rejected()));
+  }
   report_refused();
   std::printf("conav-robot: odometry -> drive command %s\n",
               conav::clients::latency_summary(round_trips_us).c_str());

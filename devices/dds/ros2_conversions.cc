@@ -29,6 +29,42 @@ std::optional<Odometry> from_ros(const nav_msgs_msg_dds__Odometry_& m, DeviceTim
   return o;
 }
 
+std::optional<sensing::LaserScan> from_ros(const sensor_msgs_msg_dds__LaserScan_& m) {
+  for (float v : {m.angle_min, m.angle_increment, m.range_min, m.range_max}) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  if (m.angle_increment == 0.0F || m.range_min < 0.0F || m.range_min >= m.range_max) {
+    return std::nullopt;
+  }
+  if (m.ranges._length == 0 || m.ranges._length > kMaxScanBeams || m.ranges._buffer == nullptr) {
+    return std::nullopt;
+  }
+  sensing::LaserScan s;
+  s.angle_min_rad = m.angle_min;
+  s.angle_increment_rad = m.angle_increment;
+  s.range_min_m = m.range_min;
+  s.range_max_m = m.range_max;
+  s.ranges_m.assign(m.ranges._buffer, m.ranges._buffer + m.ranges._length);
+  return s;
+}
+
+sensor_msgs_msg_dds__LaserScan_ to_ros(const sensing::LaserScan& scan, double scan_period_s) {
+  sensor_msgs_msg_dds__LaserScan_ m{};
+  m.header.stamp = ros_now();
+  m.header.frame_id = const_cast<char*>("laser");
+  const auto n = static_cast<std::uint32_t>(scan.ranges_m.size());
+  m.angle_min = static_cast<float>(scan.angle_min_rad);
+  m.angle_increment = static_cast<float>(scan.angle_increment_rad);
+  m.angle_max = static_cast<float>(scan.angle_min_rad + (n - 1.0) * scan.angle_increment_rad);
+  m.scan_time = static_cast<float>(scan_period_s);
+  m.range_min = static_cast<float>(scan.range_min_m);
+  m.range_max = static_cast<float>(scan.range_max_m);
+  m.ranges._length = m.ranges._maximum = n;
+  m.ranges._buffer = const_cast<float*>(scan.ranges_m.data());
+  m.ranges._release = false;  // Borrowed: Cyclone must not free it.
+  return m;
+}
+
 geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps) {
   geometry_msgs_msg_dds__Twist_ t{};
   t.linear.x = speed_mps;

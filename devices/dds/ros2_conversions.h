@@ -4,6 +4,7 @@
 
 #include "devices/api/robot_base.h"
 #include "ros2_messages.h"
+#include "server/core/sensing/scan_circles.h"
 
 namespace conav::devices::dds {
 
@@ -15,6 +16,19 @@ geometry_msgs_msg_dds__Quaternion_ quaternion_of(double yaw_rad);
 /// An Odometry message as conav odometry, or nothing when a used field is not finite or the
 /// quaternion is degenerate (the sample must be refused, never acted on).
 std::optional<Odometry> from_ros(const nav_msgs_msg_dds__Odometry_& m, DeviceTime received);
+
+/// The most beams a scan may have: a 2-D lidar has hundreds to a few thousand.
+inline constexpr std::size_t kMaxScanBeams = 20'000;
+
+/// A LaserScan message as a scan, or nothing when its geometry is unusable: a non-finite
+/// angle_min, angle_increment or range limit, a zero increment, range limits that are not
+/// 0 <= range_min < range_max, no beams or more than kMaxScanBeams. Single ranges that are
+/// not finite are kept: they are "no return", which scan_circles skips.
+std::optional<sensing::LaserScan> from_ros(const sensor_msgs_msg_dds__LaserScan_& m);
+
+/// A scan as a LaserScan message (frame "laser", no intensities, stamped now). The message
+/// borrows the scan's ranges: write it while `scan` lives and is unchanged.
+sensor_msgs_msg_dds__LaserScan_ to_ros(const sensing::LaserScan& scan, double scan_period_s);
 
 /// Now as a ROS 2 header stamp: the system clock (wall time since the Unix epoch), which is
 /// what a ROS 2 node's clock gives when it is not on simulated time.

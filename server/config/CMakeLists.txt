@@ -7,5 +7,5 @@ add_library(conav_config
 )
 add_library(conav::config ALIAS conav_config)
 target_include_directories(conav_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(conav_config PUBLIC conav::geometry conav::sim nlohmann_json::nlohmann_json
+target_link_libraries(conav_config PUBLIC conav::geometry conav::sensing conav::sim nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp conav::warnings)

@@ -1,8 +1,7 @@
 #include "server/config/map_yaml.h"
 
-#include <fstream>
+#include <cmath>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -54,6 +53,34 @@ void reject_unknown_keys(const YAML::Node& node, const std::set<std::string>& kn
   }
 }
 
+sensing::ShuttlingCircle shuttling_circle(const YAML::Node& o, const std::string& source,
+                                          std::size_t i) {
+  const std::string where = "moving_obstacles[" + std::to_string(i) + "]";
+  const std::set<std::string> keys{"x", "y", "r", "vx", "vy", "span_m"};
+  if (!o.IsMap()) fail(source, where + " must be a mapping {x, y, r, vx, vy, span_m}");
+  reject_unknown_keys(o, keys, source, where);
+  for (const auto& k : keys) {
+    if (!o[k]) fail(source, where + " needs " + k + " (known: r, span_m, vx, vy, x, y)");
+  }
+  sensing::ShuttlingCircle c;
+  c.start = geometry::Circle{
+      Eigen::Vector2d(number(o["x"], source, where + ".x"), number(o["y"], source, where + ".y")),
+      number(o["r"], source, where + ".r")};
+  c.velocity_mps = Eigen::Vector2d(number(o["vx"], source, where + ".vx"),
+                                   number(o["vy"], source, where + ".vy"));
+  c.span_m = number(o["span_m"], source, where + ".span_m");
+  if (!c.start.center.allFinite() || !std::isfinite(c.start.radius_m) || c.start.radius_m <= 0.0) {
+    fail(source, where + " needs a finite centre and a radius > 0");
+  }
+  if (!c.velocity_mps.allFinite() || c.velocity_mps.norm() > 5.0) {
+    fail(source, where + ": the speed must be finite and at most 5 m/s");
+  }
+  if (!std::isfinite(c.span_m) || c.span_m < 0.0) {
+    fail(source, where + ".span_m must be finite and >= 0");
+  }
+  return c;
+}
+
 }  // namespace
 
 MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
@@ -66,7 +93,8 @@ MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
   if (!root.IsMap() || !root["bounds"]) {
     fail(source, "is not a conav map: expected a mapping with 'bounds' (and 'obstacles')");
   }
-  reject_unknown_keys(root, {"name", "bounds", "obstacles", "start", "goal"}, source, "the map");
+  reject_unknown_keys(root, {"name", "bounds", "obstacles", "start", "goal", "moving_obstacles"},
+                      source, "the map");
 
   MapDocument doc;
   if (root["name"]) doc.name = detail::scalar_string(root["name"], source, "name");
@@ -87,6 +115,13 @@ MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
                            number(o["r"], source, where + ".r")});
     }
   }
+  if (const YAML::Node moving = root["moving_obstacles"]) {
+    if (!moving.IsSequence())
+      fail(source, "moving_obstacles must be a list of {x, y, r, vx, vy, span_m}");
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      doc.moving_obstacles.push_back(shuttling_circle(moving[i], source, i));
+    }
+  }
   if (root["start"]) doc.start = pose(root["start"], source, "start");
   if (root["goal"]) doc.goal = pose(root["goal"], source, "goal");
   try {
@@ -98,11 +133,17 @@ MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
 }
 
 MapDocument load_map_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot be read (missing file or no permission)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_map_yaml(text.str(), path);
+  MapDocument doc = parse_map_yaml(detail::read_file(path), path);
+  if (!doc.moving_obstacles.empty()) {
+    fail(path,
+         "moving_obstacles belong in a simulated world (conav-sim-robot --world), not in "
+         "a planning map");
+  }
+  return doc;
+}
+
+MapDocument load_world_file(const std::string& path) {
+  return parse_map_yaml(detail::read_file(path), path);
 }
 
 }  // namespace conav::config

@@ -2,9 +2,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "server/core/geometry/map.h"
 #include "server/core/geometry/pose2.h"
+#include "server/core/sensing/shuttling_circle.h"
 
 namespace conav::config {
 
@@ -16,11 +18,14 @@ namespace conav::config {
 ///     - {x: 3.0, y: 5.2, r: 0.7}
 ///   start: [1.0, 5.0, 0.0]        # optional: x (m), y (m), theta (rad)
 ///   goal: [9.0, 5.0, 0.0]         # optional
+///   moving_obstacles:             # worlds only (conav-sim-robot --world): circles that
+///     - {x: 5, y: 3, r: 0.3, vx: 0, vy: 0.5, span_m: 2}  # shuttle span_m along v and back
 struct MapDocument {
   std::string name;
   geometry::Map map;
   std::optional<geometry::Pose2> start;
   std::optional<geometry::Pose2> goal;
+  std::vector<sensing::ShuttlingCircle> moving_obstacles;
 };
 
 /// Parses a map document from YAML text. `source` names it in messages (a file name).
@@ -29,8 +34,14 @@ struct MapDocument {
 ///   not a map, missing or mistyped fields, and invalid values.
 MapDocument parse_map_yaml(const std::string& text, const std::string& source);
 
-/// Reads and parses a map file.
+/// Reads and parses a planning map file (`--map`): one with moving_obstacles is refused, since
+/// a planner's map is static (the robot's laser reports what moves).
 /// @throws std::invalid_argument as parse_map_yaml, or when the file cannot be read.
 MapDocument load_map_file(const std::string& path);
+
+/// Reads and parses a simulated world (`conav-sim-robot --world`): a map file that may hold
+/// moving_obstacles.
+/// @throws std::invalid_argument as parse_map_yaml, or when the file cannot be read.
+MapDocument load_world_file(const std::string& path);
 
 }  // namespace conav::config

@@ -212,7 +212,8 @@ void Session::expire_sensed(TimePoint now) {
     return;
   }
   sensed_.clear();
-  rebuild_obstacles();  // Smaller: no allocation.
+  rebuild_obstacles();       // Smaller: no allocation.
+  reroute_around_unknown();  // Lifts the veto on the paths they blocked.
 }
 
 std::size_t Session::set_sensed_obstacles(
@@ -233,7 +234,18 @@ std::size_t Session::set_sensed_obstacles(
   rebuild_obstacles();
   if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
   if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
+  reroute_around_unknown();
   return before - sensed_.size();
+}
+
+void Session::reroute_around_unknown() {
+  if (!guidance_ || state_ != SessionState::kReady) return;
+  // cbf_obstacles_ holds the map's first; the planned paths keep clear of those already.
+  const std::span<const guidance::MovingCircle> unknown =
+      std::span<const guidance::MovingCircle>(cbf_obstacles_)
+          .subspan(scenario_.map.obstacles.size());
+  const planning::NodeId path = guidance_->reroute(robot_pose_, unknown);
+  if (path != planning::kNoNode) events_.push({SessionEvent::Kind::kNewPath, path});
 }
 
 void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
@@ -242,6 +254,7 @@ void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::Movin
   rebuild_obstacles();
   if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
   if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
+  reroute_around_unknown();
 }
 
 Snapshot Session::snapshot() {

@@ -154,6 +154,8 @@ class Session {
   PilotResult guide(const PilotInput& input);
   DriveResult drive(const RobotInput& input);
   /// Replaces the dynamic obstacles (and grows the CBF's buffers to fit, here, not in guide()).
+  /// Both this and set_sensed_obstacles() offer a path around those that block the suggested
+  /// path (reroute_around_unknown).
   void set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
   /// Replaces the sensed set (the robot's own sensors), never the obstacles of set_obstacles():
   /// circles whose centre lies within a map obstacle grown by kMapMatchM are the map's own
@@ -183,6 +185,10 @@ class Session {
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
+  /// A path around the obstacles the planner did not know (dynamic and sensed), when they block
+  /// the suggested one ahead of the robot (Guidance::reroute); a new-path event when it
+  /// changes. Requires mutex_.
+  void reroute_around_unknown();
   /// Drops the sensed set once it is older than sensed_obstacle_ttl_s. Requires mutex_.
   void expire_sensed(TimePoint now);
   void note_detached();  // Requires mutex_.

@@ -1,5 +1,7 @@
 #include "clients/common/client_logic.h"
 #include "clients/common/percentiles.h"
+#include "clients/common/sensed_obstacles.h"
+#include "server/core/sensing/scan_simulator.h"
 
 #include <cmath>
 #include <numbers>
@@ -100,6 +102,32 @@ TEST(SampleReservoirTest, KeepsAFixedNumberAndThePercentilesOfTheWholeRun) {
   for (int i = 0; i < 5; ++i) few.add(i);
   EXPECT_EQ(few.kept().size(), 5u) << "below capacity everything is kept";
   EXPECT_EQ(latency_summary(SampleReservoir{}), "no samples");
+}
+
+TEST(SensedObstaclesTest, AScanBecomesTrackedCirclesInTheMapFrame) {
+  // A laser 0.1 m ahead of the base's centre, the robot at (1, 2) facing +y.
+  SensedObstacles sensed({0.1, 0.0, 0.0});
+  const geometry::Pose2 robot{1.0, 2.0, 1.5707963267948966};
+  const geometry::Bounds room{-5, -5, 10, 10};
+  std::mt19937_64 rng(3);
+  const geometry::Pose2 laser = geometry::compose(robot, {0.1, 0.0, 0.0});
+  EXPECT_NEAR(laser.y, 2.1, 1e-12);
+  const std::vector<geometry::Circle> at_0{{Eigen::Vector2d(1.0, 4.0), 0.3}};
+  const v1::UpdateObstaclesRequest a =
+      sensed.update(sensing::simulate_scan(at_0, room, laser, {}, rng), robot, 10.0);
+  EXPECT_TRUE(a.sensed());
+  ASSERT_EQ(a.obstacles_size(), 1);
+  EXPECT_NEAR(a.obstacles(0).circle().x_m(), 1.0, 0.05);
+  EXPECT_NEAR(a.obstacles(0).circle().y_m(), 4.0, 0.05);
+  // 0.1 s later it is 5 cm to the right: the same track, moving about 0.5 m/s along +x.
+  const std::vector<geometry::Circle> at_1{{Eigen::Vector2d(1.05, 4.0), 0.3}};
+  const v1::UpdateObstaclesRequest b =
+      sensed.update(sensing::simulate_scan(at_1, room, laser, {}, rng), robot, 10.1);
+  ASSERT_EQ(b.obstacles_size(), 1);
+  EXPECT_EQ(b.obstacles(0).id(), a.obstacles(0).id());
+  EXPECT_GT(b.obstacles(0).velocity_mps().x(), 0.1);
+  EXPECT_THROW(SensedObstacles({0, 0, 0}, sensing::ScanCircleParams{.min_points = 0}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -47,5 +47,26 @@ TEST(SimHapticDeviceTest, TheStylusYieldsToTheForceAndReturnsWhenReleased) {
   EXPECT_EQ(d.latest_sample()->position_m, Eigen::Vector3d::Zero());
 }
 
+TEST(SimHapticDeviceTest, AHandBrakedToAStopPushesOnAgainWhenNoForceComes) {
+  SimHapticDevice::Params p;  // reengage_s = 1 s, engage_m = 3 cm.
+  SimHapticDevice d(p);
+  const auto t = std::chrono::steady_clock::now();
+  d.command_force({-30.0, 0.0, 0.0});  // The CBF brakes: the hand yields back past centre.
+  for (int i = 0; i < 100; ++i) d.step(0.001, t);
+  EXPECT_LT(d.latest_sample()->position_m.x(), 0.0);
+  d.command_force(Eigen::Vector3d::Zero());  // Stopped: the guidance renders nothing.
+  for (int i = 0; i < 3000; ++i) d.step(0.001, t);
+  EXPECT_NEAR(d.latest_sample()->position_m.x(), p.engage_m, 0.003) << "pushed on, e^-3 left";
+  // The study's hand does not.
+  p.reengage_s = 0.0;
+  SimHapticDevice patient(p);
+  patient.command_force({-30.0, 0.0, 0.0});
+  for (int i = 0; i < 100; ++i) patient.step(0.001, t);
+  const double stopped = patient.latest_sample()->position_m.x();
+  patient.command_force(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 3000; ++i) patient.step(0.001, t);
+  EXPECT_EQ(patient.latest_sample()->position_m.x(), stopped);
+}
+
 }  // namespace
 }  // namespace conav::devices

@@ -2,8 +2,10 @@
 #include "devices/dds/dds_robot_base.h"
 
 #include "devices/dds/dds_haptic_device.h"
+#include "devices/dds/dds_laser_scanner.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <thread>
 
@@ -170,6 +172,52 @@ TEST_F(DdsTest, HapticDeviceReadsTheStylusRefusesNaNAndWritesForces) {
   const double now_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   EXPECT_NEAR(got.header.stamp.sec + 1e-9 * got.header.stamp.nanosec, now_s, 5.0);
+  dds_delete(p);
+}
+
+TEST_F(DdsTest, LaserScannerReadsScansAndRefusesUnusableGeometry) {
+  DdsLaserScanner scanner("/conav_test/scan");
+  // A lidar driver's publisher: best effort (sensor-data QoS), on its own participant.
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  ASSERT_GT(p, 0);
+  const dds_entity_t topic = dds_create_topic(p, &sensor_msgs_msg_dds__LaserScan__desc,
+                                              "rt/conav_test/scan", nullptr, nullptr);
+  dds_qos_t* best_effort = dds_create_qos();
+  dds_qset_reliability(best_effort, DDS_RELIABILITY_BEST_EFFORT, 0);
+  const dds_entity_t writer = dds_create_writer(p, topic, best_effort, nullptr);
+  dds_delete_qos(best_effort);
+  ASSERT_GT(writer, 0);
+
+  sensing::LaserScan scan;
+  scan.angle_min_rad = -1.0;
+  scan.angle_increment_rad = 0.5;
+  scan.range_min_m = 0.1;
+  scan.range_max_m = 8.0;
+  scan.ranges_m = {1.0F, 2.0F, NAN, INFINITY, 3.5F};  // No return is not a bad scan.
+  const sensor_msgs_msg_dds__LaserScan_ good = to_ros(scan, 0.1);
+  EXPECT_FLOAT_EQ(good.angle_max, 1.0F);
+  sensor_msgs_msg_dds__LaserScan_ no_step = good, inverted = good, nan_limit = good;
+  no_step.angle_increment = 0.0F;
+  inverted.range_min = 9.0F;
+  nan_limit.range_max = NAN;
+  // Best effort may lose a sample: publish the three bad ones and the good one until all
+  // have been seen at least once.
+  ASSERT_TRUE(eventually([&] {
+    const sensor_msgs_msg_dds__LaserScan_* const all[] = {&no_step, &inverted, &nan_limit, &good};
+    for (const auto* m : all) dds_write(writer, m);
+    return scanner.accepted() > 0 && scanner.rejected() >= 3;
+  }));
+  const auto got = scanner.wait_newer(0, 1000ms);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_GE(got->seq, 1u);
+  EXPECT_FLOAT_EQ(static_cast<float>(got->scan.angle_min_rad), -1.0F);
+  EXPECT_FLOAT_EQ(static_cast<float>(got->scan.angle_increment_rad), 0.5F);
+  ASSERT_EQ(got->scan.ranges_m.size(), 5u);
+  EXPECT_EQ(got->scan.ranges_m[4], 3.5F);
+  EXPECT_TRUE(std::isnan(got->scan.ranges_m[2]));
+  // Nothing newer than the latest (once what was in flight has landed): the wait times out.
+  std::this_thread::sleep_for(200ms);
+  EXPECT_FALSE(scanner.wait_newer(scanner.accepted(), 50ms).has_value());
   dds_delete(p);
 }
 

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "server/core/geometry/angle.h"
+
 namespace conav::geometry {
 
 /// A planar pose in the map frame: position in metres, heading in radians (counter-clockwise
@@ -20,5 +22,13 @@ struct Pose2 {
 
   friend bool operator==(const Pose2&, const Pose2&) = default;
 };
+
+/// `local`, a pose in the frame `frame` (itself a pose in the map), as a pose in the map: an
+/// odometry pose through the odom frame's origin, a laser's mounting pose through the robot's.
+inline Pose2 compose(const Pose2& frame, const Pose2& local) {
+  const double c = std::cos(frame.theta), s = std::sin(frame.theta);
+  return {frame.x + c * local.x - s * local.y, frame.y + s * local.x + c * local.y,
+          wrap_angle(frame.theta + local.theta)};
+}
 
 }  // namespace conav::geometry

@@ -7,6 +7,7 @@ add_library(conav_guidance
   guidance_params.cc
   haptic_split.cc
   lookahead.cc
+  path_reroute.cc
   path_tracker.cc
   qp2d.cc
   setpoint_force.cc

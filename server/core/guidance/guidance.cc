@@ -34,6 +34,19 @@ ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_targ
   return s;
 }
 
+planning::NodeId Guidance::reroute(const geometry::Pose2& pose,
+                                   std::span<const MovingCircle> obstacles) {
+  if (!tracker_ || !pose.is_finite()) return planning::kNoNode;
+  const bool lookahead = params_.cbf_model == CbfModel::kLookahead;
+  RerouteParams r;
+  r.d_safe_m2 = params_.cbf.d_safe_m2;
+  r.extra_ring_m = lookahead ? params_.cbf.lookahead_m : 0.0;
+  const Eigen::Vector2d x =
+      lookahead ? lookahead_point(pose.position(), pose.theta, params_.cbf.lookahead_m)
+                : pose.position();
+  return tracker_->reroute(x, obstacles, r) ? tracker_->path().first_node() : planning::kNoNode;
+}
+
 GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles,
                               const std::optional<geometry::Pose2>& measured_pose) {
   GuidanceOutput out;

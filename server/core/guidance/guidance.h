@@ -89,6 +89,12 @@ class Guidance {
   GuidanceOutput step(const GuidanceInput& input, std::span<const MovingCircle> obstacles,
                       const std::optional<geometry::Pose2>& measured_pose = std::nullopt);
 
+  /// Offers a path around obstacles the planner did not know, when they block the suggested
+  /// path ahead of the robot at `pose` (PathTracker::reroute; the ring is the CBF's, at the
+  /// model's control point). `obstacles` are only those: not the map's, which the planned
+  /// paths already keep clear of. Returns the new path's id, or kNoNode when the path stays.
+  planning::NodeId reroute(const geometry::Pose2& pose, std::span<const MovingCircle> obstacles);
+
   const GuidanceParams& params() const { return params_; }
   /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.
   void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }

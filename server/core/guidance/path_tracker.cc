@@ -63,6 +63,18 @@ void PathTracker::reset() {
   progress_ = 0;
 }
 
+bool PathTracker::reroute(const Eigen::Vector2d& x, std::span<const MovingCircle> obstacles,
+                          const RerouteParams& params) {
+  blocking_.assign(obstacles.begin(), obstacles.end());
+  reroute_params_ = params;
+  if (!path_ahead_blocked(path_, progress_, obstacles, params)) return false;
+  const NodeId branch = branch_around(tree_->tree(), x, obstacles, params);
+  if (branch == kNoNode || branch == path_.first_node()) return false;
+  path_.assign(branch);
+  progress_ = path_.nearest(x).index;
+  return true;
+}
+
 TempGoal PathTracker::update(const Eigen::Vector2d& x) {
   TempGoal g;
   TreePath::Nearest near = path_.nearest(x, progress_);  // Line 2, over P still ahead.
@@ -70,7 +82,8 @@ TempGoal PathTracker::update(const Eigen::Vector2d& x) {
   if (near.distance_m > d_max_m_) {  // Lines 3-5: the pilot left P; look for a closer branch.
     const NodeId branch = find_new_branch(*tree_, x, near.distance_m);
     // Strictly closer, so never the part of P still ahead; the part behind is no new path.
-    if (branch != kNoNode && !path_.contains(branch)) {
+    if (branch != kNoNode && !path_.contains(branch) &&
+        (blocking_.empty() || !branch_blocked(tree_->tree(), branch, blocking_, reroute_params_))) {
       path_.assign(branch);
       g.new_path = true;
       near = path_.nearest(x);

@@ -2,9 +2,12 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "server/core/guidance/path_reroute.h"
 #include "server/core/guidance/tree_path.h"
 #include "server/core/planning/planned_tree.h"
 
@@ -60,6 +63,15 @@ class PathTracker {
   /// Back to the path it started on.
   void reset();
 
+  /// When P ahead of x is blocked by an obstacle the planner did not know (path_ahead_blocked),
+  /// takes the best branch around it (branch_around) as P. Returns true when P changed (the
+  /// pilot gets a new path, as after Algorithm 3). Linear in the tree and allocation-free:
+  /// call it when the obstacles change (each laser scan), not every guidance step. Until the
+  /// next call, Algorithm 3 in update() takes no branch these obstacles block (it would take
+  /// the pilot straight back to the blocked path, which is nearest).
+  bool reroute(const Eigen::Vector2d& x, std::span<const MovingCircle> obstacles,
+               const RerouteParams& params);
+
   const TreePath& path() const { return path_; }
   const planning::PlannedTree& tree() const { return *tree_; }
 
@@ -69,7 +81,9 @@ class PathTracker {
   double d_max_m_;
   TreePath path_;
   planning::NodeId first_node_;
-  std::size_t progress_ = 0;  ///< The last i_near on the current path.
+  std::size_t progress_ = 0;            ///< The last i_near on the current path.
+  std::vector<MovingCircle> blocking_;  ///< reroute()'s obstacles, for update()'s veto.
+  RerouteParams reroute_params_;
 };
 
 }  // namespace conav::guidance

@@ -14,6 +14,9 @@ void clamp_to_workspace(Eigen::Vector3d& p, double workspace_m) {
 void StylusHand::step(Eigen::Vector3d& p, const Eigen::Vector3d& force_n, double dt_s) const {
   const Eigen::Vector3d f = force_n.allFinite() ? force_n : Eigen::Vector3d::Zero();
   p.x() += dt_s * forward_compliance * f.x();
+  if (reengage_s > 0.0 && f.isZero(0.0) && p.x() < engage_m) {
+    p.x() += std::min(dt_s / reengage_s, 1.0) * (engage_m - p.x());
+  }
   p.y() += dt_s * (lateral_compliance * f.y() - p.y() / lateral_relax_s);
   clamp_to_workspace(p, workspace_m);
 }

@@ -16,6 +16,11 @@ struct StylusHand {
   double lateral_relax_s = 0.3;      ///< relax.
   double workspace_m = 0.08;         ///< |x|, |y| limit.
   double engage_m = 0.03;            ///< Initial forward push.
+  /// With no force at all on the stylus (the guidance renders none at a zero command,
+  /// Algorithm 1 line 8), the hand returns toward the forward push at rate 1 / reengage_s: a
+  /// pilot whom the CBF braked to a stop in front of an obstacle pushes on again once it has
+  /// passed, as a person would. 0: never (the study's pilot, as the seed's, waits for ever).
+  double reengage_s = 1.0;
 
   /// Where the hand holds the stylus before any force.
   Eigen::Vector3d initial_position() const { return {engage_m, 0.0, 0.0}; }

@@ -102,6 +102,43 @@ TEST(MapYamlTest, LoadsFilesAndNamesMissingOnes) {
   }
 }
 
+TEST(MapYamlTest, AWorldMayHoldObstaclesThatShuttleAPlanningMapMayNot) {
+  const std::string path = ::testing::TempDir() + "/conav_world_yaml_test.yaml";
+  {
+    std::ofstream out(path);
+    out << "bounds: [0, 0, 10, 10]\n"
+           "moving_obstacles: [{x: 5, y: 3, r: 0.3, vx: 0, vy: 0.5, span_m: 2}]\n";
+  }
+  const MapDocument world = load_world_file(path);
+  ASSERT_EQ(world.moving_obstacles.size(), 1u);
+  const sensing::ShuttlingCircle& c = world.moving_obstacles[0];
+  EXPECT_DOUBLE_EQ(c.at(0.0).center.y(), 3.0);
+  EXPECT_DOUBLE_EQ(c.at(2.0).center.y(), 4.0);  // 1 m out at 0.5 m/s...
+  EXPECT_DOUBLE_EQ(c.at(4.0).center.y(), 5.0);  // ...the far end...
+  EXPECT_DOUBLE_EQ(c.at(6.0).center.y(), 4.0);  // ...and back.
+  EXPECT_DOUBLE_EQ(c.at(8.0).center.y(), 3.0);
+  EXPECT_DOUBLE_EQ(c.at(6.0).center.x(), 5.0);
+  EXPECT_DOUBLE_EQ(c.at(6.0).radius_m, 0.3);
+  try {
+    load_map_file(path);
+    FAIL() << "a planning map took moving obstacles";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr(path), HasSubstr("conav-sim-robot --world")));
+  }
+  std::remove(path.c_str());
+  EXPECT_THAT(error_of("bounds: [0, 0, 1, 1]\nmoving_obstacles: [{x: 1, y: 1, r: 0.2}]\n"),
+              HasSubstr("moving_obstacles[0] needs"));
+  EXPECT_THAT(error_of("bounds: [0, 0, 1, 1]\nmoving_obstacles: "
+                       "[{x: 1, y: 1, r: 0.2, vx: .nan, vy: 0, span_m: 1}]\n"),
+              HasSubstr("speed must be finite"));
+  EXPECT_THAT(error_of("bounds: [0, 0, 1, 1]\nmoving_obstacles: "
+                       "[{x: 1, y: 1, r: 0.2, vx: 0, vy: 0, span_m: -1}]\n"),
+              HasSubstr("span_m must be finite and >= 0"));
+  EXPECT_THAT(error_of("bounds: [0, 0, 1, 1]\nmoving_obstacles: "
+                       "[{x: 1, y: 1, r: 0, vx: 0, vy: 0, span_m: 1}]\n"),
+              HasSubstr("radius > 0"));
+}
+
 // Found by map_yaml_fuzz: a key or a name that is not a plain value escaped as yaml-cpp's
 // own exception instead of a message.
 TEST(MapYamlTest, RejectsKeysAndNamesThatAreNotPlainValues) {

@@ -150,6 +150,71 @@ TEST(PathTrackerTest, AnAlreadyTravelledLoopDoesNotPullTheTempGoalBack) {
   EXPECT_LT(fresh.update(near_start).nearest_index, 5u);
 }
 
+// The path runs (1, 3) -> (5, 3) -> goal (9, 3); another branch (2, 3.6) -> (5, 4.5) -> goal
+// goes above. An obstacle the planner did not know sits on the path at (4, 3).
+struct TwoWays {
+  std::shared_ptr<const planning::PlannedTree> tree;
+  NodeId straight_start = kNoNode, detour_start = kNoNode;
+};
+TwoWays two_ways() {
+  planning::Tree t({9, 3, 0});
+  const NodeId mid = t.add({5, 3, 0}, t.root(), 4.0, straight({5, 3}, {9, 3}));
+  const NodeId start = t.add({1, 3, 0}, mid, 4.0, straight({1, 3}, {5, 3}));
+  const NodeId up = t.add({5, 4.5, 0}, t.root(), 4.3, straight({5, 4.5}, {9, 3}));
+  const NodeId detour = t.add({2, 3.6, 0}, up, 3.1, straight({2, 3.6}, {5, 4.5}));
+  TwoWays w;
+  w.tree = std::make_shared<const planning::PlannedTree>(std::move(t), start);
+  w.straight_start = start;
+  w.detour_start = detour;
+  return w;
+}
+
+TEST(PathTrackerTest, AnUnknownObstacleOnThePathAheadGetsABranchRoundIt) {
+  const TwoWays w = two_ways();
+  PathTracker tracker(w.tree, 4, 0.5);
+  const RerouteParams p;  // Ring sqrt(0.3^2 + 0.5) = 0.77 m.
+  const std::vector<MovingCircle> box{{Eigen::Vector2d(4, 3), 0.3, Eigen::Vector2d::Zero()}};
+  const Eigen::Vector2d x(1.5, 3.0);
+  tracker.update(x);
+  EXPECT_TRUE(path_ahead_blocked(tracker.path(), 0, box, p));
+  EXPECT_TRUE(tracker.reroute(x, box, p));
+  EXPECT_EQ(tracker.path().first_node(), w.detour_start);
+  EXPECT_FALSE(tracker.reroute(x, box, p)) << "the detour is clear: it stays";
+  // The detour is 1.2 m away, beyond d_max: Algorithm 3 would take the nearest branch, the
+  // blocked one, and the pilot would be sent straight back to the box.
+  const TempGoal g = tracker.update({1.2, 3.0});
+  EXPECT_FALSE(g.new_path);
+  EXPECT_EQ(g.path_id, w.detour_start);
+  // Once the box is gone the veto is lifted.
+  EXPECT_FALSE(tracker.reroute({1.2, 3.0}, {}, p));
+  EXPECT_TRUE(tracker.update({1.2, 3.0}).new_path);
+  EXPECT_EQ(tracker.path().first_node(), w.straight_start);
+}
+
+TEST(PathTrackerTest, MovingFarOrNoWayRoundObstaclesLeaveThePath) {
+  const TwoWays w = two_ways();
+  const RerouteParams p;
+  const Eigen::Vector2d x(1.5, 3.0);
+  {  // Crossing at 0.5 m/s: the CBF's business, not the planner's.
+    PathTracker tracker(w.tree, 4, 0.5);
+    const std::vector<MovingCircle> walker{{Eigen::Vector2d(4, 3), 0.3, Eigen::Vector2d(0, 0.5)}};
+    EXPECT_FALSE(tracker.reroute(x, walker, p));
+    EXPECT_EQ(tracker.path().first_node(), w.straight_start);
+  }
+  {  // Beyond the 3 m horizon ahead.
+    PathTracker tracker(w.tree, 4, 0.5);
+    const std::vector<MovingCircle> far{{Eigen::Vector2d(7.5, 3), 0.3, Eigen::Vector2d::Zero()}};
+    EXPECT_FALSE(tracker.reroute(x, far, p));
+  }
+  {  // A wall across both ways: nothing better to offer, the path stays.
+    PathTracker tracker(w.tree, 4, 0.5);
+    std::vector<MovingCircle> wall;
+    for (double y = 2.0; y <= 5.0; y += 0.5) wall.push_back({{4, y}, 0.3, {0, 0}});
+    EXPECT_FALSE(tracker.reroute(x, wall, p));
+    EXPECT_EQ(tracker.path().first_node(), w.straight_start);
+  }
+}
+
 TEST(PathTrackerTest, RejectsMissingTreesAndBadDmax) {
   EXPECT_THROW(PathTracker(nullptr, 10, 0.5), std::invalid_argument);
   planning::Tree t({0, 0, 0});

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "clients/common/sensed_obstacles.h"
+#include "conav/v1/conav.grpc.pb.h"
+#include "devices/dds/dds_laser_scanner.h"
+
+namespace conav::clients {
+
+/// What the laser link did, for conav-robot's closing line.
+struct LaserLinkCounts {
+  std::uint64_t scans = 0;    ///< Scans turned into an update.
+  std::uint64_t skipped = 0;  ///< Scans dropped for want of fresh odometry to place them.
+  std::uint64_t sent = 0;     ///< Updates the server accepted.
+  std::uint64_t failed = 0;   ///< Updates that failed (server gone, deadline).
+};
+
+/// Sends each new scan to the session as its sensed obstacles, at the laser's rate, until
+/// `stop` (run it on a thread of its own: a slow UpdateObstacles never holds the odometry
+/// stream). A scan is placed with the robot's pose at its arrival (`robot_in_map`, nothing when
+/// the odometry is stale, and then the scan is skipped: the server's sensed set expires on its
+/// own). A failure is printed once per episode, as is the recovery.
+LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacles& sensed,
+                            const std::function<std::optional<geometry::Pose2>()>& robot_in_map,
+                            v1::CoNav::Stub& stub, const std::string& session,
+                            const std::string& token, const std::atomic<bool>& stop);
+
+}  // namespace conav::clients
