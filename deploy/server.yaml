@@ -83,3 +83,4 @@ guidance:
   max_yaw_rate_radps: 2     # The look-ahead CBF's turn-rate limit: the robot's.
   braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # true: every session's pilot commands pass the CBF (a shield).
+  shield_braking_decel_mps2: 0.15  # The look-ahead shield's margin; it counts obstacle velocities.

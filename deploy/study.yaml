@@ -71,6 +71,7 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   max_yaw_rate_radps: 2     # The look-ahead CBF's turn-rate limit (keep it the robot's).
   braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # The safety shield (--shield): the CBF filters the pilot's command.
+  shield_braking_decel_mps2: 0.15  # The look-ahead shield's margin; it counts obstacle velocities.
 
 robot:                      # The unicycle of --robot unicycle (the point robot has no limits).
   max_speed_mps: 1.0        # An AgileX LIMO's top speed.

@@ -97,6 +97,7 @@ CbfResult CbfFilter::filter_lookahead(const Eigen::Vector2d& position_m, double 
     constraints_.push_back(HalfPlane{a, b});
   }
   const std::size_t num_obstacles = constraints_.size();
+  num_obstacles_ = num_obstacles;
   // U at p: e . u = v in [-max_speed, max_speed], left . u = l omega in +-l max_yaw_rate.
   const double lateral = params_.lookahead_m * params_.max_yaw_rate_radps;
   constraints_.push_back(HalfPlane{-e, -params_.max_speed_mps});
@@ -105,6 +106,36 @@ CbfResult CbfFilter::filter_lookahead(const Eigen::Vector2d& position_m, double 
   constraints_.push_back(HalfPlane{left, -lateral});
   solve(u_nominal, num_obstacles, result);
   return result;
+}
+
+Eigen::Vector2d CbfFilter::least_violating_lookahead(const Eigen::Vector2d& u_nominal,
+                                                     double heading_rad) const {
+  const Eigen::Vector2d e(std::cos(heading_rad), std::sin(heading_rad));
+  const Eigen::Vector2d left(-e.y(), e.x());
+  const double lateral = params_.lookahead_m * params_.max_yaw_rate_radps;
+  constexpr int kSteps = 10;  // 21 values per axis, the corners and the centre among them.
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  double best_slack = -std::numeric_limits<double>::infinity();
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int i = -kSteps; i <= kSteps; ++i) {
+    for (int j = -kSteps; j <= kSteps; ++j) {
+      const Eigen::Vector2d u =
+          (params_.max_speed_mps * i / kSteps) * e + (lateral * j / kSteps) * left;
+      double slack = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < num_obstacles_; ++k) {
+        const HalfPlane& c = constraints_[k];
+        const double n = c.a.norm();
+        if (n > 0.0) slack = std::min(slack, (c.a.dot(u) - c.b) / n);
+      }
+      const double distance = (u - u_nominal).squaredNorm();
+      if (slack > best_slack + 1e-12 || (slack >= best_slack - 1e-12 && distance < best_distance)) {
+        best = u;
+        best_slack = slack;
+        best_distance = distance;
+      }
+    }
+  }
+  return best;
 }
 
 void CbfFilter::solve(const Eigen::Vector2d& u_nominal, std::size_t num_obstacles,

@@ -104,12 +104,22 @@ class CbfFilter {
                              std::span<const MovingCircle> obstacles,
                              const Eigen::Vector2d& p_velocity = Eigen::Vector2d::Zero());
 
+  /// After filter_lookahead() found no safe velocity within the unicycle's limits: the
+  /// velocity of p within them that violates the worst of its obstacle constraints least
+  /// (the largest smallest normalised slack (a_i . u - b_i) / |a_i| over a 21 x 21 grid of
+  /// U, the nearest to `u_nominal` among equals). Every constraint counts, so escaping one
+  /// obstacle never drives into another (the limits cut the unbounded escape of
+  /// kSpeedLimitDropped to a direction that could). The shield's answer when nothing is safe.
+  Eigen::Vector2d least_violating_lookahead(const Eigen::Vector2d& u_nominal,
+                                            double heading_rad) const;
+
  private:
   /// Solves over constraints_ (the first `num_obstacles` are obstacles) with the fallbacks.
   void solve(const Eigen::Vector2d& u_nominal, std::size_t num_obstacles, CbfResult& result) const;
 
   CbfParams params_;
   std::vector<HalfPlane> constraints_;    ///< Obstacles first, then U's sides.
+  std::size_t num_obstacles_ = 0;         ///< Of the last filter.
   std::vector<Eigen::Vector2d> polygon_;  ///< Outward normals of U's sides.
   double polygon_offset_ = 0.0;           ///< U: normal . u <= offset.
 };

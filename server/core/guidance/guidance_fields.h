@@ -27,6 +27,7 @@ void visit_guidance_params(P& p, F&& f) {
   f("max_yaw_rate_radps", p.cbf.max_yaw_rate_radps);
   f("braking_decel_mps2", p.cbf.braking_decel_mps2);
   f("shield", p.shield);
+  f("shield_braking_decel_mps2", p.shield_braking_decel_mps2);
 }
 
 }  // namespace conav::guidance

@@ -41,6 +41,9 @@ CbfModel parse_cbf_model(std::string_view name) {
 
 void validate(const GuidanceParams& p) {
   validate(p.cbf);
+  CONAV_THROW_UNLESS(
+      std::isfinite(p.shield_braking_decel_mps2) && p.shield_braking_decel_mps2 >= 0.0,
+      "guidance: shield_braking_decel_mps2 must be >= 0, got " << p.shield_braking_decel_mps2);
   CONAV_THROW_UNLESS(std::isfinite(p.k_f) && p.k_f > 0.0,
                      "guidance: k_f must be > 0, got " << p.k_f);
   CONAV_THROW_UNLESS(std::isfinite(p.p) && p.p > 0.0, "guidance: p must be > 0, got " << p.p);

@@ -67,6 +67,11 @@ struct GuidanceParams {
   /// command is filtered by the same CBF at the robot's latest pose before it drives the
   /// robot (Shield). The force is the same either way.
   bool shield = false;
+  /// The look-ahead shield's braking margin: its own a, more cautious than the guidance's
+  /// (the last line of defence assumes the robot brakes slowly), and it always counts the
+  /// obstacles' velocities, whatever use_obstacle_velocity says (README, "The safety
+  /// shield"). 0: no margin.
+  double shield_braking_decel_mps2 = 0.15;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.

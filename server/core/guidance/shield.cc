@@ -12,8 +12,24 @@ constexpr double kUnchanged = 1e-9;
 
 }  // namespace
 
+namespace {
+
+/// The look-ahead shield's CBF: what comes at the robot counts, with the shield's margin.
+CbfParams shield_cbf(const GuidanceParams& params) {
+  CbfParams p = params.cbf;
+  if (params.cbf_model == CbfModel::kLookahead) {
+    p.use_obstacle_velocity = true;
+    p.braking_decel_mps2 = params.shield_braking_decel_mps2;
+  }
+  return p;
+}
+
+}  // namespace
+
 Shield::Shield(const GuidanceParams& params, std::size_t expected_obstacles)
-    : model_(params.cbf_model), cbf_(params.cbf, expected_obstacles) {}
+    : model_(params.cbf_model), cbf_(shield_cbf(params), expected_obstacles) {
+  reserve_obstacles(expected_obstacles);
+}
 
 ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
                             std::span<const MovingCircle> obstacles, const Twist& now) {
@@ -33,11 +49,22 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
         std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps)
             ? lookahead_velocity(now.speed_mps, now.yaw_rate_radps, pose.theta, p.lookahead_m)
             : Eigen::Vector2d::Zero();
-    const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, obstacles, p_velocity);
-    if (c.outcome != CbfOutcome::kStopped)
-      r.twist = lookahead_twist(c.u, pose.theta, p.lookahead_m);
-    // Safe only beyond the robot's limits (an obstacle closing in faster than it can give
-    // way): as much of that escape as the robot can do, rather than standing in the way.
+    predicted_.assign(obstacles.begin(), obstacles.end());
+    for (const MovingCircle& o : obstacles) {
+      if (o.velocity_mps.isZero(0.0)) continue;
+      for (std::size_t k = 1; k <= kPredictions; ++k) {
+        MovingCircle ahead = o;
+        ahead.center += (kPredictionStepS * static_cast<double>(k)) * o.velocity_mps;
+        predicted_.push_back(ahead);
+      }
+    }
+    const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, predicted_, p_velocity);
+    // Nothing safe within the robot's limits (an obstacle closing in faster than it can give
+    // way): the least unsafe command within them, rather than standing in the way or
+    // fleeing one obstacle into another.
+    r.twist = lookahead_twist(
+        c.outcome == CbfOutcome::kSolved ? c.u : cbf_.least_violating_lookahead(u_ref, pose.theta),
+        pose.theta, p.lookahead_m);
     r.twist.speed_mps = std::clamp(r.twist.speed_mps, -p.max_speed_mps, p.max_speed_mps);
     r.twist.yaw_rate_radps =
         std::clamp(r.twist.yaw_rate_radps, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "server/core/geometry/pose2.h"
 #include "server/core/guidance/cbf_filter.h"
@@ -39,11 +40,21 @@ class Shield {
   ShieldResult filter(const geometry::Pose2& pose, double speed_mps, double yaw_rate_radps,
                       std::span<const MovingCircle> obstacles, const Twist& now = {});
   /// Sizes the buffers so that filter() allocates nothing for up to `obstacles` obstacles.
-  void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }
+  void reserve_obstacles(std::size_t obstacles) {
+    cbf_.reserve(obstacles * (1 + kPredictions));
+    predicted_.reserve(obstacles * (1 + kPredictions));
+  }
+
+  /// A moving obstacle also stands where it will be this far ahead at its present velocity
+  /// (the look-ahead model): a unicycle must leave a moving obstacle's way before it comes,
+  /// since it cannot step aside once it is there.
+  static constexpr std::size_t kPredictions = 2;
+  static constexpr double kPredictionStepS = 0.5;
 
  private:
   CbfModel model_;
   CbfFilter cbf_;
+  std::vector<MovingCircle> predicted_;  ///< The obstacles and their predicted positions.
 };
 
 }  // namespace conav::guidance

@@ -197,6 +197,39 @@ TEST(ShieldTest, TheLookaheadShieldKeepsAPilotWhoDrivesAtAnObstacleOutOfIt) {
   EXPECT_GT((pose.position() - o.center).norm(), std::sqrt(0.25 + params.cbf.d_safe_m2) - 1e-3);
 }
 
+TEST(ShieldTest, SqueezedBetweenTwoObstaclesItDrivesAtSpeedIntoNeither) {
+  // The robot at the origin facing +x, inside both rings: one obstacle 0.9 m ahead, one 0.8 m
+  // behind. Nothing within the limits keeps both barriers; the least violation is not to
+  // drive at speed into either.
+  GuidanceParams params;
+  params.cbf_model = CbfModel::kLookahead;
+  Shield shield(params);
+  const std::vector<MovingCircle> squeeze{{{0.9, 0.0}, 0.4, Eigen::Vector2d::Zero()},
+                                          {{-0.8, 0.0}, 0.4, Eigen::Vector2d::Zero()}};
+  const ShieldResult s = shield.filter({0.0, 0.0, 0.0}, 1.0, 0.0, squeeze);
+  EXPECT_TRUE(s.shielded);
+  EXPECT_LT(std::abs(s.twist.speed_mps), 0.15) << "neither forward nor back at speed";
+  // The same command with the rear obstacle gone: back away from the front one.
+  const ShieldResult one = shield.filter({0.0, 0.0, 0.0}, 1.0, 0.0, {squeeze.begin(), 1});
+  EXPECT_LT(one.twist.speed_mps, -0.05);
+}
+
+TEST(ShieldTest, AMovingObstacleAlsoStandsWhereItWillBe) {
+  // An obstacle 1.8 m ahead coming at 1 m/s: at rest it leaves the pilot's 0.3 m/s alone; in
+  // a second it will be 0.8 m ahead, the robot inside its ring.
+  GuidanceParams params;
+  params.cbf_model = CbfModel::kLookahead;
+  params.cbf.braking_decel_mps2 = 0.0;  // The prediction alone.
+  Shield shield(params);
+  const MovingCircle still{{1.8, 0.0}, 0.4, Eigen::Vector2d::Zero()};
+  MovingCircle coming = still;
+  coming.velocity_mps = {-1.0, 0.0};
+  EXPECT_FALSE(shield.filter({0.0, 0.0, 0.0}, 0.3, 0.0, {&still, 1}).shielded);
+  const ShieldResult s = shield.filter({0.0, 0.0, 0.0}, 0.3, 0.0, {&coming, 1});
+  EXPECT_TRUE(s.shielded);
+  EXPECT_LT(s.twist.speed_mps, 0.3);
+}
+
 TEST(SetpointForceTest, TheLookaheadModelTakesURefAtThePointAndSplitsTheForceOnTheAxes) {
   ForceSetpoint sp;
   sp.heading_rad = M_PI / 2;  // Facing +y.
