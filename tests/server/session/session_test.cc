@@ -1,5 +1,6 @@
 #include "server/session/session.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -131,6 +132,42 @@ TEST(SessionTest, TheShieldFiltersThePilotsCommandBeforeItDrivesTheRobot) {
     EXPECT_FALSE(away.shielded);
     EXPECT_EQ(away.speed_mps, 1.0);
   }
+}
+
+TEST(SessionTest, AnObstacleTheLaserSeesOnThePathGetsAPathRoundItAndANewPathEvent) {
+  Ready r;
+  Session& session = *r.session;
+  session.snapshot();  // Drains "ready".
+  const std::vector<geometry::Pose2> before = session.current_path();
+  const auto first_path = session.info().path_id;
+  // Drive nowhere: the robot is at the start; a box 1.5 m along the path, on it.
+  double along = 0.0;
+  std::size_t i = 1;
+  for (; i < before.size() && along < 1.5; ++i) {
+    along += (before[i].position() - before[i - 1].position()).norm();
+  }
+  const Eigen::Vector2d box = before[i].position();
+  // Moving across at 1 m/s it is the CBF's to avoid: the path stays.
+  session.set_sensed_obstacles({{1, {box, 0.3, Eigen::Vector2d(0.0, 1.0)}}});
+  EXPECT_EQ(session.info().path_id, first_path);
+  session.set_sensed_obstacles({{1, {box, 0.3, Eigen::Vector2d::Zero()}}});
+  const auto second_path = session.info().path_id;
+  EXPECT_NE(second_path, first_path);
+  const Snapshot snap = session.snapshot();
+  ASSERT_EQ(snap.events.size(), 1u);
+  EXPECT_EQ(snap.events[0].kind, SessionEvent::Kind::kNewPath);
+  EXPECT_EQ(snap.events[0].path_id, second_path);
+  // The new path keeps out of the box's ring (sqrt(0.3^2 + d_safe)) over the next 3 m.
+  const std::vector<geometry::Pose2> after = session.current_path();
+  double ahead = 0.0;
+  for (std::size_t k = 1; k < after.size() && ahead < 3.0; ++k) {
+    ahead += (after[k].position() - after[k - 1].position()).norm();
+    EXPECT_GE((after[k].position() - box).norm(), std::sqrt(0.09 + 0.5)) << k;
+  }
+  // The same scan again: nothing new.
+  session.set_sensed_obstacles({{1, {box, 0.3, Eigen::Vector2d::Zero()}}});
+  EXPECT_EQ(session.info().path_id, second_path);
+  EXPECT_TRUE(session.snapshot().events.empty());
 }
 
 TEST(SessionTest, SensedObstaclesAreASetOfTheirOwnThatTheCbfRespectsUntilTheyExpire) {
