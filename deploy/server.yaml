@@ -84,3 +84,5 @@ guidance:
   braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # true: every session's pilot commands pass the CBF (a shield).
   shield_braking_decel_mps2: 0.15  # The look-ahead shield's margin; it counts obstacle velocities.
+  shield_accel_mps2: 1.0    # The base's accelerations, as the shield's way-out check assumes.
+  shield_yaw_accel_radps2: 4

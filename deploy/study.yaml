@@ -72,6 +72,8 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   braking_decel_mps2: 0.5  # Look-ahead CBF only: the braking margin (0: none).
   shield: false             # The safety shield (--shield): the CBF filters the pilot's command.
   shield_braking_decel_mps2: 0.15  # The look-ahead shield's margin; it counts obstacle velocities.
+  shield_accel_mps2: 1.0    # The base's accelerations, as the shield's way-out check assumes.
+  shield_yaw_accel_radps2: 4
 
 robot:                      # The unicycle of --robot unicycle (the point robot has no limits).
   max_speed_mps: 1.0        # An AgileX LIMO's top speed.

@@ -1,6 +1,7 @@
 # The guidance of the seed (Algorithms 1-3, eq. (5)-(11)): temp goal, new path, CLF, CBF-QP,
 # force and its haptic split. Eigen and the finished tree only: no OMPL, no network.
 add_library(conav_guidance
+  backup_check.cc
   cbf_filter.cc
   clf.cc
   guidance.cc

@@ -28,6 +28,8 @@ void visit_guidance_params(P& p, F&& f) {
   f("braking_decel_mps2", p.cbf.braking_decel_mps2);
   f("shield", p.shield);
   f("shield_braking_decel_mps2", p.shield_braking_decel_mps2);
+  f("shield_accel_mps2", p.shield_accel_mps2);
+  f("shield_yaw_accel_radps2", p.shield_yaw_accel_radps2);
 }
 
 }  // namespace conav::guidance

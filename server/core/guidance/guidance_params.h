@@ -72,6 +72,10 @@ struct GuidanceParams {
   /// obstacles' velocities, whatever use_obstacle_velocity says (README, "The safety
   /// shield"). 0: no margin.
   double shield_braking_decel_mps2 = 0.15;
+  /// The base's accelerations as the look-ahead shield's way-out check assumes them (a
+  /// LIMO's, as the study's robot: ours, the data sheet has none). > 0.
+  double shield_accel_mps2 = 1.0;
+  double shield_yaw_accel_radps2 = 4.0;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.

@@ -23,7 +23,7 @@ struct RerouteParams {
 };
 
 /// The best branch around the blocking obstacles: a node within reach_m of `x`, the straight
-/// line from x to it and its path to the root for horizon_m clear of every ring, with the
+/// line from x to it and its path to the root for horizon_m + reach_m clear of every ring, with the
 /// least |x - node| + cost(node); kNoNode when none is. Linear in the tree.
 planning::NodeId branch_around(const planning::Tree& tree, const Eigen::Vector2d& x,
                                std::span<const MovingCircle> obstacles, const RerouteParams& p);

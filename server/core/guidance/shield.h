@@ -1,9 +1,11 @@
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "server/core/geometry/pose2.h"
+#include "server/core/guidance/backup_check.h"
 #include "server/core/guidance/cbf_filter.h"
 #include "server/core/guidance/guidance_params.h"
 #include "server/core/guidance/lookahead.h"
@@ -43,6 +45,7 @@ class Shield {
   void reserve_obstacles(std::size_t obstacles) {
     cbf_.reserve(obstacles * (1 + kPredictions));
     predicted_.reserve(obstacles * (1 + kPredictions));
+    near_.reserve(obstacles);
   }
 
   /// A moving obstacle also stands where it will be this far ahead at its present velocity
@@ -52,9 +55,20 @@ class Shield {
   static constexpr double kPredictionStepS = 0.5;
 
  private:
+  /// The look-ahead model's second check: `cbf_twist` if, held briefly, it leaves a backup
+  /// manoeuvre that keeps clear with the base's accelerations (backup_margin); else the
+  /// command that leaves the best way out. A velocity-level barrier cannot know that a
+  /// commanded reversal takes the base a second; this does.
+  Twist with_a_way_out(const geometry::Pose2& pose, const Twist& measured, const Twist& cbf_twist,
+                       std::span<const MovingCircle> obstacles);
+
   CbfModel model_;
   CbfFilter cbf_;
   std::vector<MovingCircle> predicted_;  ///< The obstacles and their predicted positions.
+  std::vector<MovingCircle> near_;       ///< Those the way-out check looks at.
+  BackupParams backup_;
+  bool escaping_ = false;             ///< The way-out check overrules the CBF.
+  std::optional<Twist> last_escape_;  ///< What it chose last, while it does.
 };
 
 }  // namespace conav::guidance

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/core/guidance/backup_check.h"
 #include "server/core/guidance/cbf_filter.h"
 #include "server/core/guidance/lookahead.h"
 #include "server/core/guidance/setpoint_force.h"
@@ -228,6 +229,32 @@ TEST(ShieldTest, AMovingObstacleAlsoStandsWhereItWillBe) {
   const ShieldResult s = shield.filter({0.0, 0.0, 0.0}, 0.3, 0.0, {&coming, 1});
   EXPECT_TRUE(s.shielded);
   EXPECT_LT(s.twist.speed_mps, 0.3);
+}
+
+TEST(BackupCheckTest, AWayOutDependsOnHowFastTheBaseCanChangeItsSpeed) {
+  // At 1 m/s straight at a 0.3 m obstacle 1.9 m ahead (its ring: 0.768 m). Holding full speed
+  // 0.1 s and then braking at 1 m/s^2 stops 0.6 m on: just clear. At 0.3 m/s^2 it cannot.
+  const std::vector<MovingCircle> ahead{{{1.9, 0.0}, 0.3, Eigen::Vector2d::Zero()}};
+  const geometry::Pose2 pose{0.0, 0.0, 0.0};
+  const Twist now{1.0, 0.0}, full{1.0, 0.0};
+  BackupParams p;
+  const double quick = backup_margin(pose, now, full, ahead, p);
+  p.accel_mps2 = 0.3;
+  p.yaw_accel_radps2 = 0.3;
+  const double slow = backup_margin(pose, now, full, ahead, p);
+  EXPECT_GT(quick, 0.0);
+  EXPECT_LT(slow, 0.0);
+  // Far away, every command leaves plenty.
+  const std::vector<MovingCircle> far{{{9.0, 0.0}, 0.3, Eigen::Vector2d::Zero()}};
+  EXPECT_GT(backup_margin(pose, now, full, far, p), 2.0);
+  // Standing still with an obstacle coming from behind at 0.5 m/s: driving on (ahead, away
+  // from it) is the way out; the margin counts where it will be, not where it is.
+  const std::vector<MovingCircle> behind{{{-1.2, 0.0}, 0.3, Eigen::Vector2d(0.5, 0.0)}};
+  BackupParams q;
+  const double go = backup_margin(pose, {0, 0}, {1.0, 0.0}, behind, q);
+  const double stay_at_rest = std::hypot(1.2, 0.0) - std::sqrt(0.09 + 0.5);
+  EXPECT_GT(go, 0.0);
+  EXPECT_LT(go, stay_at_rest) << "it comes nearer before the robot is up to speed";
 }
 
 TEST(SetpointForceTest, TheLookaheadModelTakesURefAtThePointAndSplitsTheForceOnTheAxes) {
