@@ -37,14 +37,19 @@ ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_targ
 planning::NodeId Guidance::reroute(const geometry::Pose2& pose,
                                    std::span<const MovingCircle> obstacles) {
   if (!tracker_ || !pose.is_finite()) return planning::kNoNode;
-  const bool lookahead = params_.cbf_model == CbfModel::kLookahead;
   RerouteParams r;
   r.d_safe_m2 = params_.cbf.d_safe_m2;
-  r.extra_ring_m = lookahead ? params_.cbf.lookahead_m : 0.0;
-  const Eigen::Vector2d x =
-      lookahead ? lookahead_point(pose.position(), pose.theta, params_.cbf.lookahead_m)
-                : pose.position();
-  return tracker_->reroute(x, obstacles, r) ? tracker_->path().first_node() : planning::kNoNode;
+  r.extra_ring_m = params_.cbf_model == CbfModel::kLookahead ? params_.cbf.lookahead_m : 0.0;
+  return tracker_->reroute(control_point(pose.position(), pose.theta), obstacles, r)
+             ? tracker_->path().first_node()
+             : planning::kNoNode;
+}
+
+Eigen::Vector2d Guidance::control_point(const Eigen::Vector2d& position_m,
+                                        double heading_rad) const {
+  return params_.cbf_model == CbfModel::kLookahead
+             ? lookahead_point(position_m, heading_rad, params_.cbf.lookahead_m)
+             : position_m;
 }
 
 GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCircle> obstacles,
@@ -64,19 +69,14 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
     return out;
   }
   const bool lookahead = params_.cbf_model == CbfModel::kLookahead;
-  const Eigen::Vector2d x =
-      lookahead ? lookahead_point(in.position_m, in.heading_rad, params_.cbf.lookahead_m)
-                : in.position_m;
+  const Eigen::Vector2d x = control_point(in.position_m, in.heading_rad);
   out.control_point_m = x;
   const Eigen::Vector2d p_velocity =
       lookahead ? lookahead_velocity(in.speed_mps, in.yaw_rate_radps, in.heading_rad,
                                      params_.cbf.lookahead_m)
                 : Eigen::Vector2d::Zero();
   const Eigen::Vector2d measured =
-      !measured_pose ? x
-      : lookahead    ? lookahead_point(measured_pose->position(), measured_pose->theta,
-                                       params_.cbf.lookahead_m)
-                     : measured_pose->position();
+      measured_pose ? control_point(measured_pose->position(), measured_pose->theta) : x;
   if ((measured - goal_).norm() < params_.goal_tolerance_m) {  // Line 2: done.
     out.at_goal = true;
     out.temp_goal_m = goal_;

@@ -102,6 +102,9 @@ class Guidance {
   const PathTracker* tracker() const { return tracker_ ? &*tracker_ : nullptr; }
 
  private:
+  /// The point the CBF keeps safe and the CLF steers: the look-ahead point, or the centre.
+  Eigen::Vector2d control_point(const Eigen::Vector2d& position_m, double heading_rad) const;
+
   GuidanceParams params_;
   Eigen::Vector2d goal_;
   std::optional<PathTracker> tracker_;

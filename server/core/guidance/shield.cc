@@ -1,7 +1,5 @@
 #include "server/core/guidance/shield.h"
 
-#include "server/core/guidance/backup_check.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,10 +9,6 @@ namespace {
 
 /// A command the shield moved by less than this is the pilot's own (round-off).
 constexpr double kUnchanged = 1e-9;
-
-}  // namespace
-
-namespace {
 
 /// The look-ahead shield's CBF: what comes at the robot counts, with the shield's margin.
 CbfParams shield_cbf(const GuidanceParams& params) {
@@ -105,10 +99,11 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
                       std::clamp(w, -p.max_yaw_rate_radps, p.max_yaw_rate_radps)};
     const Eigen::Vector2d u_ref =
         lookahead_velocity(pilot.speed_mps, pilot.yaw_rate_radps, pose.theta, p.lookahead_m);
+    // A twist not reported (or not finite) counts as standing still.
+    const Twist measured =
+        std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps) ? now : Twist{};
     const Eigen::Vector2d p_velocity =
-        std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps)
-            ? lookahead_velocity(now.speed_mps, now.yaw_rate_radps, pose.theta, p.lookahead_m)
-            : Eigen::Vector2d::Zero();
+        lookahead_velocity(measured.speed_mps, measured.yaw_rate_radps, pose.theta, p.lookahead_m);
     predicted_.assign(obstacles.begin(), obstacles.end());
     for (const MovingCircle& o : obstacles) {
       if (o.velocity_mps.isZero(0.0)) continue;
@@ -128,8 +123,6 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
     r.twist.speed_mps = std::clamp(r.twist.speed_mps, -p.max_speed_mps, p.max_speed_mps);
     r.twist.yaw_rate_radps =
         std::clamp(r.twist.yaw_rate_radps, -p.max_yaw_rate_radps, p.max_yaw_rate_radps);
-    const Twist measured =
-        std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps) ? now : Twist{};
     r.twist = with_a_way_out(pose, measured, r.twist, obstacles);
     r.shielded = std::abs(r.twist.speed_mps - pilot.speed_mps) > kUnchanged ||
                  std::abs(r.twist.yaw_rate_radps - pilot.yaw_rate_radps) > kUnchanged;
