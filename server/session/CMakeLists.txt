@@ -1,4 +1,5 @@
-# Sessions, maps, the tree cache and the planner pool: the service's logic, free of gRPC.
+# Sessions, maps, the tree cache and the planner pool: the service's logic, free of gRPC;
+# the session store's interface (its back ends are server/store's).
 add_library(conav_session
   api_keys.cc
   credentials.cc
@@ -7,6 +8,8 @@ add_library(conav_session
   planner_pool.cc
   session.cc
   session_manager.cc
+  session_record.cc
+  store_writer.cc
   tree_cache.cc
 )
 add_library(conav::session ALIAS conav_session)
@@ -14,4 +17,4 @@ target_include_directories(conav_session PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(conav_session PUBLIC conav::guidance conav::planning Threads::Threads
-                      PRIVATE OpenSSL::Crypto conav::warnings)
+                      PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json conav::warnings)

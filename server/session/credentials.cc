@@ -46,4 +46,33 @@ bool same_hash(const SecretHash& a, const SecretHash& b) {
   return CRYPTO_memcmp(a.data(), b.data(), a.size()) == 0;
 }
 
+std::string to_hex(const SecretHash& hash) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * hash.size());
+  for (const unsigned char b : hash) {
+    out.push_back(kDigits[b >> 4]);
+    out.push_back(kDigits[b & 0xf]);
+  }
+  return out;
+}
+
+SecretHash hash_from_hex(std::string_view hex) {
+  const auto digit = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    throw std::invalid_argument("a secret's hash must be hex digits");
+  };
+  SecretHash h{};
+  if (hex.size() != 2 * h.size()) {
+    throw std::invalid_argument("a secret's hash must be 64 hex digits, got " +
+                                std::to_string(hex.size()));
+  }
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    h[i] = static_cast<unsigned char>(digit(hex[2 * i]) * 16 + digit(hex[2 * i + 1]));
+  }
+  return h;
+}
+
 }  // namespace conav::session

@@ -17,6 +17,10 @@ using SecretHash = std::array<unsigned char, 32>;
 SecretHash hash_secret(std::string_view secret);
 /// Constant time in the content: no timing tells how much of a guess was right.
 bool same_hash(const SecretHash& a, const SecretHash& b);
+/// A hash as 64 lowercase hex digits (how stores keep it), and back.
+std::string to_hex(const SecretHash& hash);
+/// @throws std::invalid_argument for anything but 64 hex digits.
+SecretHash hash_from_hex(std::string_view hex);
 
 /// Bytes of randomness in a session token or a watch token (256 bits).
 inline constexpr std::size_t kTokenBytes = 32;

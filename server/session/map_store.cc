@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "server/core/geometry/scenario.h"
+#include "server/session/credentials.h"
 #include "server/session/service_error.h"
 
 namespace conav::session {
@@ -39,9 +40,11 @@ std::string MapStore::upload(const geometry::Map& map, const std::string& name,
                                                           " maps; DeleteMap some first");
   }
   const std::uint64_t seq = next_++;
+  // Drawn, not counted: several servers on one store never give two maps one id.
   std::string id = "map-";  // Appended: GCC 12 warns falsely (-Wrestrict) on "map-" + string.
-  id += std::to_string(seq);
+  id += random_hex(6);
   maps_[seq] = {id, name, owner.name, map};
+  if (listener_.stored) listener_.stored(MapRecord{id, name, owner.name, map});
   return id;
 }
 
@@ -99,9 +102,18 @@ void MapStore::remove(const std::string& id, const Caller& caller) {
       throw ServiceError(ErrorCode::kPermissionDenied, "map '" + id + "' belongs to another key");
     }
     maps_.erase(it);
+    if (listener_.removed) listener_.removed(id);
     return;
   }
   throw ServiceError(ErrorCode::kNotFound, "no map '" + id + "'");
+}
+
+void MapStore::restore(const MapRecord& r) {
+  const std::lock_guard lock(mutex_);
+  for (const auto& [seq, e] : maps_) {
+    if (e.id == r.id) return;
+  }
+  maps_[next_++] = {r.id, r.name, r.owner, r.map};
 }
 
 std::size_t MapStore::uploaded() const {

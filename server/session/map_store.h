@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -9,6 +10,7 @@
 
 #include "server/core/geometry/map.h"
 #include "server/session/api_keys.h"
+#include "server/session/session_record.h"
 
 namespace conav::session {
 
@@ -21,7 +23,7 @@ class MapStore {
   /// At most `max_per_owner` uploaded maps per API key.
   explicit MapStore(std::size_t max_per_owner = 100);
 
-  /// Stores a validated map and returns its new id ("map-N").
+  /// Stores a validated map and returns its new id ("map-" and 12 random hex digits).
   /// @throws ServiceError(kInvalidArgument) naming the problem; (kResourceExhausted) when
   ///   `owner` holds its limit.
   std::string upload(const geometry::Map& map, const std::string& name, const Caller& owner);
@@ -50,6 +52,17 @@ class MapStore {
   /// Uploaded maps held.
   std::size_t uploaded() const;
 
+  /// Told of every upload and removal (called under the store's lock: queue, never block),
+  /// so a session store keeps them. Set before serving.
+  struct Listener {
+    std::function<void(MapRecord)> stored;
+    std::function<void(const std::string& id)> removed;
+  };
+  void set_listener(Listener listener) { listener_ = std::move(listener); }
+  /// Puts back a map a session store kept (at start), after the ones held; nothing when its
+  /// id is held already.
+  void restore(const MapRecord& map);
+
   static constexpr std::size_t kDefaultPageSize = 50;
   static constexpr std::size_t kMaxPageSize = 1000;
   /// Under gRPC's default 4 MiB message limit, with room to spare: a client with default
@@ -63,6 +76,7 @@ class MapStore {
   mutable std::mutex mutex_;
   std::map<std::uint64_t, Entry> maps_;  ///< By order of storing: the built-ins first.
   std::uint64_t next_ = 0;
+  Listener listener_;
 };
 
 }  // namespace conav::session

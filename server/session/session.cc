@@ -19,11 +19,89 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       scenario_(std::move(scenario)),
       settings_(std::move(settings)),
       clock_(clock),
+      tree_start_(scenario_.start),
       robot_pose_(scenario_.start),
       idle_since_(clock.now()) {
   if (settings_.guidance.shield)
     shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();
+}
+
+namespace {
+
+Session::Settings with_record_params(Session::Settings s, const SessionRecord& r) {
+  s.planner = r.planner;
+  s.guidance = r.guidance;
+  return s;
+}
+
+}  // namespace
+
+Session::Session(const SessionRecord& r, Settings settings, const Clock& clock, double idle_s)
+    : id_(r.id),
+      token_hash_(hash_from_hex(r.token_hash)),
+      watch_hash_(hash_from_hex(r.watch_hash)),
+      owner_(r.owner),
+      map_id_(r.map_id),
+      scenario_{r.map_id, r.map, r.start, r.goal},
+      settings_(with_record_params(std::move(settings), r)),
+      clock_(clock),
+      // It plans again (its tree is regrown) and then takes up the state it had.
+      state_(r.state == SessionState::kFailed ? SessionState::kFailed : SessionState::kPlanning),
+      tree_start_(r.tree_start),
+      restored_state_(r.state),
+      restored_path_(r.path_id),
+      // A failed session never had guidance to wait for: its pilot drives as before.
+      held_(r.state != SessionState::kFailed),
+      failure_(r.failure),
+      dynamic_(r.obstacles),
+      robot_pose_(r.robot_pose),
+      idle_since_(clock.now() - std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                    std::chrono::duration<double>(idle_s))) {
+  if (settings_.guidance.shield)
+    shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
+  rebuild_obstacles();
+}
+
+bool Session::has_tree() const {
+  const std::lock_guard lock(mutex_);
+  return outcome_ != nullptr;
+}
+
+geometry::Pose2 Session::tree_start() const {
+  const std::lock_guard lock(mutex_);
+  return tree_start_;
+}
+
+SessionRecord Session::record(double now_unix_s) const {
+  const TimePoint now = clock_.now();
+  const std::lock_guard lock(mutex_);
+  SessionRecord r;
+  r.id = id_;
+  r.token_hash = to_hex(token_hash_);
+  r.watch_hash = to_hex(watch_hash_);
+  r.owner = owner_;
+  r.map_id = map_id_;
+  r.map = scenario_.map;
+  r.start = scenario_.start;
+  r.goal = scenario_.goal;
+  r.tree_start = tree_start_;
+  r.planner = settings_.planner;
+  r.guidance = settings_.guidance;
+  r.state = held_ ? restored_state_ : state_;  // Regrowing is not a state to keep.
+  r.failure = failure_;
+  if (guidance_ && guidance_->tracker()) {
+    r.path_id = guidance_->tracker()->path().first_node();
+  } else {
+    r.path_id = restored_path_;  // Still waiting for the tree: the path it will take again.
+  }
+  r.robot_pose = robot_pose_;
+  r.obstacles = dynamic_;
+  if (!pilot_attached_ && !robot_attached_ && watchers_ == 0) {
+    r.idle_since_unix_s = now_unix_s - std::chrono::duration<double>(now - idle_since_).count();
+  }
+  r.written_unix_s = now_unix_s;
+  return r;
 }
 
 Session::Access Session::access(std::string_view token) const {
@@ -38,9 +116,16 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
   // Everything that allocates happens here, before the lock, not in the guidance loop.
   std::optional<guidance::Guidance> g;
   std::string failure = outcome->failure;
+  planning::NodeId restored_path = planning::kNoNode;
+  {
+    const std::lock_guard lock(mutex_);
+    restored_path = restored_path_;
+  }
   if (outcome->solved) {
     planning::NodeId entry = outcome->tree->start_node();
-    if (!(outcome->tree->tree().node(entry).pose == scenario_.start)) {
+    if (restored_path != planning::kNoNode && restored_path < outcome->tree->tree().size()) {
+      entry = restored_path;  // The path it was on: the tree is the same, regrown.
+    } else if (!(outcome->tree->tree().node(entry).pose == scenario_.start)) {
       entry = planning::find_entry_node(*outcome->tree, scenario_.map, scenario_.start,
                                         settings_.planner);
     }
@@ -55,10 +140,15 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
   const std::lock_guard lock(mutex_);
   outcome_ = outcome;
   shared_tree_ = shared;
+  if (outcome->solved) tree_start_ = outcome->tree->tree().node(outcome->tree->start_node()).pose;
+  changed();
   if (g) {
     guidance_ = std::move(g);
     guidance_->reserve_obstacles(cbf_obstacles_.size());  // Dynamic ones may be here already.
-    state_ = SessionState::kReady;
+    // A session restored at its goal is there again; any other is ready.
+    state_ = held_ && restored_state_ == SessionState::kAtGoal ? SessionState::kAtGoal
+                                                               : SessionState::kReady;
+    held_ = false;
     events_.push({SessionEvent::Kind::kReady});
   } else {
     failure_ = failure;
@@ -147,8 +237,12 @@ PilotResult Session::guide(const PilotInput& in) {
   r.setpoint = guidance::setpoint_of(settings_.guidance, r.out.u_cbf_mps, pose.theta);
   r.setpoint.no_force = r.robot_lost || r.output_invalid || r.out.at_goal || r.out.invalid_input;
   last_output_ = r.out;
-  if (r.out.new_path) events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
+  if (r.out.new_path) {
+    events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
+    changed();
+  }
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {
+    changed();
     state_ = SessionState::kAtGoal;
     events_.push({SessionEvent::Kind::kAtGoal});
   }
@@ -163,7 +257,12 @@ DriveResult Session::drive(const RobotInput& in) {
   robot_speed_mps_ = in.speed_mps;
   robot_yaw_rate_radps_ = in.yaw_rate_radps;
   last_robot_ = now;
+  changed();
   DriveResult d;
+  if (held_) {
+    d.held = true;
+    return d;  // Zero twist until the restored session's guidance is live.
+  }
   const double silence =
       last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;
   if (silence > settings_.pilot_timeout_s) return d;  // Zero twist, stale.
@@ -245,12 +344,16 @@ void Session::reroute_around_unknown() {
       std::span<const guidance::MovingCircle>(cbf_obstacles_)
           .subspan(scenario_.map.obstacles.size());
   const planning::NodeId path = guidance_->reroute(robot_pose_, unknown);
-  if (path != planning::kNoNode) events_.push({SessionEvent::Kind::kNewPath, path});
+  if (path != planning::kNoNode) {
+    events_.push({SessionEvent::Kind::kNewPath, path});
+    changed();
+  }
 }
 
 void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
   const std::lock_guard lock(mutex_);
   dynamic_ = std::move(obs);
+  changed();
   rebuild_obstacles();
   if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
   if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
@@ -286,6 +389,7 @@ bool Session::attach_pilot() {
   const std::lock_guard lock(mutex_);
   if (pilot_attached_ || closed_) return false;
   pilot_attached_ = true;
+  changed();
   pilot_delay_.reset();  // Another station may have another clock.
   return true;
 }
@@ -298,6 +402,7 @@ bool Session::attach_robot() {
   const std::lock_guard lock(mutex_);
   if (robot_attached_ || closed_) return false;
   robot_attached_ = true;
+  changed();
   return true;
 }
 void Session::detach_robot() {
@@ -309,6 +414,7 @@ bool Session::add_watcher(std::size_t limit) {
   const std::lock_guard lock(mutex_);
   if (watchers_ >= limit) return false;
   ++watchers_;
+  changed();
   return true;
 }
 void Session::remove_watcher() {
@@ -318,6 +424,7 @@ void Session::remove_watcher() {
 }
 
 void Session::note_detached() {
+  changed();
   if (!pilot_attached_ && !robot_attached_ && watchers_ == 0) idle_since_ = clock_.now();
 }
 

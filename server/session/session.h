@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -17,11 +18,10 @@
 #include "server/session/credentials.h"
 #include "server/session/event_log.h"
 #include "server/session/force_limit.h"
+#include "server/session/session_record.h"
 #include "server/session/tree_cache.h"
 
 namespace conav::session {
-
-enum class SessionState { kPlanning, kReady, kFailed, kAtGoal };
 
 /// A session as observers see it.
 struct SessionInfo {
@@ -94,6 +94,9 @@ struct DriveResult {
   std::uint64_t pilot_seq = 0;  ///< The pilot command it carries (when not stale).
   double pilot_stamp_s = 0.0;   ///< That command's stamp, on the pilot's clock.
   bool shielded = false;        ///< The safety shield changed the pilot's command into this.
+  /// A session restored from the store waits for its tree again: zero twist until its
+  /// guidance is live (the pilot's command is never driven without the guidance it had).
+  bool held = false;
 };
 
 struct Snapshot {
@@ -133,6 +136,12 @@ class Session {
   /// created it.
   Session(std::string id, std::string_view token, std::string_view watch_token, std::string owner,
           std::string map_id, geometry::Scenario scenario, Settings settings, const Clock& clock);
+  /// A session taken from a store's record: its hashes, state, path, robot pose and dynamic
+  /// obstacles, waiting for its tree (on_tree) with the robot held; `settings` are the
+  /// server's now, with the record's planner and guidance parameters; idle for `idle_s`
+  /// already (the time it spent idle before, downtime included).
+  /// @throws std::invalid_argument for a record whose hashes are not hex SHA-256.
+  Session(const SessionRecord& record, Settings settings, const Clock& clock, double idle_s = 0.0);
 
   const std::string& id() const { return id_; }
   /// kDrive for the session token, kWatch for the watch token, else kNone; constant time.
@@ -140,6 +149,18 @@ class Session {
   const std::string& owner() const { return owner_; }
   const std::string& map_id() const { return map_id_; }
   const geometry::Scenario& scenario() const { return scenario_; }
+  const Settings& settings() const { return settings_; }
+  /// Its tree came (solved or not).
+  bool has_tree() const;
+  /// The start the session's tree is grown toward: its own, or (once a shared tree came)
+  /// that tree's.
+  geometry::Pose2 tree_start() const;
+
+  /// Counts the changes a store keeps (state, path, robot pose, obstacles, streams attached):
+  /// the store writer writes a session again when this moved. Lock-free.
+  std::uint64_t version() const { return version_.load(std::memory_order_acquire); }
+  /// What a store keeps of the session now; `now_unix_s` dates it.
+  SessionRecord record(double now_unix_s) const;
 
   /// Hands the planned tree over (from the planner pool, or at once for a cached tree).
   /// Everything the guidance needs is allocated here, sized for every obstacle it will see.
@@ -192,8 +213,10 @@ class Session {
   /// Drops the sensed set once it is older than sensed_obstacle_ttl_s. Requires mutex_.
   void expire_sensed(TimePoint now);
   void note_detached();  // Requires mutex_.
+  void changed() { version_.fetch_add(1, std::memory_order_acq_rel); }
 
   const std::string id_;
+  std::atomic<std::uint64_t> version_{1};
   const SecretHash token_hash_;
   const SecretHash watch_hash_;
   const std::string owner_;
@@ -210,6 +233,11 @@ class Session {
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> sensed_;
   TimePoint sensed_at_{};
   bool shared_tree_ = false;
+  geometry::Pose2 tree_start_;
+  /// Restored: the path to take again once the tree comes, and the robot held until then.
+  SessionState restored_state_ = SessionState::kPlanning;
+  planning::NodeId restored_path_ = planning::kNoNode;
+  bool held_ = false;
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;
   std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.

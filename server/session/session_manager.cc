@@ -50,6 +50,7 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
+  writer_.reset();  // Its last flush reads the sessions: before anything else goes.
   // A plan still running would finish into cache_, which is destroyed before pool_: stop it
   // (and drop queued ones) while everything is alive.
   cache_.cancel();
@@ -66,22 +67,29 @@ Caller SessionManager::caller(std::string_view api_key) const {
   throw ServiceError(ErrorCode::kUnauthenticated, "unknown API key");
 }
 
-SessionManager::Created SessionManager::create(const SessionRequest& r, const Caller& caller) {
-  const geometry::Map map = maps_.get(r.map_id, caller);
+Session::Settings SessionManager::session_settings(const SessionRequest& r) const {
   Session::Settings s;
   s.guidance = r.guidance;
   s.planner = r.planner;
   s.pilot_timeout_s = params_.pilot_timeout_s;
   s.robot_timeout_s = params_.robot_timeout_s;
   s.max_prediction_s = params_.max_prediction_s;
-  if (s.planner.max_nodes < 2 || s.planner.max_nodes > params_.max_tree_nodes) {
-    invalid("planner.max_nodes must be in [2, " + std::to_string(params_.max_tree_nodes) +
-            "], got " + std::to_string(s.planner.max_nodes));
+  return s;
+}
+
+namespace {
+
+/// The checks every session's parameters and poses pass, new or restored.
+/// @throws ServiceError(kInvalidArgument).
+void check_session(const Session::Settings& s, const geometry::Scenario& scenario,
+                   std::size_t max_tree_nodes) {
+  if (s.planner.max_nodes < 2 || s.planner.max_nodes > max_tree_nodes) {
+    invalid("planner.max_nodes must be in [2, " + std::to_string(max_tree_nodes) + "], got " +
+            std::to_string(s.planner.max_nodes));
   }
   if (s.guidance.mode == guidance::GuidanceMode::kDirect) {
     invalid("guidance mode 'direct' has no tree and is for simulation only");
   }
-  geometry::Scenario scenario{r.map_id, map, r.start, r.goal};
   try {
     planning::validate(s.planner);
     guidance::validate(s.guidance);
@@ -89,6 +97,19 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
   } catch (const std::invalid_argument& e) {
     invalid(e.what());
   }
+}
+
+double unix_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+SessionManager::Created SessionManager::create(const SessionRequest& r, const Caller& caller) {
+  const geometry::Map map = maps_.get(r.map_id, caller);
+  const Session::Settings s = session_settings(r);
+  geometry::Scenario scenario{r.map_id, map, r.start, r.goal};
+  check_session(s, scenario, params_.max_tree_nodes);
 
   std::shared_ptr<Session> session;
   Created created;
@@ -120,29 +141,104 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
     sessions_[created.id] = session;
   }
   created.session = session;
-  // Outside the lock: a cached tree calls back at once, on this thread.
-  std::weak_ptr<Session> weak = session;
-  const std::string key = TreeCache::key(r.map_id, r.goal, s.planner);
-  const std::string id = created.id;
   try {
-    const TreeCache::Ticket ticket =
-        cache_.acquire(key, scenario, s.planner, caller.name,
-                       [this, weak, id](std::shared_ptr<const TreeOutcome> outcome, bool shared) {
-                         {
-                           const std::lock_guard lock(mutex_);
-                           waits_.erase(id);
-                         }
-                         if (auto live = weak.lock()) live->on_tree(outcome, shared);
-                       });
-    const std::lock_guard lock(mutex_);
-    if (session->info().state == SessionState::kPlanning) waits_[id] = {key, ticket};
+    start_plan(session, r.start, caller.name);
   } catch (const ServiceError&) {
     const std::lock_guard lock(mutex_);
-    sessions_.erase(id);
+    sessions_.erase(created.id);
     throw;
   }
   return created;
 }
+
+void SessionManager::start_plan(const std::shared_ptr<Session>& session,
+                                const geometry::Pose2& tree_start, const std::string& owner) {
+  // Outside the lock: a cached tree calls back at once, on this thread.
+  std::weak_ptr<Session> weak = session;
+  const geometry::Scenario& own = session->scenario();
+  const planning::PlannerParams& planner = session->settings().planner;
+  const std::string key = TreeCache::key(session->map_id(), own.goal, planner);
+  const geometry::Scenario grown{own.name, own.map, tree_start, own.goal};
+  const std::string id = session->id();
+  const TreeCache::Ticket ticket =
+      cache_.acquire(key, grown, planner, owner,
+                     [this, weak, id](std::shared_ptr<const TreeOutcome> outcome, bool shared) {
+                       {
+                         const std::lock_guard lock(mutex_);
+                         waits_.erase(id);
+                       }
+                       if (auto live = weak.lock()) live->on_tree(outcome, shared);
+                     });
+  const std::lock_guard lock(mutex_);
+  if (!session->has_tree()) waits_[id] = {key, ticket};
+}
+
+void SessionManager::restore(const SessionRecord& r, double idle_s) {
+  SessionRequest request;
+  request.planner = r.planner;
+  request.guidance = r.guidance;
+  const Session::Settings s = session_settings(request);
+  check_session(s, {r.map_id, r.map, r.start, r.goal}, params_.max_tree_nodes);
+  auto session = std::make_shared<Session>(r, s, clock_, idle_s);
+  {
+    const std::lock_guard lock(mutex_);
+    if (sessions_.contains(r.id)) return;
+    sessions_[r.id] = session;
+  }
+  // A failed plan stays failed (the planner would fail the same way again).
+  if (r.state == SessionState::kFailed) return;
+  try {
+    start_plan(session, r.tree_start, r.owner);
+  } catch (const ServiceError&) {
+    const std::lock_guard lock(mutex_);
+    sessions_.erase(r.id);
+    throw;
+  }
+}
+
+SessionManager::Restored SessionManager::use_store(SessionStore& store,
+                                                   StoreWriter::Reporter report,
+                                                   std::chrono::milliseconds period) {
+  Restored out;
+  for (const MapRecord& m : store.load_maps()) {
+    maps_.restore(m);
+    ++out.maps;
+  }
+  std::vector<std::string> unreadable;
+  const std::vector<SessionRecord> records = store.load_sessions(&unreadable);
+  for (const std::string& id : unreadable) out.skipped.push_back(id + ": unreadable record");
+  StoreBatch expired;
+  const double now = unix_now_s();
+  for (const SessionRecord& r : records) {
+    // A session streaming when the server stopped has been idle since its last record.
+    const double idle_since = r.idle_since_unix_s > 0.0 ? r.idle_since_unix_s : r.written_unix_s;
+    const double idle_s = std::max(0.0, now - idle_since);
+    if (idle_s > params_.session_idle_ttl_s) {
+      expired.removed_sessions.push_back(r.id);
+      continue;
+    }
+    try {
+      restore(r, idle_s);
+      ++out.sessions;
+    } catch (const std::exception& e) {
+      out.skipped.push_back(r.id + ": " + e.what());
+    }
+  }
+  if (!expired.empty()) store.apply(expired);
+  out.expired = expired.removed_sessions.size();
+  writer_ = std::make_unique<StoreWriter>(
+      store, [this] { return all(); }, std::move(report), period);
+  maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
+                      [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
+  return out;
+}
+
+std::optional<StoreWriter::Stats> SessionManager::store_stats() const {
+  if (!writer_) return std::nullopt;
+  return writer_->stats();
+}
+
+bool SessionManager::flush_store() { return writer_ ? writer_->flush() : true; }
 
 std::shared_ptr<Session> SessionManager::find(const std::string& id) const {
   const std::lock_guard lock(mutex_);
@@ -210,8 +306,11 @@ std::shared_ptr<Session> SessionManager::close(const SessionCredentials& c) {
   std::shared_ptr<Session> s = authorize(c, Need::kClose);
   s->close();
   release_plan(*s);
-  const std::lock_guard lock(mutex_);
-  sessions_.erase(c.session_id);
+  {
+    const std::lock_guard lock(mutex_);
+    sessions_.erase(c.session_id);
+  }
+  if (writer_) writer_->removed(c.session_id);
   return s;
 }
 
@@ -258,15 +357,23 @@ std::vector<std::shared_ptr<Session>> SessionManager::expire_idle() {
       }
     }
   }
-  for (const auto& s : expired) release_plan(*s);
+  for (const auto& s : expired) {
+    release_plan(*s);
+    if (writer_) writer_->removed(s->id());
+  }
   return expired;
 }
 
 void SessionManager::shutdown() {
+  // The sessions stay in the store as they are now: closed ones are never written, so close
+  // them before the cancelled plans fail them.
+  if (writer_) writer_->flush();
+  {
+    const std::lock_guard lock(mutex_);
+    shutting_down_ = true;
+    for (const auto& [id, s] : sessions_) s->close();
+  }
   cache_.cancel();
-  const std::lock_guard lock(mutex_);
-  shutting_down_ = true;
-  for (const auto& [id, s] : sessions_) s->close();
 }
 
 }  // namespace conav::session

@@ -14,6 +14,8 @@
 #include "server/session/map_store.h"
 #include "server/session/planner_pool.h"
 #include "server/session/session.h"
+#include "server/session/session_store.h"
+#include "server/session/store_writer.h"
 #include "server/session/tree_cache.h"
 
 namespace conav::session {
@@ -123,12 +125,40 @@ class SessionManager {
   /// Closes and forgets every session that has had no stream attached for
   /// session_idle_ttl_s; returns them (their streams, watchers' included, are to be ended).
   std::vector<std::shared_ptr<Session>> expire_idle();
-  /// Refuses new sessions from now on and closes every session.
+  /// Refuses new sessions from now on and closes every session. With a store, writes what
+  /// changed first, and keeps the sessions there (a restarted server takes them up again).
   void shutdown();
+
+  /// What use_store() took up.
+  struct Restored {
+    std::size_t sessions = 0;
+    std::size_t maps = 0;
+    std::size_t expired = 0;           ///< Idle past session_idle_ttl_s: deleted from the store.
+    std::vector<std::string> skipped;  ///< "ID: why", for records that could not be used.
+  };
+  /// At start, before serving: takes up the store's maps and sessions (each session waits for
+  /// its tree again, regrown from its record, with its robot held at zero twist until then),
+  /// deletes those idle past session_idle_ttl_s (downtime counts), then writes every change
+  /// through to the store from a StoreWriter thread, `period` apart. The store must outlive
+  /// this manager. @throws StoreError when the store cannot be read.
+  Restored use_store(SessionStore& store, StoreWriter::Reporter report,
+                     std::chrono::milliseconds period = std::chrono::milliseconds(100));
+  /// The store writer's figures (for metrics); nothing without a store.
+  std::optional<StoreWriter::Stats> store_stats() const;
+  /// Writes what changed to the store now; true without a store.
+  bool flush_store();
 
  private:
   /// Gives up a closed session's wait for its tree (cancelling a plan nobody else wants).
   void release_plan(const Session& s);
+  /// Starts (or joins) the plan of `session`'s tree, grown toward `tree_start`.
+  /// @throws ServiceError(kResourceExhausted) when the planner queue is full.
+  void start_plan(const std::shared_ptr<Session>& session, const geometry::Pose2& tree_start,
+                  const std::string& owner);
+  /// Builds one stored session again, idle `idle_s` already. @throws std::invalid_argument.
+  void restore(const SessionRecord& record, double idle_s);
+  /// The settings every session takes from the server.
+  Session::Settings session_settings(const SessionRequest& request) const;
 
   ServerParams params_;
   ApiKeys keys_;
@@ -141,6 +171,7 @@ class SessionManager {
   bool shutting_down_ = false;
   PlannerPool pool_;
   TreeCache cache_;  ///< Uses pool_; the destructor stops pool_ before either is destroyed.
+  std::unique_ptr<StoreWriter> writer_;  ///< Reads sessions_: the destructor ends it first.
 };
 
 }  // namespace conav::session

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <map>
+#include <mutex>
+
+#include "server/session/session_store.h"
+
+namespace conav::session {
+
+/// A SessionStore in memory, for the session layer's tests: it keeps records as the
+/// SQL back ends do (their JSON text), counts batches and can be made to fail.
+class MemoryStore final : public SessionStore {
+ public:
+  std::string describe() const override { return "memory"; }
+  void apply(const StoreBatch& b) override {
+    const std::lock_guard lock(mutex_);
+    if (fail_) throw StoreError("memory: made to fail");
+    for (const SessionRecord& r : b.sessions) sessions_[r.id] = to_json(r);
+    for (const std::string& id : b.removed_sessions) sessions_.erase(id);
+    for (const MapRecord& m : b.maps) maps_[m.id] = to_json(m);
+    for (const std::string& id : b.removed_maps) maps_.erase(id);
+    ++batches_;
+  }
+  std::vector<SessionRecord> load_sessions(std::vector<std::string>* unreadable) override {
+    const std::lock_guard lock(mutex_);
+    std::vector<SessionRecord> out;
+    for (const auto& [id, text] : sessions_) {
+      try {
+        out.push_back(session_record_from_json(text));
+      } catch (const std::invalid_argument&) {
+        if (unreadable) unreadable->push_back(id);
+      }
+    }
+    return out;
+  }
+  std::optional<SessionRecord> load_session(const std::string& id) override {
+    const std::lock_guard lock(mutex_);
+    const auto it = sessions_.find(id);
+    if (it == sessions_.end()) return std::nullopt;
+    return session_record_from_json(it->second);
+  }
+  std::vector<MapRecord> load_maps() override {
+    const std::lock_guard lock(mutex_);
+    std::vector<MapRecord> out;
+    for (const auto& [id, text] : maps_) out.push_back(map_record_from_json(text));
+    return out;
+  }
+  int schema_version() override { return 1; }
+
+  void set_failing(bool fail) {
+    const std::lock_guard lock(mutex_);
+    fail_ = fail;
+  }
+  std::size_t batches() const {
+    const std::lock_guard lock(mutex_);
+    return batches_;
+  }
+  std::size_t session_count() const {
+    const std::lock_guard lock(mutex_);
+    return sessions_.size();
+  }
+  /// Puts raw text where a session record goes (a corrupt row).
+  void put_raw(const std::string& id, const std::string& text) {
+    const std::lock_guard lock(mutex_);
+    sessions_[id] = text;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::string> sessions_, maps_;
+  std::size_t batches_ = 0;
+  bool fail_ = false;
+};
+
+}  // namespace conav::session

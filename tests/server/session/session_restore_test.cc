@@ -1,0 +1,207 @@
+// A server's sessions through a store into another server: the same ids, credentials, tree,
+// path, state and robot pose; the robot held until the regrown tree is there.
+#include <chrono>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "server/core/planning/plan_tree.h"
+#include "server/session/service_error.h"
+#include "server/session/session_manager.h"
+#include "tests/server/session/memory_store.h"
+
+namespace conav::session {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+ServerParams small() {
+  planning::silence_planner_info_logs();
+  ServerParams p;
+  p.planner.max_nodes = 400;
+  p.max_tree_nodes = 1000;
+  return p;
+}
+
+SessionRequest request(const ServerParams& p) {
+  const geometry::Scenario s = geometry::builtin_scenario("default");
+  return {"default", s.start, s.goal, p.planner, p.guidance};
+}
+
+bool wait_for(const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+TEST(SessionRestoreTest, ASessionComesBackWithItsCredentialsTreePathAndPose) {
+  const ServerParams p = small();
+  SteadyClock clock;
+  MemoryStore store;
+  SessionManager::Created made;
+  SessionInfo before;
+  {
+    SessionManager first(p, clock);
+    first.use_store(store, nullptr, 1h);
+    made = first.create(request(p));
+    ASSERT_TRUE(wait_for([&] { return made.session->info().state == SessionState::kReady; }));
+    // Somewhere along the way, with a dynamic obstacle.
+    const geometry::Pose2 pose{2.0, 4.0, 0.3};
+    made.session->drive({pose, 0.4, 0.1});
+    PilotInput command;
+    command.speed_mps = 0.3;
+    made.session->guide(command);
+    made.session->set_obstacles({{5, {{6.0, 6.0}, 0.25, {0.0, 0.1}}}});
+    before = made.session->info();
+    ASSERT_TRUE(first.flush_store());
+    // The server dies here: nothing more is written (no shutdown()).
+  }
+  SessionManager second(p, clock);
+  const SessionManager::Restored r = second.use_store(store, nullptr, 1h);
+  EXPECT_EQ(r.sessions, 1u);
+  EXPECT_TRUE(r.skipped.empty());
+  const std::shared_ptr<Session> s = second.authorize({made.id, made.token, ""}, Need::kDrive);
+  EXPECT_EQ(second.authorize({made.id, made.watch_token, ""}, Need::kWatch), s);
+  EXPECT_EQ(s->access("not the token"), Session::Access::kNone);
+
+  // Until the tree is regrown the robot is held, whatever the pilot says.
+  ASSERT_TRUE(wait_for([&] { return s->info().state == SessionState::kReady; }));
+  const SessionInfo after = s->info();
+  EXPECT_EQ(after.tree_nodes, before.tree_nodes) << "the same tree, regrown";
+  EXPECT_EQ(after.path_id, before.path_id) << "the same path";
+  EXPECT_EQ(after.robot_pose.x, before.robot_pose.x);
+  EXPECT_EQ(after.robot_pose.theta, before.robot_pose.theta);
+  EXPECT_EQ(after.goal.x, before.goal.x);
+  EXPECT_EQ(s->snapshot().obstacles.size(), 1u);
+  const auto tree_a = made.session->tree(), tree_b = s->tree();
+  ASSERT_TRUE(tree_a && tree_b);
+  ASSERT_EQ(tree_a->tree().size(), tree_b->tree().size());
+  for (planning::NodeId n = 0; n < tree_a->tree().size(); n += 37) {
+    EXPECT_EQ(tree_a->tree().node(n).pose.x, tree_b->tree().node(n).pose.x) << n;
+    EXPECT_EQ(tree_a->tree().node(n).parent, tree_b->tree().node(n).parent) << n;
+  }
+}
+
+TEST(SessionRestoreTest, TheRobotIsHeldUntilTheRegrownTreeIsThere) {
+  ServerParams p = small();
+  p.planner.max_nodes = 1000;  // Long enough to catch it planning.
+  SteadyClock clock;
+  MemoryStore store;
+  SessionManager::Created made;
+  {
+    SessionManager first(p, clock);
+    first.use_store(store, nullptr, 1h);
+    made = first.create(request(p));
+    ASSERT_TRUE(wait_for([&] { return made.session->info().state == SessionState::kReady; }));
+    ASSERT_TRUE(first.flush_store());
+  }
+  SessionManager second(p, clock);
+  second.use_store(store, nullptr, 1h);
+  const std::shared_ptr<Session> s = second.find(made.id);
+  PilotInput command;
+  command.speed_mps = 0.5;
+  EXPECT_EQ(s->info().state, SessionState::kPlanning) << "regrowing, whatever it was";
+  const PilotResult answer = s->guide(command);
+  const DriveResult held = s->drive({geometry::builtin_scenario("default").start, 0.0, 0.0});
+  // A 1,000-node tree takes tens of milliseconds on the pool: this ran before it came.
+  ASSERT_FALSE(s->has_tree());
+  EXPECT_TRUE(answer.planning);
+  EXPECT_TRUE(held.held);
+  EXPECT_EQ(held.speed_mps, 0.0);
+  ASSERT_TRUE(wait_for([&] { return s->info().state == SessionState::kReady; }));
+  s->guide(command);
+  const DriveResult live = s->drive({geometry::builtin_scenario("default").start, 0.0, 0.0});
+  EXPECT_FALSE(live.held);
+  EXPECT_FALSE(live.pilot_stale);
+  EXPECT_EQ(live.speed_mps, 0.5);
+}
+
+TEST(SessionRestoreTest, ClosedAndIdleSessionsAreDeletedNotRestored) {
+  ServerParams p = small();
+  p.session_idle_ttl_s = 60.0;
+  SteadyClock clock;
+  MemoryStore store;
+  std::string kept, closed;
+  {
+    SessionManager first(p, clock);
+    first.use_store(store, nullptr, 1h);
+    const SessionManager::Created a = first.create(request(p));
+    const SessionManager::Created b = first.create(request(p));
+    kept = a.id;
+    closed = b.id;
+    first.close({b.id, b.token, ""});
+    ASSERT_TRUE(first.flush_store());
+    EXPECT_EQ(store.session_count(), 1u);
+  }
+  // One more, idle for two minutes already (as if the server had been down that long).
+  SessionRecord old = *store.load_session(kept);
+  old.id = "s-old";
+  old.idle_since_unix_s -= 120.0;
+  store.apply({{old}, {}, {}, {}});
+  store.put_raw("s-garbled", "{not json");
+  SessionManager second(p, clock);
+  const SessionManager::Restored r = second.use_store(store, nullptr, 1h);
+  EXPECT_EQ(r.sessions, 1u);
+  EXPECT_EQ(r.expired, 1u);
+  ASSERT_EQ(r.skipped.size(), 1u);
+  EXPECT_THAT(r.skipped[0], HasSubstr("s-garbled"));
+  EXPECT_NO_THROW(second.find(kept));
+  EXPECT_THROW(second.find(closed), ServiceError);
+  EXPECT_THROW(second.find("s-old"), ServiceError);
+  EXPECT_FALSE(store.load_session("s-old")) << "expired: deleted from the store";
+  EXPECT_EQ(store.session_count(), 2u) << "the unreadable record is kept for a newer server";
+}
+
+TEST(SessionRestoreTest, AShutdownKeepsTheSessionsAnExpiryDeletesThem) {
+  ServerParams p = small();
+  p.session_idle_ttl_s = 60.0;
+  ManualClock clock;
+  MemoryStore store;
+  std::string id;
+  {
+    SessionManager first(p, clock);
+    first.use_store(store, nullptr, 1h);
+    id = first.create(request(p)).id;
+    first.shutdown();  // SIGTERM: an upgrade. The session stays for the next server.
+  }
+  ASSERT_TRUE(store.load_session(id));
+  SessionManager second(p, clock);
+  EXPECT_EQ(second.use_store(store, nullptr, 1h).sessions, 1u);
+  clock.advance(std::chrono::seconds(30));
+  EXPECT_TRUE(second.expire_idle().empty());
+  clock.advance(std::chrono::seconds(31));
+  EXPECT_EQ(second.expire_idle().size(), 1u) << "idle 61 s, past its 60 s";
+  ASSERT_TRUE(second.flush_store());
+  EXPECT_FALSE(store.load_session(id)) << "expired: deleted from the store";
+}
+
+TEST(SessionRestoreTest, UploadedMapsOutliveTheServer) {
+  const ServerParams p = small();
+  SteadyClock clock;
+  MemoryStore store;
+  std::string id;
+  const Caller ops{"ops", Role::kOperator};
+  {
+    SessionManager first(p, clock);
+    first.use_store(store, nullptr, 1h);
+    id = first.maps().upload(geometry::builtin_scenario("trap").map, "my trap", ops);
+    const std::string gone = first.maps().upload(geometry::builtin_scenario("trap").map, "x", ops);
+    first.maps().remove(gone, ops);
+    ASSERT_TRUE(first.flush_store());
+  }
+  SessionManager second(p, clock);
+  EXPECT_EQ(second.use_store(store, nullptr, 1h).maps, 1u);
+  EXPECT_EQ(second.maps().get(id, ops).obstacles.size(),
+            geometry::builtin_scenario("trap").map.obstacles.size());
+  EXPECT_THROW(second.maps().get(id, {"other", Role::kOperator}), ServiceError)
+      << "still its owner's";
+  EXPECT_EQ(second.maps().uploaded(), 1u);
+}
+
+}  // namespace
+}  // namespace conav::session
