@@ -12,6 +12,7 @@ packages=(
   libboost-dev cyclonedds-dev cyclonedds-tools
   libssl-dev openssl
   clang-14 libfuzzer-14-dev
+  libsqlite3-dev libpqxx-dev postgresql-15 nginx-light
 )
 
 missing=()

@@ -1,12 +1,16 @@
 # conav-server's configuration: `conav-server --config deploy/server.yaml`.
 # This file is exactly the built-in default (a test holds it so). Flags override:
-# --listen, --metrics-listen.
+# --listen, --metrics-listen, --store.
 listen: 127.0.0.1:50051          # gRPC; port 0 picks a free port (printed at start).
 metrics_listen: 127.0.0.1:9464   # Prometheus text at /metrics; empty for none.
 log_level: info                  # trace, debug, info, warn, error.
 # Off a loopback address the server serves only over TLS and with API keys, unless this says
 # true (a trusted network behind its own protection). It says why in one line when it refuses.
 insecure: false
+# Where sessions outlive the process (a restart, a crash): sqlite:///PATH (one file, WAL mode;
+# a single server) or postgresql://USER@HOST:PORT/DB (several servers sharing sessions).
+# Empty: sessions live in this process only. deploy/site/server.yaml names a SQLite file.
+store: ""
 
 tls:                             # PEM files; all empty: plaintext (loopback only, see above).
   cert: ""                       # The server's certificate chain.

@@ -6,7 +6,9 @@ include(GoogleTest)
 # tests holding the same lock at once.
 # LABEL is "unit" unless said (tests/integration says "integration": real processes).
 function(conav_add_test name)
-  cmake_parse_arguments(ARG "" "LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
+  # WHOLE: one ctest entry for the whole binary, for suites that share an expensive fixture
+  # (a database server) that each test's own process would start again.
+  cmake_parse_arguments(ARG "WHOLE" "LOCK;LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -17,8 +19,13 @@ function(conav_add_test name)
   if(ARG_LOCK)
     set(lock RESOURCE_LOCK ${ARG_LOCK})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-                       PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
+  if(ARG_WHOLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+                         PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
+  endif()
 endfunction()
 
 if(CONAV_BUILD_TESTS)
@@ -32,6 +39,7 @@ if(CONAV_BUILD_TESTS)
   add_subdirectory(server/report)
   add_subdirectory(proto/convert)
   add_subdirectory(server/session)
+  add_subdirectory(server/store)
   add_subdirectory(server/service)
   add_subdirectory(server/app)
   add_subdirectory(clients)

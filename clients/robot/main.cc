@@ -235,12 +235,12 @@ int main(int argc, char** argv) {
         std::fprintf(drive_log.get(),
                      "{\"t_s\":%.6f,\"speed_mps\":%.6f,\"yaw_rate_radps\":%.6f,"
                      "\"pilot_stale\":%s,\"rejected\":%s,\"pilot_seq\":%llu,"
-                     "\"pilot_stamp_s\":%.6f,\"shielded\":%s}\n",
+                     "\"pilot_stamp_s\":%.6f,\"shielded\":%s,\"held\":%s}\n",
                      std::chrono::duration<double>(Clock::now().time_since_epoch()).count(),
                      cmd.speed_mps(), cmd.yaw_rate_radps(), cmd.pilot_stale() ? "true" : "false",
                      cmd.rejected() ? "true" : "false",
                      static_cast<unsigned long long>(cmd.pilot_seq()), cmd.pilot_stamp_s(),
-                     cmd.shielded() ? "true" : "false");
+                     cmd.shielded() ? "true" : "false", cmd.held() ? "true" : "false");
       }
       const std::lock_guard lock(deadman_mutex);
       deadman.on_command(cmd.rejected() ? 0.0 : cmd.speed_mps(),

@@ -168,6 +168,7 @@ void fill(const session::DriveResult& d, v1::DriveCommand* out) {
   out->set_pilot_seq(d.pilot_seq);
   out->set_pilot_stamp_s(d.pilot_stamp_s);
   out->set_shielded(d.shielded);
+  out->set_held(d.held);
 }
 
 }  // namespace conav::convert

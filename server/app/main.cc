@@ -15,14 +15,17 @@
 #include "server/core/planning/plan_tree.h"
 #include "server/service/conav_service.h"
 #include "server/session/clock.h"
+#include "server/store/open_store.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"conav-server: planning and haptic guidance for human-robot co-navigation"};
-  std::string config_file, listen, metrics_listen;
+  std::string config_file, listen, metrics_listen, store_url;
   cli.add_option("--config", config_file, "Server config (YAML); see deploy/server.yaml")
       ->check(CLI::ExistingFile);
   cli.add_option("--listen", listen, "gRPC address host:port (port 0: any free port)");
   cli.add_option("--metrics-listen", metrics_listen, "Prometheus address host:port; 'off': none");
+  cli.add_option("--store", store_url,
+                 "Session store: sqlite:///PATH or postgresql://USER@HOST:PORT/DB; 'memory': none");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
     if (!listen.empty()) config.listen = listen;
     if (!metrics_listen.empty())
       config.metrics_listen = metrics_listen == "off" ? "" : metrics_listen;
+    if (!store_url.empty()) config.store = store_url == "memory" ? "" : store_url;
     spdlog::set_level(spdlog::level::from_str(config.log_level));
     if (const std::string why = conav::app::insecure_reason(config); !why.empty()) {
       throw std::invalid_argument(why);
@@ -66,8 +70,42 @@ int main(int argc, char** argv) {
   }
   conav::planning::silence_planner_info_logs();
 
+  std::unique_ptr<conav::session::SessionStore> store;
+  if (!config.store.empty()) {
+    try {
+      store = conav::store::open_store(config.store);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-server: error: store: %s\n", e.what());
+      return 2;
+    }
+  }
   conav::session::SteadyClock clock;
+  // Declared after the store: destroyed first, its writer's last flush included.
   conav::session::SessionManager manager(config.params, clock, std::move(keys));
+  // Said after the "listening on" line, which stays the first line for people and scripts.
+  std::vector<std::string> store_notes;
+  if (store) {
+    try {
+      const conav::session::SessionManager::Restored r =
+          manager.use_store(*store, [](const std::string& line, bool error) {
+            if (error) {
+              spdlog::error("store: {}", line);
+            } else {
+              spdlog::info("store: {}", line);
+            }
+          });
+      store_notes.push_back(
+          fmt::format("store {} (schema {}): {} session(s) and {} map(s) taken up, {} expired",
+                      store->describe(), store->schema_version(), r.sessions, r.maps, r.expired));
+      for (const std::string& why : r.skipped) store_notes.push_back("store: skipped " + why);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-server: error: store %s: %s\n", store->describe().c_str(),
+                   e.what());
+      return 2;
+    }
+  } else {
+    store_notes.push_back("no store: sessions live in this process only");
+  }
   conav::service::CoNavService service(manager,
                                        metrics ? metrics->hooks() : conav::service::ServiceHooks{},
                                        {config.auth.trusted_proxies});
@@ -94,6 +132,7 @@ int main(int argc, char** argv) {
                config.tls.enabled() ? "TLS" : "plaintext",
                config.tls.client_ca.empty() ? "" : ", client certificates required",
                config.metrics_listen.empty() ? "(off)" : config.metrics_listen);
+  for (const std::string& note : store_notes) spdlog::info("{}", note);
   if (config.auth.api_keys_file.empty()) {
     spdlog::warn("no auth.api_keys_file: server-wide calls need no API key");
   }
@@ -106,6 +145,11 @@ int main(int argc, char** argv) {
       spdlog::info("{} idle session(s) expired", n);
     }
     if (metrics) metrics->update(manager.usage());
+    if (const auto stats = manager.store_stats()) {
+      if (metrics) metrics->update_store(*stats);
+      // Once a second at most: the writer's own line says when it fails and recovers.
+      if (stats->lag_s > 1.0) spdlog::warn("store: changes {:.1f} s behind", stats->lag_s);
+    }
   }
   spdlog::info("signal {}: stopping robots, ending streams", sig);
   if (auto* health = server->GetHealthCheckService()) health->SetServingStatus(false);

@@ -21,6 +21,7 @@ struct Metrics::Impl {
   prometheus::Family<prometheus::Counter>& auth_failures;
   prometheus::Family<prometheus::Counter>& rejected;
   prometheus::Family<prometheus::Gauge>& resources;
+  prometheus::Family<prometheus::Gauge>& store;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
   explicit Impl(const std::string& listen)
@@ -63,7 +64,13 @@ struct Metrics::Impl {
         resources(prometheus::BuildGauge()
                       .Name("conav_resource")
                       .Help("What the server holds, by kind (its bounded resources)")
-                      .Register(*registry)) {
+                      .Register(*registry)),
+        store(prometheus::BuildGauge()
+                  .Name("conav_store")
+                  .Help("The session store's writer, by kind: lag_seconds (age of the oldest "
+                        "change not yet written), last_batch_seconds, failing (0 or 1), and "
+                        "the totals batches, records, failures")
+                  .Register(*registry)) {
     exposer.RegisterCollectable(registry);
   }
 };
@@ -80,6 +87,17 @@ void Metrics::update(const session::SessionManager::Usage& u) {
   for (const auto& [kind, value] : kinds) {
     impl_->resources.Add({{"kind", kind}}).Set(static_cast<double>(value));
   }
+}
+
+void Metrics::update_store(const session::StoreWriter::Stats& s) {
+  const std::lock_guard lock(impl_->mutex);
+  const std::pair<const char*, double> kinds[] = {{"lag_seconds", s.lag_s},
+                                                  {"last_batch_seconds", s.last_batch_s},
+                                                  {"failing", s.failing ? 1.0 : 0.0},
+                                                  {"batches", static_cast<double>(s.batches)},
+                                                  {"records", static_cast<double>(s.records)},
+                                                  {"failures", static_cast<double>(s.failures)}};
+  for (const auto& [kind, value] : kinds) impl_->store.Add({{"kind", kind}}).Set(value);
 }
 
 Metrics::Metrics(const std::string& listen) : impl_(std::make_unique<Impl>(listen)) {}

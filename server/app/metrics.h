@@ -10,7 +10,8 @@ namespace conav::app {
 /// Prometheus metrics over HTTP (prometheus-cpp): conav_sessions, conav_pilot_commands_total,
 /// conav_guidance_compute_microseconds (histogram), conav_errors_total{code},
 /// conav_planning_seconds (histogram), conav_auth_failures_total{code,throttled},
-/// conav_rejected_total{stream,reason}, conav_resource{kind} (see update()).
+/// conav_rejected_total{stream,reason}, conav_resource{kind} (see update()), conav_store{kind}
+/// (see update_store()).
 class Metrics {
  public:
   /// Serves /metrics on `listen` (host:port).
@@ -24,6 +25,8 @@ class Metrics {
   /// conav_tree_cache_trees, conav_tree_cache_bytes, conav_plans_in_progress,
   /// conav_planner_queue.
   void update(const session::SessionManager::Usage& usage);
+  /// Sets conav_store{kind} from the store writer's figures.
+  void update_store(const session::StoreWriter::Stats& stats);
 
  private:
   struct Impl;

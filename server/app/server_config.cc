@@ -21,21 +21,26 @@ ServerConfig default_server_config() {
 ServerConfig parse_server_config(const std::string& text, const std::string& source) {
   const YAML::Node root = config::detail::load_mapping(text, source, "a server config");
   ServerConfig c = default_server_config();
-  const std::set<std::string> known{"listen", "metrics_listen", "log_level", "insecure", "tls",
-                                    "auth",   "server",         "planner",   "guidance"};
+  const std::set<std::string> known{
+      "listen", "metrics_listen", "log_level", "insecure", "store",
+      "tls",    "auth",           "server",    "planner",  "guidance"};
   for (const auto& kv : root) {
     const std::string key = config::detail::key_of(kv.first, source, "the server config");
     if (!known.contains(key)) fail(source, "unknown key '" + key + "'");
   }
   for (auto [key, field] :
        {std::pair{"listen", &c.listen}, std::pair{"metrics_listen", &c.metrics_listen},
-        std::pair{"log_level", &c.log_level}}) {
+        std::pair{"log_level", &c.log_level}, std::pair{"store", &c.store}}) {
     if (const YAML::Node v = root[key]) {
       if (!v.IsScalar()) fail(source, std::string(key) + " must be a string");
       *field = v.Scalar();
     }
   }
   static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error"};
+  if (!c.store.empty() && !c.store.starts_with("sqlite://") &&
+      !c.store.starts_with("postgresql://") && !c.store.starts_with("postgres://")) {
+    fail(source, "store must be sqlite:///PATH or postgresql://USER@HOST:PORT/DB");
+  }
   if (!levels.contains(c.log_level)) {
     fail(source, "log_level must be trace, debug, info, warn or error, got '" + c.log_level + "'");
   }

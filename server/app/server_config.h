@@ -28,6 +28,7 @@ struct AuthConfig {
 
 /// conav-server's settings (deploy/server.yaml documents each):
 ///   listen, metrics_listen (empty: no metrics), log_level (trace|debug|info|warn|error),
+///   store (empty: sessions in memory only),
 ///   insecure (plaintext or open calls on a non-loopback address), tls: {cert, key,
 ///   client_ca}, auth: {api_keys_file, trusted_proxies},
 ///   server: {planner_threads, pilot_timeout_s, max_sessions, max_tree_nodes, max_maps_per_key},
@@ -37,6 +38,9 @@ struct ServerConfig {
   std::string metrics_listen = "127.0.0.1:9464";
   std::string log_level = "info";
   bool insecure = false;
+  /// Where sessions outlive the process: sqlite://PATH or postgresql://USER@HOST:PORT/DB
+  /// (server/store/open_store.h); empty (the default): in memory only.
+  std::string store;
   TlsConfig tls;
   AuthConfig auth;
   session::ServerParams params;

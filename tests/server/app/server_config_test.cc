@@ -13,8 +13,8 @@ using ::testing::HasSubstr;
 std::string fields(const ServerConfig& c) {
   std::ostringstream s;
   s << c.listen << '|' << c.metrics_listen << '|' << c.log_level << '|' << c.insecure << '|'
-    << c.tls.cert << '|' << c.tls.key << '|' << c.tls.client_ca << '|' << c.auth.api_keys_file
-    << '|' << c.auth.trusted_proxies.size();
+    << c.store << '|' << c.tls.cert << '|' << c.tls.key << '|' << c.tls.client_ca << '|'
+    << c.auth.api_keys_file << '|' << c.auth.trusted_proxies.size();
   visit_server_params(c.params, [&](const char* k, auto v) { s << '|' << k << v; });
   config::visit_planner_params(c.params.planner,
                                [&](const char* k, auto v) { s << '|' << k << v; });
@@ -35,6 +35,18 @@ std::string error_of(const std::string& text) {
 TEST(ServerConfigTest, TheDeployedFileIsExactlyTheBuiltInDefault) {
   EXPECT_EQ(fields(load_server_config(std::string(CONAV_SOURCE_DIR) + "/deploy/server.yaml")),
             fields(default_server_config()));
+}
+
+TEST(ServerConfigTest, TheStoreIsMemoryUnlessNamedAndTheSiteFileNamesSqlite) {
+  EXPECT_EQ(default_server_config().store, "")
+      << "in memory: tests and ad-hoc servers share nothing";
+  EXPECT_EQ(parse_server_config("store: sqlite:///tmp/x.db", "s").store, "sqlite:///tmp/x.db");
+  EXPECT_EQ(parse_server_config("store: postgresql://conav@db:5432/conav", "s").store,
+            "postgresql://conav@db:5432/conav");
+  EXPECT_THAT(error_of("store: redis://db"), HasSubstr("sqlite:///PATH or postgresql://"));
+  const ServerConfig site =
+      load_server_config(std::string(CONAV_SOURCE_DIR) + "/deploy/site/server.yaml");
+  EXPECT_EQ(site.store, "sqlite:///var/lib/conav/sessions.db");
 }
 
 TEST(ServerConfigTest, OverridesWhatItNames) {

@@ -1,0 +1,26 @@
+#include "server/store/migrations.h"
+
+namespace conav::store {
+
+const std::vector<Migration>& migrations() {
+  // Each record is the session layer's JSON (session_record.h), with the columns a query or
+  // an operator needs beside it.
+  static const std::vector<Migration> steps = {
+      {1,
+       {"CREATE TABLE sessions ("
+        " id TEXT PRIMARY KEY,"
+        " owner TEXT NOT NULL,"
+        " state TEXT NOT NULL,"
+        " written_unix_s DOUBLE PRECISION NOT NULL,"
+        " record TEXT NOT NULL)",
+        "CREATE TABLE maps ("
+        " id TEXT PRIMARY KEY,"
+        " owner TEXT NOT NULL,"
+        " record TEXT NOT NULL)"}},
+  };
+  return steps;
+}
+
+int latest_schema_version() { return migrations().back().version; }
+
+}  // namespace conav::store

@@ -1,0 +1,166 @@
+#include "server/store/postgres_store.h"
+
+#include <pqxx/pqxx>
+
+#include "server/store/migrations.h"
+
+namespace conav::store {
+namespace {
+
+using session::StoreError;
+
+/// Any number: the key of the advisory lock that serialises migrations between replicas.
+constexpr long long kMigrationLock = 0x636f6e6176;  // "conav"
+
+}  // namespace
+
+struct PostgresStore::Connection {
+  explicit Connection(const std::string& url) : c(url) {}
+  pqxx::connection c;
+};
+
+template <class F>
+auto PostgresStore::guarded(const char* what, F&& f) {
+  try {
+    if (!conn_ || !conn_->c.is_open()) conn_ = std::make_unique<Connection>(url_);
+    return f(conn_->c);
+  } catch (const StoreError&) {
+    throw;
+  } catch (const pqxx::broken_connection& e) {
+    conn_.reset();
+    throw StoreError(shown_ + ": " + what + ": no connection: " + e.what());
+  } catch (const std::exception& e) {
+    // After an error mid-transaction the connection may be unusable: start afresh.
+    conn_.reset();
+    std::string why = e.what();
+    while (!why.empty() && why.back() == '\n') why.pop_back();
+    throw StoreError(shown_ + ": " + what + ": " + why);
+  }
+}
+
+std::string redact_url(const std::string& url) {
+  const std::size_t scheme = url.find("://");
+  const std::size_t at = url.find('@', scheme == std::string::npos ? 0 : scheme + 3);
+  if (scheme == std::string::npos || at == std::string::npos) return url;
+  const std::size_t colon = url.find(':', scheme + 3);
+  if (colon == std::string::npos || colon > at) return url;
+  return url.substr(0, colon + 1) + "***" + url.substr(at);
+}
+
+PostgresStore::PostgresStore(const std::string& url) : url_(url), shown_(redact_url(url)) {
+  // A server that does not answer must not hang the start: libpq waits for ever by default.
+  if (url_.find("connect_timeout=") == std::string::npos) {
+    url_ += url_.find('?') == std::string::npos ? "?connect_timeout=5" : "&connect_timeout=5";
+  }
+  const std::lock_guard lock(mutex_);
+  guarded("migrate", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    w.exec_params("SELECT pg_advisory_xact_lock($1)", kMigrationLock);
+    w.exec("CREATE TABLE IF NOT EXISTS conav_schema (version INTEGER NOT NULL)");
+    const pqxx::result r = w.exec("SELECT COALESCE(MAX(version), 0) FROM conav_schema");
+    const int at = r[0][0].as<int>();
+    if (at > latest_schema_version()) {
+      throw StoreError(shown_ + " is at schema version " + std::to_string(at) +
+                       ", newer than this server's " + std::to_string(latest_schema_version()) +
+                       ": upgrade the server");
+    }
+    for (const Migration& m : migrations()) {
+      if (m.version <= at) continue;
+      for (const std::string& sql : m.statements) w.exec(sql);
+      w.exec("DELETE FROM conav_schema");
+      w.exec_params("INSERT INTO conav_schema (version) VALUES ($1)", m.version);
+    }
+    w.commit();
+    return 0;
+  });
+}
+
+PostgresStore::~PostgresStore() = default;
+
+void PostgresStore::apply(const session::StoreBatch& batch) {
+  if (batch.empty()) return;
+  const std::lock_guard lock(mutex_);
+  guarded("write", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    for (const session::SessionRecord& r : batch.sessions) {
+      w.exec_params(
+          "INSERT INTO sessions (id, owner, state, written_unix_s, record) "
+          "VALUES ($1, $2, $3, $4, $5) ON CONFLICT (id) DO UPDATE SET "
+          "owner = excluded.owner, state = excluded.state, "
+          "written_unix_s = excluded.written_unix_s, record = excluded.record",
+          r.id, r.owner, std::string(session::to_string(r.state)), r.written_unix_s,
+          session::to_json(r));
+    }
+    for (const std::string& id : batch.removed_sessions) {
+      w.exec_params("DELETE FROM sessions WHERE id = $1", id);
+    }
+    for (const session::MapRecord& m : batch.maps) {
+      w.exec_params(
+          "INSERT INTO maps (id, owner, record) VALUES ($1, $2, $3) "
+          "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, record = excluded.record",
+          m.id, m.owner, session::to_json(m));
+    }
+    for (const std::string& id : batch.removed_maps) {
+      w.exec_params("DELETE FROM maps WHERE id = $1", id);
+    }
+    w.commit();
+    return 0;
+  });
+}
+
+std::vector<session::SessionRecord> PostgresStore::load_sessions(
+    std::vector<std::string>* unreadable) {
+  const std::lock_guard lock(mutex_);
+  return guarded("read sessions", [&](pqxx::connection& c) {
+    pqxx::read_transaction t(c);
+    std::vector<session::SessionRecord> out;
+    for (const auto& row : t.exec("SELECT id, record FROM sessions ORDER BY id")) {
+      try {
+        out.push_back(session::session_record_from_json(row[1].as<std::string>()));
+      } catch (const std::invalid_argument&) {
+        if (unreadable) unreadable->push_back(row[0].as<std::string>());
+      }
+    }
+    return out;
+  });
+}
+
+std::optional<session::SessionRecord> PostgresStore::load_session(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  return guarded("read a session", [&](pqxx::connection& c) {
+    pqxx::read_transaction t(c);
+    const pqxx::result r = t.exec_params("SELECT record FROM sessions WHERE id = $1", id);
+    if (r.empty()) return std::optional<session::SessionRecord>();
+    try {
+      return std::optional(session::session_record_from_json(r[0][0].as<std::string>()));
+    } catch (const std::invalid_argument& e) {
+      throw StoreError("session " + id + " in " + shown_ + ": " + e.what());
+    }
+  });
+}
+
+std::vector<session::MapRecord> PostgresStore::load_maps() {
+  const std::lock_guard lock(mutex_);
+  return guarded("read maps", [&](pqxx::connection& c) {
+    pqxx::read_transaction t(c);
+    std::vector<session::MapRecord> out;
+    for (const auto& row : t.exec("SELECT id, record FROM maps ORDER BY id")) {
+      try {
+        out.push_back(session::map_record_from_json(row[1].as<std::string>()));
+      } catch (const std::invalid_argument& e) {
+        throw StoreError("map " + row[0].as<std::string>() + " in " + shown_ + ": " + e.what());
+      }
+    }
+    return out;
+  });
+}
+
+int PostgresStore::schema_version() {
+  const std::lock_guard lock(mutex_);
+  return guarded("read the schema version", [&](pqxx::connection& c) {
+    pqxx::read_transaction t(c);
+    return t.exec("SELECT COALESCE(MAX(version), 0) FROM conav_schema")[0][0].as<int>();
+  });
+}
+
+}  // namespace conav::store

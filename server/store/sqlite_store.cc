@@ -1,0 +1,213 @@
+#include "server/store/sqlite_store.h"
+
+#include <sqlite3.h>
+
+#include "server/store/migrations.h"
+
+namespace conav::store {
+namespace {
+
+using session::StoreError;
+
+/// A prepared statement, finalized on every path out.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
+      throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db) + " in: " + sql);
+    }
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& text) {
+    check(
+        sqlite3_bind_text(stmt_, i, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Statement& bind(int i, double v) {
+    check(sqlite3_bind_double(stmt_, i, v));
+    return *this;
+  }
+  /// Steps once: true while there is a row.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db_));
+  }
+  /// Runs it (again), to the end.
+  void run() {
+    while (step()) {
+    }
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  std::string text(int col) const {
+    const auto* p = sqlite3_column_text(stmt_, col);
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)))
+             : std::string();
+  }
+  int integer(int col) const { return sqlite3_column_int(stmt_, col); }
+
+ private:
+  void check(int rc) const {
+    if (rc != SQLITE_OK) throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+}  // namespace
+
+SqliteStore::SqliteStore(const std::string& path) : path_(path) {
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError("cannot open the SQLite store " + path + ": " + why);
+  }
+  try {
+    // Another process (an operator's sqlite3 shell) may hold it a moment: wait, not fail.
+    sqlite3_busy_timeout(db_, 5000);
+    {
+      Statement wal(db_, "PRAGMA journal_mode=WAL");
+      if (!wal.step() || wal.text(0) != "wal") {
+        throw StoreError("the SQLite store " + path + " cannot use WAL mode");
+      }
+    }
+    exec("PRAGMA synchronous=NORMAL");
+    const std::lock_guard lock(mutex_);
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec("CREATE TABLE IF NOT EXISTS conav_schema (version INTEGER NOT NULL)");
+      const int at = version_locked();
+      if (at > latest_schema_version()) {
+        throw StoreError("the SQLite store " + path + " is at schema version " +
+                         std::to_string(at) + ", newer than this server's " +
+                         std::to_string(latest_schema_version()) + ": upgrade the server");
+      }
+      for (const Migration& m : migrations()) {
+        if (m.version <= at) continue;
+        for (const std::string& sql : m.statements) exec(sql);
+        exec("DELETE FROM conav_schema");
+        exec("INSERT INTO conav_schema (version) VALUES (" + std::to_string(m.version) + ")");
+      }
+      exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  } catch (const StoreError& e) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    const std::string what = e.what();
+    throw StoreError(what.find(path) == std::string::npos ? "the SQLite store " + path + ": " + what
+                                                          : what);
+  }
+}
+
+SqliteStore::~SqliteStore() { sqlite3_close(db_); }
+
+void SqliteStore::exec(const std::string& sql) {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    std::string why = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw StoreError("sqlite: " + why);
+  }
+}
+
+int SqliteStore::version_locked() {
+  Statement s(db_, "SELECT MAX(version) FROM conav_schema");
+  return s.step() ? s.integer(0) : 0;
+}
+
+int SqliteStore::schema_version() {
+  const std::lock_guard lock(mutex_);
+  return version_locked();
+}
+
+void SqliteStore::apply(const session::StoreBatch& batch) {
+  if (batch.empty()) return;
+  const std::lock_guard lock(mutex_);
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement put(db_,
+                  "INSERT INTO sessions (id, owner, state, written_unix_s, record) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5) ON CONFLICT (id) DO UPDATE SET "
+                  "owner = excluded.owner, state = excluded.state, "
+                  "written_unix_s = excluded.written_unix_s, record = excluded.record");
+    for (const session::SessionRecord& r : batch.sessions) {
+      put.bind(1, r.id)
+          .bind(2, r.owner)
+          .bind(3, std::string(session::to_string(r.state)))
+          .bind(4, r.written_unix_s)
+          .bind(5, session::to_json(r))
+          .run();
+    }
+    Statement remove(db_, "DELETE FROM sessions WHERE id = ?1");
+    for (const std::string& id : batch.removed_sessions) remove.bind(1, id).run();
+    Statement put_map(db_,
+                      "INSERT INTO maps (id, owner, record) VALUES (?1, ?2, ?3) "
+                      "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, "
+                      "record = excluded.record");
+    for (const session::MapRecord& m : batch.maps) {
+      put_map.bind(1, m.id).bind(2, m.owner).bind(3, session::to_json(m)).run();
+    }
+    Statement remove_map(db_, "DELETE FROM maps WHERE id = ?1");
+    for (const std::string& id : batch.removed_maps) remove_map.bind(1, id).run();
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<session::SessionRecord> SqliteStore::load_sessions(
+    std::vector<std::string>* unreadable) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT id, record FROM sessions ORDER BY id");
+  std::vector<session::SessionRecord> out;
+  while (s.step()) {
+    try {
+      out.push_back(session::session_record_from_json(s.text(1)));
+    } catch (const std::invalid_argument&) {
+      if (unreadable) unreadable->push_back(s.text(0));
+    }
+  }
+  return out;
+}
+
+std::optional<session::SessionRecord> SqliteStore::load_session(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT record FROM sessions WHERE id = ?1");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  try {
+    return session::session_record_from_json(s.text(0));
+  } catch (const std::invalid_argument& e) {
+    throw StoreError("session " + id + " in " + describe() + ": " + e.what());
+  }
+}
+
+std::vector<session::MapRecord> SqliteStore::load_maps() {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT id, record FROM maps ORDER BY id");
+  std::vector<session::MapRecord> out;
+  while (s.step()) {
+    try {
+      out.push_back(session::map_record_from_json(s.text(1)));
+    } catch (const std::invalid_argument& e) {
+      throw StoreError("map " + s.text(0) + " in " + describe() + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace conav::store

@@ -1,0 +1,290 @@
+// The session store's contract, run against every back end: SQLite (a file in a temporary
+// folder) and PostgreSQL (a server the suite starts). A third back end passes these first.
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "server/core/geometry/scenario.h"
+#include "server/session/credentials.h"
+#include "server/store/migrations.h"
+#include "server/store/open_store.h"
+#include "server/store/postgres_store.h"
+#include "server/store/sqlite_store.h"
+#include "tests/support/postgres_server.h"
+
+namespace conav::store {
+namespace {
+
+using session::MapRecord;
+using session::SessionRecord;
+using session::SessionStore;
+using session::StoreBatch;
+using session::StoreError;
+using ::testing::HasSubstr;
+
+/// One back end's place: it opens stores there and reaches behind them with raw SQL.
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::unique_ptr<SessionStore> open() = 0;
+  virtual void sql(const std::string& statement) = 0;
+  /// SQL that makes inserting a session with id 'refused' fail.
+  virtual std::string refuse_trigger() const = 0;
+};
+
+class SqliteBackend final : public Backend {
+ public:
+  SqliteBackend() {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("conav-store-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
+    std::filesystem::create_directories(dir_);
+  }
+  ~SqliteBackend() override { std::filesystem::remove_all(dir_); }
+  std::unique_ptr<SessionStore> open() override { return open_store(url()); }
+  std::string url() const { return "sqlite://" + (dir_ / "sessions.db").string(); }
+  void sql(const std::string& statement) override {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir_ / "sessions.db").c_str(), &db), SQLITE_OK);
+    char* error = nullptr;
+    const int rc = sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &error);
+    const std::string why = error ? error : "";
+    sqlite3_free(error);
+    sqlite3_close(db);
+    ASSERT_EQ(rc, SQLITE_OK) << why;
+  }
+  std::string refuse_trigger() const override {
+    return "CREATE TRIGGER refuse BEFORE INSERT ON sessions WHEN NEW.id = 'refused' "
+           "BEGIN SELECT RAISE(ABORT, 'refused by a trigger'); END";
+  }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path dir_;
+};
+
+class PostgresBackend final : public Backend {
+ public:
+  /// One server for the whole suite (started by the first test that needs it), stopped by
+  /// the test environment's TearDown.
+  static testing::PostgresServer& server() {
+    if (!server_) server_ = std::make_unique<testing::PostgresServer>();
+    return *server_;
+  }
+  static void stop_server() { server_.reset(); }
+  PostgresBackend() {
+    // Each test starts from an empty database.
+    server().psql(
+        "DROP TABLE IF EXISTS sessions, maps, conav_schema CASCADE; "
+        "DROP FUNCTION IF EXISTS refuse() CASCADE;");
+  }
+  std::unique_ptr<SessionStore> open() override { return open_store(server().url()); }
+  void sql(const std::string& statement) override { server().psql(statement); }
+  std::string refuse_trigger() const override {
+    return "CREATE FUNCTION refuse() RETURNS trigger AS $$ BEGIN "
+           "IF NEW.id = 'refused' THEN RAISE EXCEPTION 'refused by a trigger'; END IF; "
+           "RETURN NEW; END $$ LANGUAGE plpgsql; "
+           "CREATE TRIGGER refuse BEFORE INSERT ON sessions FOR EACH ROW EXECUTE FUNCTION refuse()";
+  }
+
+ private:
+  static inline std::unique_ptr<testing::PostgresServer> server_;
+};
+
+class StopPostgres final : public ::testing::Environment {
+ public:
+  void TearDown() override { PostgresBackend::stop_server(); }
+};
+const auto* const kStopPostgres = ::testing::AddGlobalTestEnvironment(new StopPostgres);
+
+SessionRecord record(const std::string& id, double x = 1.0) {
+  const geometry::Scenario s = geometry::builtin_scenario("default");
+  SessionRecord r;
+  r.id = id;
+  r.token_hash = session::to_hex(session::hash_secret("t" + id));
+  r.watch_hash = session::to_hex(session::hash_secret("w" + id));
+  r.owner = "ops";
+  r.map_id = "default";
+  r.map = s.map;
+  r.start = s.start;
+  r.goal = s.goal;
+  r.tree_start = s.start;
+  r.state = session::SessionState::kReady;
+  r.path_id = 42;
+  r.robot_pose = {x, 1.0 / 3.0, 0.1};
+  r.obstacles = {{1, {{5.0, 5.0}, 0.3, {0.1, 0.2}}}};
+  r.written_unix_s = 1.7e9;
+  return r;
+}
+
+enum class Kind { kSqlite, kPostgres };
+
+class StoreContractTest : public ::testing::TestWithParam<Kind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Kind::kPostgres) {
+      if (!testing::have_postgres_server()) GTEST_SKIP() << "no postgresql-15 server binaries";
+      backend_ = std::make_unique<PostgresBackend>();
+    } else {
+      backend_ = std::make_unique<SqliteBackend>();
+    }
+  }
+  std::unique_ptr<Backend> backend_;
+};
+
+TEST_P(StoreContractTest, AFreshStoreIsMigratedAndReopeningKeepsEverything) {
+  {
+    auto store = backend_->open();
+    EXPECT_EQ(store->schema_version(), latest_schema_version());
+    store->apply({{record("s1")}, {}, {{"map-1", "room", "ops", record("s1").map}}, {}});
+  }
+  auto again = backend_->open();  // Migrations find nothing to do.
+  EXPECT_EQ(again->schema_version(), latest_schema_version());
+  ASSERT_EQ(again->load_sessions(nullptr).size(), 1u);
+  EXPECT_EQ(again->load_maps().size(), 1u);
+}
+
+TEST_P(StoreContractTest, RecordsComeBackByteForByte) {
+  auto store = backend_->open();
+  const SessionRecord r = record("s1", 0.1 + 0.2);
+  store->apply({{r}, {}, {}, {}});
+  const std::optional<SessionRecord> back = store->load_session("s1");
+  ASSERT_TRUE(back);
+  EXPECT_EQ(session::to_json(*back), session::to_json(r));
+  EXPECT_FALSE(store->load_session("nobody"));
+}
+
+TEST_P(StoreContractTest, APutReplacesARemoveDeletesAndLoadingIsInIdOrder) {
+  auto store = backend_->open();
+  store->apply({{record("s2"), record("s1"), record("s3")}, {}, {}, {}});
+  store->apply({{record("s1", 7.0)}, {"s3", "never-there"}, {}, {}});
+  const std::vector<SessionRecord> all = store->load_sessions(nullptr);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].id, "s1");
+  EXPECT_EQ(all[0].robot_pose.x, 7.0);
+  EXPECT_EQ(all[1].id, "s2");
+  store->apply({});  // An empty batch is nothing.
+  EXPECT_EQ(store->load_sessions(nullptr).size(), 2u);
+}
+
+TEST_P(StoreContractTest, MapsArePutAndRemoved) {
+  auto store = backend_->open();
+  const geometry::Map m = geometry::builtin_scenario("trap").map;
+  store->apply({{}, {}, {{"map-b", "b", "ops", m}, {"map-a", "a", "eve", m}}, {}});
+  store->apply({{}, {}, {}, {"map-b"}});
+  const std::vector<MapRecord> maps = store->load_maps();
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].id, "map-a");
+  EXPECT_EQ(maps[0].owner, "eve");
+  EXPECT_EQ(maps[0].map.obstacles.size(), m.obstacles.size());
+}
+
+TEST_P(StoreContractTest, ABatchIsAllOrNothing) {
+  auto store = backend_->open();
+  store->apply({{record("s1")}, {}, {}, {}});
+  backend_->sql(backend_->refuse_trigger());
+  try {
+    store->apply({{record("s0"), record("refused")}, {"s1"}, {}, {}});
+    FAIL() << "the trigger refused it";
+  } catch (const StoreError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("refused by a trigger"));
+  }
+  const std::vector<SessionRecord> all = store->load_sessions(nullptr);
+  ASSERT_EQ(all.size(), 1u) << "neither s0 written nor s1 removed";
+  EXPECT_EQ(all[0].id, "s1");
+  store->apply({{record("s0")}, {}, {}, {}});  // And the store works on.
+  EXPECT_EQ(store->load_sessions(nullptr).size(), 2u);
+}
+
+TEST_P(StoreContractTest, AnUnreadableRowIsSkippedNamedAndKept) {
+  auto store = backend_->open();
+  store->apply({{record("s1")}, {}, {}, {}});
+  backend_->sql(
+      "INSERT INTO sessions (id, owner, state, written_unix_s, record) "
+      "VALUES ('s-bad', 'ops', 'ready', 0, '{\"schema\": 1, \"id\": 5}')");
+  std::vector<std::string> unreadable;
+  const std::vector<SessionRecord> all = store->load_sessions(&unreadable);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(unreadable, std::vector<std::string>{"s-bad"});
+  EXPECT_THROW(store->load_session("s-bad"), StoreError);
+  EXPECT_EQ(store->load_sessions(nullptr).size(), 1u);
+}
+
+TEST_P(StoreContractTest, AStoreFromANewerServerIsRefused) {
+  backend_->open();
+  backend_->sql("UPDATE conav_schema SET version = 99");
+  try {
+    backend_->open();
+    FAIL() << "opened a schema it does not know";
+  } catch (const StoreError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("99"));
+    EXPECT_THAT(e.what(), HasSubstr("newer"));
+  }
+}
+
+TEST_P(StoreContractTest, TwoServersOnOneStoreSeeEachOthersWrites) {
+  auto a = backend_->open();
+  auto b = backend_->open();
+  a->apply({{record("s-a")}, {}, {}, {}});
+  b->apply({{record("s-b")}, {}, {}, {}});
+  EXPECT_EQ(a->load_sessions(nullptr).size(), 2u);
+  EXPECT_TRUE(b->load_session("s-a"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, StoreContractTest,
+                         ::testing::Values(Kind::kSqlite, Kind::kPostgres), [](const auto& p) {
+                           return p.param == Kind::kSqlite ? "Sqlite" : "Postgres";
+                         });
+
+TEST(OpenStoreTest, TheUrlPicksTheBackEndAndBadOnesAreClearErrors) {
+  EXPECT_THROW(open_store("mysql://x"), std::invalid_argument);
+  EXPECT_THROW(open_store("sqlite://"), std::invalid_argument);
+  try {
+    open_store("sqlite:///nonexistent-dir-conav/s.db");
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent-dir-conav/s.db"));
+  }
+  EXPECT_EQ(redact_url("postgresql://conav:secret@db:5432/conav"),
+            "postgresql://conav:***@db:5432/conav");
+  EXPECT_EQ(redact_url("postgresql://conav@db:5432/conav"), "postgresql://conav@db:5432/conav");
+  try {
+    open_store("mysql://user:hunter2@db/x");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), Not(HasSubstr("hunter2"))) << "no password in an error";
+  }
+}
+
+TEST(OpenStoreTest, APostgresServerThatIsNotThereIsAnErrorNotAHang) {
+  // Port 9 on loopback: nothing listens (discard is not run here); refused at once.
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    open_store("postgresql://conav:pw@127.0.0.1:9/conav");
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("127.0.0.1"));
+    EXPECT_THAT(e.what(), Not(HasSubstr(":pw@")));
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));
+}
+
+TEST(PostgresStoreTest, ARestartedDatabaseIsReconnectedOnTheNextCall) {
+  if (!testing::have_postgres_server()) GTEST_SKIP() << "no postgresql-15 server binaries";
+  PostgresBackend backend;
+  auto store = backend.open();
+  store->apply({{record("s1")}, {}, {}, {}});
+  PostgresBackend::server().stop();
+  EXPECT_THROW(store->apply({{record("s2")}, {}, {}, {}}), StoreError);
+  PostgresBackend::server().start();
+  store->apply({{record("s2")}, {}, {}, {}});  // A new connection, no new store.
+  EXPECT_EQ(store->load_sessions(nullptr).size(), 2u);
+}
+
+}  // namespace
+}  // namespace conav::store
