@@ -45,6 +45,12 @@ server:
   max_sessions_per_key: 64       # Sessions one API key may hold open.
   max_watchers_per_session: 16   # Watch streams on one session.
   max_watchers: 256              # Watch streams in all.
+  lease_s: 1.0                   # Several replicas on one PostgreSQL store: a replica's claim on
+                                 # a session's streams lasts this long unless renewed (every
+                                 # third of it while it serves); another replica takes the
+                                 # session only after it expired or was released.
+  replica_name: ""               # This server among replicas (x-conav-replica on every reply,
+                                 # the leases); empty: the host name.
 
 planner:                         # Defaults for every session (keys as in deploy/study.yaml).
   k_phi: 1.2

@@ -1,5 +1,5 @@
 # conav-server: config -> params, wiring, signals.
-add_library(conav_app_support STATIC metrics.cc server_config.cc)
+add_library(conav_app_support STATIC metrics.cc replica_header.cc server_config.cc)
 target_include_directories(conav_app_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_app_support PUBLIC conav::service conav::config
                       PRIVATE yaml-cpp prometheus-cpp::pull conav::warnings)

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "server/app/metrics.h"
+#include "server/app/replica_header.h"
 #include "server/app/server_config.h"
 #include "server/core/planning/plan_tree.h"
 #include "server/service/conav_service.h"
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     if (!metrics_listen.empty())
       config.metrics_listen = metrics_listen == "off" ? "" : metrics_listen;
     if (!store_url.empty()) config.store = store_url == "memory" ? "" : store_url;
+    if (config.params.replica_name.empty()) config.params.replica_name = conav::app::host_name();
     spdlog::set_level(spdlog::level::from_str(config.log_level));
     if (const std::string why = conav::app::insecure_reason(config); !why.empty()) {
       throw std::invalid_argument(why);
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
   int port = 0;
   builder.AddListeningPort(config.listen, credentials, &port);
   builder.RegisterService(&service);
+  builder.experimental().SetInterceptorCreators(
+      conav::app::replica_header(config.params.replica_name));
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
     std::fprintf(stderr, "conav-server: error: cannot listen on %s\n", config.listen.c_str());
@@ -128,8 +132,8 @@ int main(int argc, char** argv) {
   // One line for people and scripts: the address actually bound.
   std::printf("conav-server: listening on %s:%d\n", host.c_str(), port);
   std::fflush(stdout);
-  spdlog::info("serving gRPC on {}:{} ({}{}); metrics on {}", host, port,
-               config.tls.enabled() ? "TLS" : "plaintext",
+  spdlog::info("replica {} serving gRPC on {}:{} ({}{}); metrics on {}", config.params.replica_name,
+               host, port, config.tls.enabled() ? "TLS" : "plaintext",
                config.tls.client_ca.empty() ? "" : ", client certificates required",
                config.metrics_listen.empty() ? "(off)" : config.metrics_listen);
   for (const std::string& note : store_notes) spdlog::info("{}", note);

@@ -62,6 +62,8 @@ void visit_server_params(P& p, F&& f) {
   f("max_sessions_per_key", p.max_sessions_per_key);
   f("max_watchers_per_session", p.max_watchers_per_session);
   f("max_watchers", p.max_watchers);
+  f("lease_s", p.lease_s);
+  f("replica_name", p.replica_name);
 }
 
 /// True for 127.0.0.0/8, ::1 and localhost: the only hosts the server serves without TLS and

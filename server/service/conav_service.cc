@@ -200,8 +200,8 @@ grpc::ServerUnaryReactor* CoNavService::ListSessions(grpc::CallbackServerContext
                                                      const v1::ListSessionsRequest*,
                                                      v1::ListSessionsResponse* resp) {
   return unary(*this, ctx, [&] {
-    for (const auto& s : manager_.list(caller(*this, ctx))) {
-      convert::fill(s->info(), resp->add_sessions());
+    for (const session::SessionInfo& s : manager_.list_info(caller(*this, ctx))) {
+      convert::fill(s, resp->add_sessions());
     }
   });
 }

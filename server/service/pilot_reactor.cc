@@ -91,7 +91,10 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
   }
   /// Frees the session for the next stream of this kind (once).
   void release() {
-    if (!released_) session_->detach_pilot();
+    if (!released_) {
+      session_->detach_pilot();
+      svc_.manager().release(*session_);
+    }
     released_ = true;
   }
 

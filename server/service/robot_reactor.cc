@@ -85,7 +85,10 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
   }
   /// Frees the session for the next stream of this kind (once).
   void release() {
-    if (!released_) session_->detach_robot();
+    if (!released_) {
+      session_->detach_robot();
+      svc_.manager().release(*session_);
+    }
     released_ = true;
   }
 

@@ -96,7 +96,13 @@ Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
     return svc.failed(to_status(e));
   }
   if (svc.shutting_down()) return Status(StatusCode::UNAVAILABLE, "the server is shutting down");
+  try {
+    s = svc.manager().claim(s);  // One replica at a time drives a session.
+  } catch (const session::ServiceError& e) {
+    return svc.failed(to_status(e));
+  }
   if (!((*s).*attach)()) {
+    svc.manager().release(*s);
     return svc.failed(Status(StatusCode::FAILED_PRECONDITION,
                              "session '" + s->id() + "' has a " + kind +
                                  " stream already (or is closed); one at a time"));
@@ -105,6 +111,11 @@ Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
 }
 
 Status closed_status(const session::Session& s) {
+  if (s.handed_over()) {
+    // Not an end: the client asks again, and reaches the replica that serves it now.
+    return Status(StatusCode::UNAVAILABLE,
+                  "session '" + s.id() + "' is served by another replica now; reconnect");
+  }
   return Status(StatusCode::CANCELLED, "session '" + s.id() + "' was closed");
 }
 

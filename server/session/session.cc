@@ -101,6 +101,7 @@ SessionRecord Session::record(double now_unix_s) const {
     r.idle_since_unix_s = now_unix_s - std::chrono::duration<double>(now - idle_since_).count();
   }
   r.written_unix_s = now_unix_s;
+  if (outcome_ && outcome_->tree) r.tree_nodes = outcome_->tree->tree().size();
   return r;
 }
 
@@ -440,6 +441,15 @@ void Session::close() {
 bool Session::closed() const {
   const std::lock_guard lock(mutex_);
   return closed_;
+}
+void Session::hand_over() {
+  const std::lock_guard lock(mutex_);
+  closed_ = true;
+  handed_over_ = true;
+}
+bool Session::handed_over() const {
+  const std::lock_guard lock(mutex_);
+  return handed_over_;
 }
 
 }  // namespace conav::session

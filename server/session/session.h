@@ -203,6 +203,10 @@ class Session {
 
   void close();
   bool closed() const;
+  /// Closes it here because another replica serves it now (this one lost its lease): its
+  /// streams end, and the store keeps it.
+  void hand_over();
+  bool handed_over() const;
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
@@ -255,6 +259,7 @@ class Session {
   std::size_t watchers_ = 0;
   TimePoint idle_since_;  ///< Valid while nothing is attached.
   bool closed_ = false;
+  bool handed_over_ = false;
 };
 
 }  // namespace conav::session

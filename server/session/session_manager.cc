@@ -1,6 +1,8 @@
 #include "server/session/session_manager.h"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "server/core/common/check.h"
@@ -35,6 +37,8 @@ void validate(const ServerParams& p) {
   CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
   CONAV_THROW_UNLESS(std::isfinite(p.session_idle_ttl_s) && p.session_idle_ttl_s > 0.0,
                      "server: session_idle_ttl_s must be > 0, got " << p.session_idle_ttl_s);
+  CONAV_THROW_UNLESS(std::isfinite(p.lease_s) && p.lease_s > 0.0 && p.lease_s <= 60.0,
+                     "server: lease_s must be in (0, 60], got " << p.lease_s);
   CONAV_THROW_UNLESS(p.planner.max_nodes <= p.max_tree_nodes,
                      "server: planner.max_nodes (" << p.planner.max_nodes
                                                    << ") must not exceed max_tree_nodes ("
@@ -50,6 +54,14 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
+  if (lease_thread_.joinable()) {
+    {
+      const std::lock_guard lock(lease_mutex_);
+      lease_stop_ = true;
+    }
+    lease_wake_.notify_all();
+    lease_thread_.join();
+  }
   writer_.reset();  // Its last flush reads the sessions: before anything else goes.
   // A plan still running would finish into cache_, which is destroyed before pool_: stop it
   // (and drop queued ones) while everything is alive.
@@ -142,6 +154,18 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
   }
   created.session = session;
   try {
+    if (store_ && store_->shared()) {
+      // Before the client hears of it: its next call may reach another replica, which reads
+      // the session from the store.
+      try {
+        SessionRecord first = session->record(unix_now_s());
+        first.written_by = params_.replica_name;
+        store_->apply({{first}, {}, {}, {}});
+      } catch (const StoreError& e) {
+        throw ServiceError(ErrorCode::kUnavailable,
+                           std::string("the session store refused the new session: ") + e.what());
+      }
+    }
     start_plan(session, r.start, caller.name);
   } catch (const ServiceError&) {
     const std::lock_guard lock(mutex_);
@@ -200,12 +224,15 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
                                                    StoreWriter::Reporter report,
                                                    std::chrono::milliseconds period) {
   Restored out;
+  store_ = &store;
   for (const MapRecord& m : store.load_maps()) {
     maps_.restore(m);
     ++out.maps;
   }
   std::vector<std::string> unreadable;
-  const std::vector<SessionRecord> records = store.load_sessions(&unreadable);
+  // A shared store's sessions are loaded when asked for (find()), by the replica asked.
+  const std::vector<SessionRecord> records =
+      store.shared() ? std::vector<SessionRecord>() : store.load_sessions(&unreadable);
   for (const std::string& id : unreadable) out.skipped.push_back(id + ": unreadable record");
   StoreBatch expired;
   const double now = unix_now_s();
@@ -227,7 +254,8 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
   if (!expired.empty()) store.apply(expired);
   out.expired = expired.removed_sessions.size();
   writer_ = std::make_unique<StoreWriter>(
-      store, [this] { return all(); }, std::move(report), period);
+      store, [this] { return writable(); }, std::move(report), period, params_.replica_name);
+  if (store.shared()) lease_thread_ = std::thread([this] { keep_leases(); });
   maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
                       [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
   return out;
@@ -241,12 +269,201 @@ std::optional<StoreWriter::Stats> SessionManager::store_stats() const {
 bool SessionManager::flush_store() { return writer_ ? writer_->flush() : true; }
 
 std::shared_ptr<Session> SessionManager::find(const std::string& id) const {
-  const std::lock_guard lock(mutex_);
-  const auto it = sessions_.find(id);
-  if (it == sessions_.end()) {
-    throw ServiceError(ErrorCode::kNotFound, "no session '" + id + "'; ListSessions shows them");
+  {
+    const std::lock_guard lock(mutex_);
+    const auto it = sessions_.find(id);
+    if (it != sessions_.end()) return it->second;
   }
-  return it->second;
+  if (store_ && store_->shared()) {
+    // Another replica made it, or served it before: any replica answers any session.
+    std::optional<SessionRecord> r;
+    try {
+      r = store_->load_session(id);
+    } catch (const StoreError& e) {
+      throw ServiceError(
+          ErrorCode::kUnavailable,
+          "session '" + id + "' is not here and the store did not answer: " + e.what());
+    }
+    if (r) {
+      try {
+        // const: the manager's sessions are a cache of the store's here.
+        const_cast<SessionManager*>(this)->restore(*r, 0.0);
+      } catch (const std::invalid_argument& e) {
+        throw ServiceError(ErrorCode::kFailedPrecondition,
+                           "session '" + id + "' in the store cannot be used: " + e.what());
+      }
+      const std::lock_guard lock(mutex_);
+      if (const auto it = sessions_.find(id); it != sessions_.end()) return it->second;
+    }
+  }
+  throw ServiceError(ErrorCode::kNotFound, "no session '" + id + "'; ListSessions shows them");
+}
+
+std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s) {
+  if (!store_ || !store_->shared()) return s;
+  const std::lock_guard lease_lock(lease_mutex_);
+  Lease& lease = leases_[s->id()];
+  if (lease.streams > 0) {  // Held and renewed by the lease thread.
+    ++lease.streams;
+    return s;
+  }
+  const auto sent = std::chrono::steady_clock::now();
+  std::optional<SessionRecord> newest;
+  try {
+    if (!store_->acquire_lease(s->id(), params_.replica_name, params_.lease_s)) {
+      leases_.erase(s->id());
+      std::string holder;
+      try {
+        holder = store_->lease_holder(s->id());
+      } catch (const StoreError&) {
+      }
+      throw ServiceError(ErrorCode::kUnavailable,
+                         "session '" + s->id() + "' is served by replica '" + holder +
+                             "'; its lease lasts up to " + std::to_string(params_.lease_s) +
+                             " s unless renewed: try again");
+    }
+    newest = store_->load_session(s->id());
+  } catch (const StoreError& e) {
+    leases_.erase(s->id());
+    throw ServiceError(ErrorCode::kUnavailable,
+                       "the session store did not answer for the lease: " + std::string(e.what()));
+  }
+  if (!newest) {  // Closed by another replica meanwhile.
+    leases_.erase(s->id());
+    store_->release_lease(s->id(), params_.replica_name);
+    s->close();
+    const std::lock_guard lock(mutex_);
+    sessions_.erase(s->id());
+    throw ServiceError(ErrorCode::kNotFound, "session '" + s->id() + "' was closed");
+  }
+  lease.streams = 1;
+  lease.renewed = sent;
+  if (newest->written_by == params_.replica_name) return s;
+  // Another replica drove it since this copy was made: take up its newest record.
+  s->hand_over();
+  {
+    const std::lock_guard lock(mutex_);
+    sessions_.erase(s->id());
+  }
+  release_plan(*s);
+  try {
+    restore(*newest, 0.0);
+  } catch (const std::invalid_argument& e) {
+    leases_.erase(s->id());
+    throw ServiceError(ErrorCode::kFailedPrecondition,
+                       "session '" + s->id() + "' in the store cannot be used: " + e.what());
+  }
+  const std::lock_guard lock(mutex_);
+  return sessions_.at(s->id());
+}
+
+void SessionManager::release(const Session& s) {
+  if (!store_ || !store_->shared()) return;
+  const std::lock_guard lock(lease_mutex_);
+  const auto it = leases_.find(s.id());
+  if (it == leases_.end() || it->second.streams == 0) return;
+  // Kept one lease period past the last stream: a robot that reconnects at once (a blip)
+  // finds it still here, and the writer still writes what the stream last changed.
+  if (--it->second.streams == 0) releasing_.push_back(s.id());
+  lease_wake_.notify_all();
+}
+
+std::vector<std::shared_ptr<Session>> SessionManager::writable() const {
+  std::vector<std::shared_ptr<Session>> out = all();
+  if (!store_ || !store_->shared()) return out;
+  const std::lock_guard lock(lease_mutex_);
+  std::erase_if(out, [&](const std::shared_ptr<Session>& s) { return !leases_.contains(s->id()); });
+  return out;
+}
+
+void SessionManager::keep_leases() {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(params_.lease_s / 3.0));
+  const auto ttl = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(params_.lease_s));
+  std::unique_lock lock(lease_mutex_);
+  while (!lease_stop_) {
+    lease_wake_.wait_for(lock, period, [&] { return lease_stop_; });
+    if (lease_stop_) break;
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<std::string> lost;
+    for (auto& [id, lease] : leases_) {
+      const bool releasing = lease.streams == 0 && std::find(releasing_.begin(), releasing_.end(),
+                                                             id) != releasing_.end();
+      if (releasing && now - lease.renewed < period) continue;  // Kept a moment (release()).
+      try {
+        if (lease.streams == 0) {
+          store_->release_lease(id, params_.replica_name);
+          lease.renewed = {};  // Marks it for erasing below.
+          continue;
+        }
+        if (store_->acquire_lease(id, params_.replica_name, params_.lease_s)) {
+          lease.renewed = now;
+          continue;
+        }
+        lost.push_back(id);  // Expired here and taken by another replica.
+      } catch (const StoreError&) {
+        // The store is away: this replica drives on only while its last renewal runs, since
+        // another may take the session once the store's clock passes it.
+        if (now - lease.renewed >= ttl) lost.push_back(id);
+      }
+    }
+    std::erase_if(releasing_, [&](const std::string& id) {
+      const auto it = leases_.find(id);
+      return it == leases_.end() || it->second.streams > 0 ||
+             it->second.renewed == decltype(it->second.renewed){};
+    });
+    std::erase_if(leases_, [&](const auto& entry) {
+      return entry.second.streams == 0 && entry.second.renewed == decltype(entry.second.renewed){};
+    });
+    for (const std::string& id : lost) {
+      leases_.erase(id);
+      std::shared_ptr<Session> s;
+      {
+        const std::lock_guard sessions_lock(mutex_);
+        if (const auto it = sessions_.find(id); it != sessions_.end()) {
+          s = it->second;
+          sessions_.erase(it);
+        }
+      }
+      if (s) s->hand_over();  // Its streams end; the other replica has it.
+    }
+  }
+}
+
+std::vector<SessionInfo> SessionManager::list_info(const Caller& caller) const {
+  std::vector<SessionInfo> out;
+  std::set<std::string> here;
+  for (const auto& s : list(caller)) {
+    out.push_back(s->info());
+    here.insert(s->id());
+  }
+  if (!store_ || !store_->shared()) return out;
+  std::vector<SessionRecord> records;
+  try {
+    records = store_->load_sessions(nullptr);
+  } catch (const StoreError& e) {
+    throw ServiceError(ErrorCode::kUnavailable,
+                       "the session store did not answer: " + std::string(e.what()));
+  }
+  for (const SessionRecord& r : records) {
+    if (here.contains(r.id)) continue;
+    if (caller.role != Role::kAdmin && r.owner != caller.name) continue;
+    SessionInfo i;
+    i.id = r.id;
+    i.map_id = r.map_id;
+    i.state = r.state;
+    i.start = r.start;
+    i.goal = r.goal;
+    i.robot_pose = r.robot_pose;
+    i.tree_nodes = r.tree_nodes;
+    i.path_id = r.path_id;
+    i.failure = r.failure;
+    i.pilot_connected = r.idle_since_unix_s == 0.0;  // Some stream was attached, there.
+    out.push_back(i);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
 }
 
 std::shared_ptr<Session> SessionManager::authorize(const SessionCredentials& c, Need need) const {
@@ -357,11 +574,41 @@ std::vector<std::shared_ptr<Session>> SessionManager::expire_idle() {
       }
     }
   }
-  for (const auto& s : expired) {
-    release_plan(*s);
-    if (writer_) writer_->removed(s->id());
+  for (const auto& s : expired) release_plan(*s);
+  if (writer_ && store_->shared()) {
+    // Another replica may serve it (this copy idles here): delete only what nobody leases.
+    for (const auto& s : expired) {
+      try {
+        if (store_->acquire_lease(s->id(), params_.replica_name, params_.lease_s)) {
+          writer_->removed(s->id());
+        }
+      } catch (const StoreError&) {
+      }
+    }
+    sweep_store();
+  } else if (writer_) {
+    for (const auto& s : expired) writer_->removed(s->id());
   }
   return expired;
+}
+
+void SessionManager::sweep_store() {
+  // Sessions no replica holds in memory expire only here; once a minute is enough.
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_sweep_ < std::chrono::seconds(60)) return;
+  last_sweep_ = now;
+  try {
+    const double wall = unix_now_s();
+    for (const SessionRecord& r : store_->load_sessions(nullptr)) {
+      const double since = r.idle_since_unix_s > 0.0 ? r.idle_since_unix_s : r.written_unix_s;
+      if (wall - since <= params_.session_idle_ttl_s) continue;
+      if (store_->acquire_lease(r.id, params_.replica_name, params_.lease_s)) {
+        writer_->removed(r.id);
+      }
+    }
+  } catch (const StoreError&) {
+    // The writer reports a failing store; the next sweep tries again.
+  }
 }
 
 void SessionManager::shutdown() {

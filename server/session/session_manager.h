@@ -1,10 +1,12 @@
 #pragma once
 
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "server/core/guidance/guidance_params.h"
@@ -39,6 +41,12 @@ struct ServerParams {
   std::size_t max_sessions_per_key = 64;
   std::size_t max_watchers_per_session = 16;
   std::size_t max_watchers = 256;  ///< Watch streams in all.
+  /// With a shared store: how long a replica's claim on a session's streams lasts unless
+  /// renewed (it is renewed every third of it while it serves). (0, 60].
+  double lease_s = 1.0;
+  /// This server's name among replicas (x-conav-replica, the leases); empty: the host name
+  /// (conav-server fills it in).
+  std::string replica_name;
 };
 
 /// @throws std::invalid_argument naming the first value out of range.
@@ -90,6 +98,18 @@ class SessionManager {
   ///   kResourceExhausted (too many sessions), kUnavailable (shutting down).
   Created create(const SessionRequest& request, const Caller& caller = kOpenCaller);
 
+  /// The session to attach a drive stream (pilot, robot) to. With a shared store this replica
+  /// must hold the session's lease: it takes it (and the session's newest record, when
+  /// another replica wrote it last), or renews its own; it keeps it while any drive stream is
+  /// attached (release()). Returns the session to use (a fresher copy, maybe).
+  /// @throws ServiceError(kUnavailable) while another replica's lease runs;
+  ///   (kNotFound) when another replica closed it meanwhile.
+  std::shared_ptr<Session> claim(const std::shared_ptr<Session>& session);
+  /// A drive stream of the session ended: the lease is given up once none is left.
+  void release(const Session& session);
+  /// This server's replica name.
+  const std::string& replica_name() const { return params_.replica_name; }
+
   /// The session the credentials name, if they allow `need`.
   /// @throws ServiceError: kInvalidArgument (no session named), kNotFound, kUnauthenticated
   ///   (no credential, or a wrong one: another session's token is a wrong token),
@@ -97,8 +117,12 @@ class SessionManager {
   std::shared_ptr<Session> authorize(const SessionCredentials& credentials, Need need) const;
   /// The sessions `caller` may see: every one for an admin, its own for an operator.
   std::vector<std::shared_ptr<Session>> list(const Caller& caller) const;
-  /// A session by id, with no credential check: for the server itself and its tests.
-  /// @throws ServiceError(kNotFound).
+  /// What ListSessions shows: list()'s sessions, and with a shared store also those other
+  /// replicas serve, as the store last had them.
+  std::vector<SessionInfo> list_info(const Caller& caller) const;
+  /// A session by id, with no credential check: for the server itself and its tests. With a
+  /// shared store, one this replica does not hold is loaded from the store.
+  /// @throws ServiceError(kNotFound); (kUnavailable) when the store cannot be read.
   std::shared_ptr<Session> find(const std::string& id) const;
   /// Every session (for the server itself: metrics, shutdown).
   std::vector<std::shared_ptr<Session>> all() const;
@@ -171,6 +195,25 @@ class SessionManager {
   bool shutting_down_ = false;
   PlannerPool pool_;
   TreeCache cache_;  ///< Uses pool_; the destructor stops pool_ before either is destroyed.
+  SessionStore* store_ = nullptr;
+  /// This replica's leases (shared store only): drive streams attached, and when the last
+  /// renewal that succeeded was sent.
+  struct Lease {
+    std::size_t streams = 0;
+    std::chrono::steady_clock::time_point renewed{};
+  };
+  mutable std::mutex lease_mutex_;  ///< Taken before mutex_ when both are.
+  std::map<std::string, Lease> leases_;
+  std::vector<std::string> releasing_;  ///< Leases to give up, from the lease thread.
+  std::condition_variable lease_wake_;
+  bool lease_stop_ = false;
+  std::thread lease_thread_;
+  void keep_leases();  ///< The lease thread: renews, releases, hands lost sessions over.
+  /// Sessions the writer writes: all of them, or with a shared store those leased here.
+  std::vector<std::shared_ptr<Session>> writable() const;
+  std::chrono::steady_clock::time_point last_sweep_{};
+  /// Deletes stored sessions idle past the TTL that no replica serves (shared store).
+  void sweep_store();
   std::unique_ptr<StoreWriter> writer_;  ///< Reads sessions_: the destructor ends it first.
 };
 

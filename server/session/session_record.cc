@@ -127,6 +127,8 @@ std::string to_json(const SessionRecord& r) {
       {"obstacles", obstacles},
       {"idle_since_unix_s", r.idle_since_unix_s},
       {"written_unix_s", r.written_unix_s},
+      {"written_by", r.written_by},
+      {"tree_nodes", r.tree_nodes},
   };
   return j.dump();
 }
@@ -175,6 +177,8 @@ SessionRecord session_record_from_json(std::string_view text) {
     }
     r.idle_since_unix_s = j.at("idle_since_unix_s").get<double>();
     r.written_unix_s = j.at("written_unix_s").get<double>();
+    r.written_by = j.value("written_by", std::string());
+    r.tree_nodes = j.value("tree_nodes", std::size_t{0});
     return r;
   });
 }

@@ -46,6 +46,8 @@ struct SessionRecord {
   /// Since when no stream has been attached (Unix time, s); 0 while one is.
   double idle_since_unix_s = 0.0;
   double written_unix_s = 0.0;  ///< When the record was taken (Unix time, s).
+  std::string written_by;       ///< The replica that wrote it (empty: a single server).
+  std::size_t tree_nodes = 0;   ///< For lists: the tree's size when written (0: none yet).
 };
 
 /// An uploaded map as the store keeps it.

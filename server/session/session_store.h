@@ -48,6 +48,21 @@ class SessionStore {
   virtual std::vector<MapRecord> load_maps() = 0;
   /// The schema version the store is at (after its migrations).
   virtual int schema_version() = 0;
+
+  /// Several servers share this store (PostgreSQL): sessions are served under leases, loaded
+  /// when asked for, and written only by the replica that serves them. False for a store one
+  /// server owns (SQLite).
+  virtual bool shared() const = 0;
+  /// Takes the lease on a session's streams for `replica`, or renews its own, until `ttl_s`
+  /// from now on the store's clock: true when `replica` holds it now; false when another
+  /// replica's lease has not expired (nor been released). Atomic between replicas.
+  /// @throws StoreError.
+  virtual bool acquire_lease(const std::string& session_id, const std::string& replica,
+                             double ttl_s) = 0;
+  /// Gives the lease up, if `replica` holds it. @throws StoreError.
+  virtual void release_lease(const std::string& session_id, const std::string& replica) = 0;
+  /// Who holds the lease now (empty: nobody, or expired). @throws StoreError.
+  virtual std::string lease_holder(const std::string& session_id) = 0;
 };
 
 }  // namespace conav::session

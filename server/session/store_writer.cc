@@ -16,11 +16,12 @@ constexpr std::chrono::milliseconds kMaxRetryWait{5000};
 }  // namespace
 
 StoreWriter::StoreWriter(SessionStore& store, Source sessions, Reporter report,
-                         std::chrono::milliseconds period)
+                         std::chrono::milliseconds period, std::string replica)
     : store_(store),
       sessions_(std::move(sessions)),
       report_(std::move(report)),
       period_(period),
+      replica_(std::move(replica)),
       thread_([this] { run(); }) {}
 
 StoreWriter::~StoreWriter() {
@@ -107,7 +108,9 @@ bool StoreWriter::write_pending() {
     if (w != written_.end() && w->second == v) continue;
     const auto p = pending_.find(s->id());
     if (p != pending_.end() && p->second.second == v) continue;
-    pending_.insert_or_assign(s->id(), std::pair{s->record(now_unix), v});
+    SessionRecord r = s->record(now_unix);
+    r.written_by = replica_;
+    pending_.insert_or_assign(s->id(), std::pair{std::move(r), v});
     found_change = true;
   }
   for (const std::string& id : pending_removed_) pending_.erase(id);

@@ -31,8 +31,10 @@ class StoreWriter {
   /// works again: one line each, not one per batch.
   using Reporter = std::function<void(const std::string& line, bool error)>;
 
+  /// `replica` signs every record it writes (SessionRecord::written_by).
   StoreWriter(SessionStore& store, Source sessions, Reporter report,
-              std::chrono::milliseconds period = std::chrono::milliseconds(100));
+              std::chrono::milliseconds period = std::chrono::milliseconds(100),
+              std::string replica = "");
   /// Stops the thread after one last flush.
   ~StoreWriter();
   StoreWriter(const StoreWriter&) = delete;
@@ -63,6 +65,7 @@ class StoreWriter {
   const Source sessions_;
   const Reporter report_;
   const std::chrono::milliseconds period_;
+  const std::string replica_;
 
   std::mutex write_mutex_;  ///< One batch at a time (the thread's or a flush()'s); guards:
   std::map<std::string, std::uint64_t> written_;  ///< Version last written, by session id.

@@ -17,6 +17,12 @@ const std::vector<Migration>& migrations() {
         " id TEXT PRIMARY KEY,"
         " owner TEXT NOT NULL,"
         " record TEXT NOT NULL)"}},
+      // Who serves a session's streams, until when (Unix time, s): several servers on one store.
+      {2,
+       {"CREATE TABLE leases ("
+        " session_id TEXT PRIMARY KEY,"
+        " replica TEXT NOT NULL,"
+        " expires_unix_s DOUBLE PRECISION NOT NULL)"}},
   };
   return steps;
 }

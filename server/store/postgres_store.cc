@@ -93,6 +93,7 @@ void PostgresStore::apply(const session::StoreBatch& batch) {
     }
     for (const std::string& id : batch.removed_sessions) {
       w.exec_params("DELETE FROM sessions WHERE id = $1", id);
+      w.exec_params("DELETE FROM leases WHERE session_id = $1", id);
     }
     for (const session::MapRecord& m : batch.maps) {
       w.exec_params(
@@ -152,6 +153,52 @@ std::vector<session::MapRecord> PostgresStore::load_maps() {
       }
     }
     return out;
+  });
+}
+
+bool PostgresStore::shared() const { return true; }
+
+namespace {
+// The database's clock, not the replicas': theirs may disagree, its is one.
+constexpr const char* kNow = "extract(epoch from clock_timestamp())";
+}  // namespace
+
+bool PostgresStore::acquire_lease(const std::string& id, const std::string& replica, double ttl_s) {
+  const std::lock_guard lock(mutex_);
+  return guarded("take a lease", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    const pqxx::result r = w.exec_params(
+        std::string("INSERT INTO leases (session_id, replica, expires_unix_s) VALUES ($1, $2, ") +
+            kNow +
+            " + $3) ON CONFLICT (session_id) DO UPDATE SET replica = excluded.replica, "
+            "expires_unix_s = excluded.expires_unix_s WHERE leases.replica = excluded.replica "
+            "OR leases.expires_unix_s < " +
+            kNow + " RETURNING replica",
+        id, replica, ttl_s);
+    w.commit();
+    return !r.empty();
+  });
+}
+
+void PostgresStore::release_lease(const std::string& id, const std::string& replica) {
+  const std::lock_guard lock(mutex_);
+  guarded("release a lease", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    w.exec_params("DELETE FROM leases WHERE session_id = $1 AND replica = $2", id, replica);
+    w.commit();
+    return 0;
+  });
+}
+
+std::string PostgresStore::lease_holder(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  return guarded("read a lease", [&](pqxx::connection& c) {
+    pqxx::read_transaction t(c);
+    const pqxx::result r = t.exec_params(
+        std::string("SELECT replica FROM leases WHERE session_id = $1 AND expires_unix_s >= ") +
+            kNow,
+        id);
+    return r.empty() ? std::string() : r[0][0].as<std::string>();
   });
 }
 

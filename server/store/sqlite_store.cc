@@ -152,7 +152,11 @@ void SqliteStore::apply(const session::StoreBatch& batch) {
           .run();
     }
     Statement remove(db_, "DELETE FROM sessions WHERE id = ?1");
-    for (const std::string& id : batch.removed_sessions) remove.bind(1, id).run();
+    Statement unlease(db_, "DELETE FROM leases WHERE session_id = ?1");
+    for (const std::string& id : batch.removed_sessions) {
+      remove.bind(1, id).run();
+      unlease.bind(1, id).run();
+    }
     Statement put_map(db_,
                       "INSERT INTO maps (id, owner, record) VALUES (?1, ?2, ?3) "
                       "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, "
@@ -194,6 +198,45 @@ std::optional<session::SessionRecord> SqliteStore::load_session(const std::strin
   } catch (const std::invalid_argument& e) {
     throw StoreError("session " + id + " in " + describe() + ": " + e.what());
   }
+}
+
+// One file is one server's: leases only keep two servers started on it by mistake from
+// driving one robot. The store's clock is this host's.
+bool SqliteStore::shared() const { return false; }
+
+namespace {
+constexpr const char* kNow = "((julianday('now') - 2440587.5) * 86400.0)";
+}  // namespace
+
+bool SqliteStore::acquire_lease(const std::string& id, const std::string& replica, double ttl_s) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("INSERT INTO leases (session_id, replica, expires_unix_s) "
+                               "VALUES (?1, ?2, ") +
+                       kNow +
+                       " + ?3) ON CONFLICT (session_id) DO UPDATE SET "
+                       "replica = excluded.replica, expires_unix_s = excluded.expires_unix_s "
+                       "WHERE leases.replica = excluded.replica OR leases.expires_unix_s < " +
+                       kNow + " RETURNING replica");
+  s.bind(1, id).bind(2, replica).bind(3, ttl_s);
+  const bool taken = s.step();
+  while (s.step()) {
+  }
+  return taken;
+}
+
+void SqliteStore::release_lease(const std::string& id, const std::string& replica) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, "DELETE FROM leases WHERE session_id = ?1 AND replica = ?2");
+  s.bind(1, id).bind(2, replica).run();
+}
+
+std::string SqliteStore::lease_holder(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT replica FROM leases WHERE session_id = ?1 AND "
+                               "expires_unix_s >= ") +
+                       kNow);
+  s.bind(1, id);
+  return s.step() ? s.text(0) : std::string();
 }
 
 std::vector<session::MapRecord> SqliteStore::load_maps() {

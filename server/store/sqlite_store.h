@@ -27,6 +27,11 @@ class SqliteStore final : public session::SessionStore {
   std::optional<session::SessionRecord> load_session(const std::string& id) override;
   std::vector<session::MapRecord> load_maps() override;
   int schema_version() override;
+  bool shared() const override;
+  bool acquire_lease(const std::string& session_id, const std::string& replica,
+                     double ttl_s) override;
+  void release_lease(const std::string& session_id, const std::string& replica) override;
+  std::string lease_holder(const std::string& session_id) override;
 
  private:
   void exec(const std::string& sql);  // Requires mutex_.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <mutex>
 
@@ -46,6 +47,30 @@ class MemoryStore final : public SessionStore {
     return out;
   }
   int schema_version() override { return 1; }
+  bool shared() const override { return shared_; }
+  bool acquire_lease(const std::string& id, const std::string& replica, double ttl_s) override {
+    const std::lock_guard lock(mutex_);
+    if (fail_) throw StoreError("memory: made to fail");
+    const double now = now_s();
+    auto it = leases_.find(id);
+    if (it != leases_.end() && it->second.first != replica && it->second.second >= now) {
+      return false;
+    }
+    leases_[id] = {replica, now + ttl_s};
+    return true;
+  }
+  void release_lease(const std::string& id, const std::string& replica) override {
+    const std::lock_guard lock(mutex_);
+    if (auto it = leases_.find(id); it != leases_.end() && it->second.first == replica) {
+      leases_.erase(it);
+    }
+  }
+  std::string lease_holder(const std::string& id) override {
+    const std::lock_guard lock(mutex_);
+    auto it = leases_.find(id);
+    return it != leases_.end() && it->second.second >= now_s() ? it->second.first : "";
+  }
+  void set_shared(bool shared) { shared_ = shared; }
 
   void set_failing(bool fail) {
     const std::lock_guard lock(mutex_);
@@ -70,6 +95,12 @@ class MemoryStore final : public SessionStore {
   std::map<std::string, std::string> sessions_, maps_;
   std::size_t batches_ = 0;
   bool fail_ = false;
+  bool shared_ = false;
+  std::map<std::string, std::pair<std::string, double>> leases_;
+  static double now_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
 };
 
 }  // namespace conav::session

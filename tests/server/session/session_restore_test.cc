@@ -205,3 +205,93 @@ TEST(SessionRestoreTest, UploadedMapsOutliveTheServer) {
 
 }  // namespace
 }  // namespace conav::session
+
+namespace conav::session {
+namespace {
+
+/// Two replicas on one shared store.
+struct Replicas {
+  explicit Replicas(double lease_s) {
+    store.set_shared(true);
+    ServerParams p = small();
+    p.lease_s = lease_s;
+    p.replica_name = "a";
+    a = std::make_unique<SessionManager>(p, clock);
+    p.replica_name = "b";
+    b = std::make_unique<SessionManager>(p, clock);
+    a->use_store(store, nullptr, 10ms);
+    b->use_store(store, nullptr, 10ms);
+  }
+  SteadyClock clock;
+  MemoryStore store;
+  std::unique_ptr<SessionManager> a, b;
+};
+
+ErrorCode error_code(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ServiceError& e) {
+    return e.code();
+  }
+  ADD_FAILURE() << "no error";
+  return ErrorCode::kInvalidArgument;
+}
+
+TEST(SessionLeaseTest, AnyReplicaLoadsASessionOneAtATimeDrivesIt) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  ASSERT_TRUE(r.store.load_session(made.id)) << "in the store before the client hears of it";
+  const std::shared_ptr<Session> at_b = r.b->authorize({made.id, made.token, ""}, Need::kDrive);
+  EXPECT_EQ(at_b->id(), made.id) << "b loaded it from the store";
+
+  const std::shared_ptr<Session> driving = r.a->claim(made.session);
+  EXPECT_EQ(r.store.lease_holder(made.id), "a");
+  EXPECT_EQ(error_code([&] { r.b->claim(at_b); }), ErrorCode::kUnavailable);
+  EXPECT_EQ(r.a->claim(driving), driving) << "a second stream of the holder";
+  ASSERT_TRUE(wait_for([&] { return driving->info().state == SessionState::kReady; }));
+  driving->drive({{2.5, 4.5, 0.2}, 0.0, 0.0});
+  r.a->release(*driving);
+  r.a->release(*driving);  // Both streams gone: given up at the lease thread's next turn.
+  std::shared_ptr<Session> now_b;
+  ASSERT_TRUE(wait_for([&] {
+    try {
+      now_b = r.b->claim(r.b->find(made.id));
+      return true;
+    } catch (const ServiceError&) {
+      return false;
+    }
+  }));
+  EXPECT_EQ(r.store.lease_holder(made.id), "b");
+  EXPECT_NE(now_b, at_b) << "a drove it since b's copy: b took up the newest record";
+  EXPECT_TRUE(at_b->handed_over());
+  EXPECT_EQ(now_b->info().robot_pose.x, 2.5);
+  // Every replica lists it; the one serving it shows it live.
+  EXPECT_EQ(r.a->list_info(kOpenCaller).size(), 1u);
+  EXPECT_EQ(r.b->list_info(kOpenCaller).size(), 1u);
+}
+
+TEST(SessionLeaseTest, AReplicaThatCannotRenewStopsDrivingBeforeItsLeaseRunsOut) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  const std::shared_ptr<Session> s = r.a->claim(made.session);
+  std::this_thread::sleep_for(400ms);
+  EXPECT_FALSE(s->handed_over()) << "renewed while the store answers";
+  r.store.set_failing(true);
+  ASSERT_TRUE(wait_for([&] { return s->handed_over(); }));
+  EXPECT_TRUE(s->closed()) << "its streams end with the session";
+  r.store.set_failing(false);
+  EXPECT_TRUE(r.store.load_session(made.id)) << "and the store keeps it for the next replica";
+}
+
+TEST(SessionLeaseTest, ASessionClosedByAnotherReplicaIsNotFoundAtClaim) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  const std::shared_ptr<Session> at_b = r.b->find(made.id);
+  r.a->close({made.id, made.token, ""});
+  ASSERT_TRUE(r.a->flush_store());
+  EXPECT_EQ(error_code([&] { r.b->claim(at_b); }), ErrorCode::kNotFound);
+  EXPECT_EQ(error_code([&] { r.b->find(made.id); }), ErrorCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace conav::session

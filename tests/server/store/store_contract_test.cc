@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -80,7 +81,7 @@ class PostgresBackend final : public Backend {
   PostgresBackend() {
     // Each test starts from an empty database.
     server().psql(
-        "DROP TABLE IF EXISTS sessions, maps, conav_schema CASCADE; "
+        "DROP TABLE IF EXISTS sessions, maps, leases, conav_schema CASCADE; "
         "DROP FUNCTION IF EXISTS refuse() CASCADE;");
   }
   std::unique_ptr<SessionStore> open() override { return open_store(server().url()); }
@@ -234,6 +235,37 @@ TEST_P(StoreContractTest, TwoServersOnOneStoreSeeEachOthersWrites) {
   b->apply({{record("s-b")}, {}, {}, {}});
   EXPECT_EQ(a->load_sessions(nullptr).size(), 2u);
   EXPECT_TRUE(b->load_session("s-a"));
+}
+
+TEST_P(StoreContractTest, ALeaseIsOneReplicasUntilItExpiresOrIsReleased) {
+  auto a = backend_->open();
+  auto b = backend_->open();  // Another replica's connection.
+  EXPECT_EQ(a->lease_holder("s1"), "");
+  EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0));
+  EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0)) << "renewed";
+  EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
+  EXPECT_EQ(b->lease_holder("s1"), "replica-a");
+  b->release_lease("s1", "replica-b");  // Not b's to give up.
+  EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
+  a->release_lease("s1", "replica-a");
+  EXPECT_TRUE(b->acquire_lease("s1", "replica-b", 0.2));
+  EXPECT_FALSE(a->acquire_lease("s1", "replica-a", 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(a->lease_holder("s1"), "") << "expired";
+  EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0)) << "taken once expired";
+  EXPECT_TRUE(b->acquire_lease("s2", "replica-b", 5.0)) << "leases are per session";
+}
+
+TEST_P(StoreContractTest, RemovingASessionRemovesItsLease) {
+  auto store = backend_->open();
+  store->apply({{record("s1")}, {}, {}, {}});
+  ASSERT_TRUE(store->acquire_lease("s1", "replica-a", 60.0));
+  store->apply({{}, {"s1"}, {}, {}});
+  EXPECT_EQ(store->lease_holder("s1"), "");
+}
+
+TEST_P(StoreContractTest, OnlyPostgresIsShared) {
+  EXPECT_EQ(backend_->open()->shared(), GetParam() == Kind::kPostgres);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StoreContractTest,
