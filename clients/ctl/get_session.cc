@@ -16,10 +16,18 @@ int run(Ctl& ctl, const Options& o) {
   req.set_session_id(o.id);
   v1::SessionInfo info;
   check(ctl.stub->GetSession(&ctx, req, &info));
+  // Which replica answered (behind a load balancer, the one that serves the session).
+  std::string replica;
+  const auto& md = ctx.GetServerInitialMetadata();
+  if (const auto it = md.find("x-conav-replica"); it != md.end()) {
+    replica.assign(it->second.data(), it->second.size());
+  }
   if (ctl.json) {
-    std::cout << to_json(info) << '\n';
+    const std::string body = to_json(info);
+    std::cout << "{\"replica\":\"" << replica << "\"," << body.substr(1) << '\n';
   } else {
     print_info(info);
+    std::cout << "replica    " << replica << '\n';
   }
   return 0;
 }

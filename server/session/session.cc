@@ -57,7 +57,8 @@ Session::Session(const SessionRecord& r, Settings settings, const Clock& clock, 
       dynamic_(r.obstacles),
       robot_pose_(r.robot_pose),
       idle_since_(clock.now() - std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                    std::chrono::duration<double>(idle_s))) {
+                                    std::chrono::duration<double>(idle_s))),
+      restored_from_unix_s_(r.written_unix_s) {
   if (settings_.guidance.shield)
     shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();

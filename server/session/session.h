@@ -207,6 +207,8 @@ class Session {
   /// streams end, and the store keeps it.
   void hand_over();
   bool handed_over() const;
+  /// The written_unix_s of the record it was built from (0: made here, by create()).
+  double restored_from_unix_s() const { return restored_from_unix_s_; }
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
@@ -260,6 +262,7 @@ class Session {
   TimePoint idle_since_;  ///< Valid while nothing is attached.
   bool closed_ = false;
   bool handed_over_ = false;
+  const double restored_from_unix_s_ = 0.0;
 };
 
 }  // namespace conav::session

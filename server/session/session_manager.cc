@@ -1,6 +1,7 @@
 #include "server/session/session_manager.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -37,6 +38,15 @@ void validate(const ServerParams& p) {
   CONAV_THROW_UNLESS(p.max_tree_nodes >= 2, "server: max_tree_nodes must be >= 2");
   CONAV_THROW_UNLESS(std::isfinite(p.session_idle_ttl_s) && p.session_idle_ttl_s > 0.0,
                      "server: session_idle_ttl_s must be > 0, got " << p.session_idle_ttl_s);
+  CONAV_THROW_UNLESS(
+      std::all_of(p.replica_name.begin(), p.replica_name.end(),
+                  [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
+                           c == '.';
+                  }) &&
+          p.replica_name.size() <= 64,
+      "server: replica_name must be at most 64 letters, digits, '-', '_' or '.', got '"
+          << p.replica_name << "'");
   CONAV_THROW_UNLESS(std::isfinite(p.lease_s) && p.lease_s > 0.0 && p.lease_s <= 60.0,
                      "server: lease_s must be in (0, 60], got " << p.lease_s);
   CONAV_THROW_UNLESS(p.planner.max_nodes <= p.max_tree_nodes,
@@ -338,7 +348,11 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
   }
   lease.streams = 1;
   lease.renewed = sent;
-  if (newest->written_by == params_.replica_name) return s;
+  // This copy is the newest unless another replica wrote the session since it was made.
+  if (newest->written_by == params_.replica_name ||
+      newest->written_unix_s <= s->restored_from_unix_s()) {
+    return s;
+  }
   // Another replica drove it since this copy was made: take up its newest record.
   s->hand_over();
   {

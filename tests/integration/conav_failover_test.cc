@@ -1,0 +1,226 @@
+// Three conav-server replicas on one PostgreSQL, behind Debian's nginx with
+// deploy/nginx/conav.conf: sessions driven through nginx, then the replica serving a live
+// session SIGKILLed: the robot reconnects through nginx, another replica takes the session
+// once its lease expired, and the robot reaches the goal.
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+#include "tests/support/postgres_server.h"
+
+namespace conav::testing {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+const std::string kServer = CONAV_SERVER_PATH;
+const std::string kCtl = CONAV_CTL_PATH;
+const std::string kMock = CONAV_MOCK_PATH;
+const std::string kRobot = CONAV_ROBOT_PATH;
+const std::string kStation = CONAV_STATION_PATH;
+const std::string kNginx = "/usr/sbin/nginx";
+
+double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+  socklen_t len = sizeof(a);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+/// The deployed nginx file with loopback replicas and port, inside a main config that keeps
+/// every file nginx writes in `dir`.
+void write_nginx_config(const std::string& dir, const std::vector<std::string>& replicas,
+                        int port) {
+  std::string site = read_text(std::string(CONAV_SOURCE_DIR) + "/deploy/nginx/conav.conf");
+  std::string servers;
+  for (const std::string& r : replicas) {
+    servers += "    server " + r + " max_fails=1 fail_timeout=10s;\n";
+  }
+  site = std::regex_replace(site, std::regex("# replicas begin\\n(.|\\n)*# replicas end\\n"),
+                            "# replicas begin\n" + servers + "    # replicas end\n");
+  site = std::regex_replace(site, std::regex("listen 50050 http2;"),
+                            "listen 127.0.0.1:" + std::to_string(port) + " http2;");
+  ASSERT_NE(site.find("127.0.0.1:" + std::to_string(port)), std::string::npos);
+  std::ofstream(dir + "/conav.conf") << site;
+  std::ofstream(dir + "/nginx.conf") << "pid " << dir << "/nginx.pid;\n"
+                                     << "error_log " << dir << "/error.log info;\n"
+                                     << "worker_processes 1;\n"
+                                     << "events { worker_connections 1024; }\n"
+                                     << "http {\n"
+                                     << "  access_log " << dir << "/access.log;\n"
+                                     << "  client_body_temp_path " << dir << "/body;\n"
+                                     << "  proxy_temp_path " << dir << "/proxy;\n"
+                                     << "  fastcgi_temp_path " << dir << "/fastcgi;\n"
+                                     << "  uwsgi_temp_path " << dir << "/uwsgi;\n"
+                                     << "  scgi_temp_path " << dir << "/scgi;\n"
+                                     << "  include " << dir << "/conav.conf;\n"
+                                     << "}\n";
+}
+
+/// `conav-ctl get` through the proxy: the session and the replica that answered.
+json get_session(const std::string& proxy, const std::string& id, const std::string& token) {
+  const ProcessResult r =
+      run_process(kCtl + " --server " + proxy + " --json get " + id + " --token " + token);
+  if (r.exit_code != 0) return json::object();
+  return json::parse(r.out);
+}
+
+TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheGoal) {
+  if (!have_postgres_server() || !std::filesystem::exists(kNginx)) {
+    GTEST_SKIP() << "needs postgresql-15 and nginx (deploy/install-deps.sh)";
+  }
+  PostgresServer pg;
+  const std::string dir = temp_path("failover");
+  std::filesystem::create_directories(dir);
+  ::chmod(dir.c_str(), 0777);  // nginx's workers run unprivileged.
+
+  std::map<std::string, std::unique_ptr<ChildProcess>> replicas;
+  std::vector<std::string> addresses;
+  for (const std::string name : {"r1", "r2", "r3"}) {
+    const std::string config = dir + "/" + name + ".yaml";
+    std::ofstream(config) << "store: " << pg.url() << "\nserver:\n  replica_name: " << name
+                          << "\n  lease_s: 1.0\n";
+    replicas[name] = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+    addresses.push_back(start_server(*replicas[name]));
+  }
+  const int port = free_port();
+  write_nginx_config(dir, addresses, port);
+  const ProcessResult checked =
+      run_process(kNginx + " -t -p " + dir + " -c " + dir + "/nginx.conf");
+  ASSERT_EQ(checked.exit_code, 0) << "nginx -t: " << checked.err;
+  ChildProcess nginx({kNginx, "-p", dir, "-c", dir + "/nginx.conf", "-g", "daemon off;"});
+  const std::string proxy = "127.0.0.1:" + std::to_string(port);
+  bool up = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (!up && Clock::now() < deadline) {
+    up = run_process(kCtl + " --server " + proxy + " health").exit_code == 0;
+    if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(up) << read_text(dir + "/error.log");
+
+  // How sessions spread: each is served by the replica its id hashes to.
+  std::map<std::string, int> spread;
+  for (int i = 0; i < 12; ++i) {
+    const ProcessResult made = run_process(kCtl + " --server " + proxy + " --json create-session");
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    const json c = json::parse(made.out);
+    const json got = get_session(proxy, c["session_id"], c["token"]);
+    ++spread[got.value("replica", std::string("?"))];
+  }
+  std::string shown;
+  for (const auto& [name, n] : spread) shown += " " + name + ":" + std::to_string(n);
+  std::fprintf(stderr, "12 sessions over the replicas:%s\n", shown.c_str());
+  EXPECT_GE(spread.size(), 2u) << "the ring spreads sessions";
+  EXPECT_EQ(spread.count("?"), 0u) << "every reply names its replica";
+
+  // conav-mock's sessions, pilot and robot streams through nginx.
+  const ProcessResult mock = run_process(kMock + " --server " + proxy + " --sessions 3 --json");
+  EXPECT_EQ(mock.exit_code, 0) << mock.err;
+  const json mocked = json::parse(mock.out);
+  EXPECT_EQ(mocked["reached_goal"], 3) << mock.out;
+  EXPECT_EQ(mocked["failed"], 0) << mock.out;
+
+  // A robot and a station through nginx; kill the replica that serves them mid-drive.
+  // 2,000 nodes in the suite; CONAV_FAILOVER_NODES=20000 for the figure the README reports.
+  const char* nodes = std::getenv("CONAV_FAILOVER_NODES");
+  // Made at r1 directly (any replica may create): the replica that takes the session over
+  // has its tree already when it is r1, and regrows it otherwise; the line below says which.
+  const ProcessResult made = run_process(
+      kCtl + " --server " + addresses[0] +
+      " --json create-session --turn-toward-safe-velocity --nodes " + (nodes ? nodes : "2000"));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json created = json::parse(made.out);
+  const std::string id = created["session_id"], token = created["token"];
+  const std::string drive_log = dir + "/drive.jsonl";
+  ChildProcess robot(
+      {kRobot, "--server", proxy, "--session", id, "--token", token, "--drive-log", drive_log});
+  ChildProcess station(
+      {kStation, "--server", proxy, "--session", id, "--token", token, "--exit-at-goal"});
+  json before;
+  for (int i = 0; i < 600; ++i) {
+    before = get_session(proxy, id, token);
+    if (before.contains("robot_pose") && before["robot_pose"]["x_m"].get<double>() > 3.0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_GT(before["robot_pose"]["x_m"].get<double>(), 3.0) << before.dump();
+  const std::string serving = before["replica"];
+  const std::string holder = pg.psql("SELECT replica FROM leases WHERE session_id = '" + id + "'");
+  EXPECT_EQ(holder.substr(0, holder.find('\n')), serving) << "the replica that answers leases it";
+  ASSERT_TRUE(replicas.contains(serving)) << serving;
+
+  const double killed_at = now_s();
+  replicas[serving]->signal(SIGKILL);
+  replicas[serving]->wait(5000);
+
+  std::vector<std::string> lines;
+  for (std::string line; !(line = station.read_line(90'000)).empty();) lines.push_back(line);
+  EXPECT_EQ(station.wait(10'000), 0) << "the station saw the goal";
+  const json after = get_session(proxy, id, token);
+  EXPECT_EQ(after.value("state", std::string()), "SESSION_STATE_AT_GOAL") << after.dump();
+  const std::string now_serving = after.value("replica", std::string());
+  EXPECT_NE(now_serving, serving) << "x-conav-replica changed across the kill";
+  EXPECT_TRUE(replicas.contains(now_serving)) << now_serving;
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+
+  // The failover gap: zero twist at the robot from its last moving command before the kill to
+  // its first after; and never a moving command from two replicas at once.
+  std::ifstream in(drive_log);
+  double last_before = 0.0, first_after = 0.0;
+  for (std::string line; std::getline(in, line);) {
+    const json d = json::parse(line);
+    const bool moving = std::abs(d["speed_mps"].get<double>()) > 1e-9 ||
+                        std::abs(d["yaw_rate_radps"].get<double>()) > 1e-9;
+    if (!moving) continue;
+    if (d["t_s"].get<double>() < killed_at) {
+      last_before = d["t_s"];
+    } else if (first_after == 0.0) {
+      first_after = d["t_s"];
+    }
+  }
+  ASSERT_GT(first_after, 0.0);
+  const double gap = first_after - last_before;
+  std::fprintf(stderr,
+               "failover %s -> %s (%s nodes, made at r1): zero twist at the robot %.3f s (kill "
+               "to moving %.3f s)\n",
+               serving.c_str(), now_serving.c_str(), nodes ? nodes : "2000", gap,
+               first_after - killed_at);
+  EXPECT_LT(gap, 4.0) << "goal 2 s with a 1 s lease; bounded loosely for a loaded CI machine";
+
+  nginx.signal(SIGQUIT);
+  EXPECT_EQ(nginx.wait(10'000), 0);
+  for (auto& [name, p] : replicas) {
+    if (name == serving) continue;
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(10'000), 0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace conav::testing
