@@ -5,7 +5,10 @@
 #     conav-mock driving 4 sessions to the goal
 #     through it (virtual pilots and simulated robots on the real gRPC API); then the whole
 #     system as processes: conav-sim-robot + conav-robot over Cyclone DDS, conav-sim-haptic +
-#     conav-station over UDP, driving one more session to the goal (figure: out/system.svg);
+#     conav-station over UDP, driving one more session to the goal (figure: out/system.svg).
+#     The server keeps its sessions in a SQLite store (out/sessions.db) and is SIGKILLed in
+#     the middle of that drive and started again: the robot and the station reconnect to the
+#     same session and drive on;
 #  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
 # --station-delay-ms D runs the station's link to the server through conav-relay with D ms
@@ -40,7 +43,9 @@ tls:
   key: out/pki/server.key
 auth:
   api_keys_file: out/pki/api-keys
+store: sqlite://out/sessions.db
 YAML
+rm -f out/sessions.db out/sessions.db-wal out/sessions.db-shm  # A fresh store for the demo.
 tls=(--tls-ca out/pki/ca.pem)
 coproc SERVER { exec "$bin/conav-server" --config out/pki/server.yaml --listen 127.0.0.1:0; }
 server_pid=$SERVER_PID
@@ -94,6 +99,25 @@ for _ in $(seq 100); do  # The station says which UDP port it took.
 done
 "$bin/conav-sim-haptic" --station "127.0.0.1:$udp_port" > out/sim-haptic.log &
 haptic_pid=$!
+# Mid-drive (a third of the way), the server dies as in a crash, and a new one starts on the
+# same store and address: the clients find the same session again.
+for _ in $(seq 300); do
+  x=$("$bin/conav-ctl" --server "$address" "${tls[@]}" --json get "$session_id" --token "$watch_token" \
+      | sed -nE 's/.*"robot_pose":\{"x_m":([-0-9.e]+).*/\1/p')
+  awk -v x="${x:-0}" 'BEGIN { exit !(x > 3.5) }' && break
+  sleep 0.1
+done
+echo "   robot at x = ${x:-?} m: SIGKILL conav-server, start it again on out/sessions.db"
+"$bin/conav-ctl" --server "$address" "${tls[@]}" get "$session_id" --token "$watch_token" | head -4
+kill -KILL "$server_pid"
+wait "$server_pid" 2>/dev/null || true
+"$bin/conav-server" --config out/pki/server.yaml --listen "$address" > out/server-restarted.log 2>&1 &
+server_pid=$!
+for _ in $(seq 100); do
+  grep -q "listening on" out/server-restarted.log && break
+  sleep 0.05
+done
+grep -h "listening on\|taken up" out/server-restarted.log | sed 's/^/   /'
 system_status=0
 wait "$station_pid" || system_status=$?
 cat out/station.log

@@ -1,6 +1,8 @@
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "clients/ctl/ctl.h"
 #include "proto/convert/geometry_wire.h"
@@ -30,39 +32,51 @@ void draw(Ctl& ctl, const Options& o, const std::string& map_id, const report::S
 }
 
 int run(Ctl& ctl, const Options& o) {
-  grpc::ClientContext ctx;
-  ctl.session_call(ctx, o.id, o.token);
-  v1::WatchRequest req;
-  req.set_session_id(o.id);
-  auto reader = ctl.stub->Watch(&ctx, req);
-  v1::SessionSnapshot snap;
   std::size_t seen = 0;
   report::Scene scene;
   std::string map_id;
   bool done = false;
-  while (!done && (o.count == 0 || seen < o.count) && reader->Read(&snap)) {
-    ++seen;
-    scene.track.push_back(convert::from_proto(snap.info().robot_pose()));
-    map_id = snap.info().map_id();
-    if (snap.path_size() > 0) {
-      scene.path.clear();
-      for (const auto& p : snap.path()) scene.path.push_back(convert::from_proto(p));
+  // A server that restarts (on its store) or fails over ends the stream UNAVAILABLE: watch on
+  // from the same session, as the robot and the station do, for up to 10 s of refusals.
+  for (int refused = 0; !done && refused < 50;) {
+    grpc::ClientContext ctx;
+    ctl.session_call(ctx, o.id, o.token);
+    v1::WatchRequest req;
+    req.set_session_id(o.id);
+    auto reader = ctl.stub->Watch(&ctx, req);
+    v1::SessionSnapshot snap;
+    while (!done && (o.count == 0 || seen < o.count) && reader->Read(&snap)) {
+      ++seen;
+      refused = 0;
+      scene.track.push_back(convert::from_proto(snap.info().robot_pose()));
+      map_id = snap.info().map_id();
+      if (snap.path_size() > 0) {
+        scene.path.clear();
+        for (const auto& p : snap.path()) scene.path.push_back(convert::from_proto(p));
+      }
+      done = o.until_goal && snap.info().state() == v1::SESSION_STATE_AT_GOAL;
+      if (ctl.json) {
+        std::cout << to_json(snap) << std::endl;
+      } else {
+        std::printf("%s  |F| %.2f N  u_ref (%.2f, %.2f)", state_name(snap.info().state()),
+                    std::hypot(snap.force_n().x(), snap.force_n().y()), snap.u_ref_mps().x(),
+                    snap.u_ref_mps().y());
+        for (const auto& e : snap.events()) std::printf("  [%s]", e.c_str());
+        std::printf("\n");
+        std::fflush(stdout);
+      }
     }
-    done = o.until_goal && snap.info().state() == v1::SESSION_STATE_AT_GOAL;
-    if (ctl.json) {
-      std::cout << to_json(snap) << std::endl;
-    } else {
-      std::printf("%s  |F| %.2f N  u_ref (%.2f, %.2f)", state_name(snap.info().state()),
-                  std::hypot(snap.force_n().x(), snap.force_n().y()), snap.u_ref_mps().x(),
-                  snap.u_ref_mps().y());
-      for (const auto& e : snap.events()) std::printf("  [%s]", e.c_str());
-      std::printf("\n");
-      std::fflush(stdout);
+    const bool enough = (o.count != 0 && seen >= o.count) || done;
+    if (enough) ctx.TryCancel();
+    const grpc::Status s = reader->Finish();
+    if (enough) break;
+    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) {
+      if (!s.ok() && s.error_code() != grpc::StatusCode::CANCELLED) check(s);
+      break;
     }
+    ++refused;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  if ((o.count != 0 && seen >= o.count) || done) ctx.TryCancel();
-  const grpc::Status s = reader->Finish();
-  if (!s.ok() && s.error_code() != grpc::StatusCode::CANCELLED) check(s);
   if (!o.svg.empty()) {
     if (!scene.track.empty()) scene.start = scene.track.front().position();
     if (!scene.path.empty()) scene.goal = scene.path.back().position();

@@ -68,8 +68,9 @@ struct Metrics::Impl {
         store(prometheus::BuildGauge()
                   .Name("conav_store")
                   .Help("The session store's writer, by kind: lag_seconds (age of the oldest "
-                        "change not yet written), last_batch_seconds, failing (0 or 1), and "
-                        "the totals batches, records, failures")
+                        "change not yet written), last_batch_seconds, max_batch_seconds, failing "
+                        "(0 or 1), and the totals batches, records, failures, "
+                        "batch_seconds_total")
                   .Register(*registry)) {
     exposer.RegisterCollectable(registry);
   }
@@ -93,6 +94,8 @@ void Metrics::update_store(const session::StoreWriter::Stats& s) {
   const std::lock_guard lock(impl_->mutex);
   const std::pair<const char*, double> kinds[] = {{"lag_seconds", s.lag_s},
                                                   {"last_batch_seconds", s.last_batch_s},
+                                                  {"batch_seconds_total", s.total_batch_s},
+                                                  {"max_batch_seconds", s.max_batch_s},
                                                   {"failing", s.failing ? 1.0 : 0.0},
                                                   {"batches", static_cast<double>(s.batches)},
                                                   {"records", static_cast<double>(s.records)},

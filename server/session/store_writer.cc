@@ -154,6 +154,8 @@ bool StoreWriter::write_pending() {
       ++stats_.batches;
       stats_.records += batch.sessions.size();
       stats_.last_batch_s = took_s;
+      stats_.total_batch_s += took_s;
+      stats_.max_batch_s = std::max(stats_.max_batch_s, took_s);
       stats_.failing = false;
       // Anything queued meanwhile waits for the next batch, from now.
       unwritten_since_.reset();

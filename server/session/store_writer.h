@@ -52,6 +52,8 @@ class StoreWriter {
     std::uint64_t records = 0;   ///< Session records written.
     std::uint64_t failures = 0;  ///< Batches the store refused.
     double last_batch_s = 0.0;   ///< How long the last written batch took.
+    double total_batch_s = 0.0;  ///< All written batches' time (mean: / batches).
+    double max_batch_s = 0.0;    ///< The longest written batch.
     double lag_s = 0.0;          ///< Age of the oldest change not yet written; 0: none.
     bool failing = false;        ///< The last attempt failed.
   };

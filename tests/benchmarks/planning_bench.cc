@@ -76,10 +76,69 @@ void BM_BackwardRrtStar(benchmark::State& state) {
 }
 BENCHMARK(BM_BackwardRrtStar)
     ->Arg(1000)
+    ->Arg(2000)
     ->Arg(5000)
     ->Arg(20000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+/// A finished tree as a store would keep it if it kept trees: every node's pose, parent and
+/// edge cost, and its edge trajectory, as flat doubles.
+std::vector<double> flatten(const PlannedTree& t) {
+  std::vector<double> out;
+  for (const TreeNode& n : t.tree().nodes()) {
+    const double edge_cost = n.parent == kNoNode ? 0.0 : n.cost - t.tree().node(n.parent).cost;
+    out.insert(out.end(), {n.pose.x, n.pose.y, n.pose.theta, static_cast<double>(n.parent),
+                           edge_cost, static_cast<double>(n.edge.size())});
+    for (const Pose2& q : n.edge) out.insert(out.end(), {q.x, q.y, q.theta});
+  }
+  return out;
+}
+
+/// Loading instead of regrowing (issue 12 asks which is cheaper): the bytes back into a Tree
+/// (parents first, as Tree::add needs: rewiring leaves children with smaller ids) and a
+/// PlannedTree (its edge index). Reading the bytes from the database is not counted.
+void BM_LoadTree(benchmark::State& state) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  PlannerParams p;
+  p.max_nodes = static_cast<std::size_t>(state.range(0));
+  p.max_time_s = 600.0;
+  const PlanResult planned = plan_tree(geometry::builtin_scenario("default"), p);
+  const std::vector<double> flat = flatten(*planned.tree);
+  for (auto _ : state) {
+    struct Raw {
+      Pose2 pose;
+      NodeId parent;
+      double cost;
+      std::vector<Pose2> edge;
+    };
+    std::vector<Raw> raw;
+    for (std::size_t i = 0; i < flat.size();) {
+      Raw r{{flat[i], flat[i + 1], flat[i + 2]}, static_cast<NodeId>(flat[i + 3]), flat[i + 4], {}};
+      const auto points = static_cast<std::size_t>(flat[i + 5]);
+      i += 6;
+      for (std::size_t k = 0; k < points; ++k, i += 3)
+        r.edge.push_back({flat[i], flat[i + 1], flat[i + 2]});
+      raw.push_back(std::move(r));
+    }
+    std::vector<std::vector<NodeId>> children(raw.size());
+    for (NodeId id = 1; id < raw.size(); ++id) children[raw[id].parent].push_back(id);
+    Tree tree(raw[0].pose);
+    std::vector<NodeId> new_id(raw.size(), kNoNode), queue{0};
+    new_id[0] = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      for (const NodeId c : children[queue[q]]) {
+        new_id[c] =
+            tree.add(raw[c].pose, new_id[raw[c].parent], raw[c].cost, std::move(raw[c].edge));
+        queue.push_back(c);
+      }
+    }
+    PlannedTree loaded(std::move(tree), new_id[planned.tree->start_node()]);
+    benchmark::DoNotOptimize(loaded.path_cost());
+  }
+  state.counters["stored_MB"] = static_cast<double>(flat.size() * sizeof(double)) / 1e6;
+}
+BENCHMARK(BM_LoadTree)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// Stock RRTstar with its vertex count exposed, so growth can stop at N vertices.
 class CountingRrtStar : public ompl::geometric::RRTstar {
