@@ -4,7 +4,8 @@ include(GoogleTest)
 # One test executable per source folder, discovered into CTest.
 # LOCK names a resource the tests share (DDS topics, process trees): ctest -j never runs two
 # tests holding the same lock at once.
-# LABEL is "unit" unless said (tests/integration says "integration": real processes).
+# LABEL is "unit" unless said (tests/integration says "integration": real processes;
+# tests/deploy says "deploy": file checks, not built under the sanitizers).
 function(conav_add_test name)
   # WHOLE: one ctest entry for the whole binary, for suites that share an expensive fixture
   # (a database server) that each test's own process would start again.

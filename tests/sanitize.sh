@@ -19,7 +19,7 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Re
   -DCONAV_SANITIZE=address,undefined -DCONAV_FUZZ=ON -DCONAV_WERROR=OFF \
   -DCONAV_BUILD_BENCHMARKS=OFF > "$build/configure.log"
 unit_tests=$(sed -nE 's/^conav_add_test\((conav_[a-z_]+_test)$/\1/p' \
-  $(find tests -name CMakeLists.txt -not -path 'tests/integration/*'))
+  $(find tests -name CMakeLists.txt -not -path 'tests/integration/*' -not -path 'tests/deploy/*'))
 # shellcheck disable=SC2086
 cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 

@@ -400,26 +400,40 @@ void SessionManager::keep_leases() {
     lease_wake_.wait_for(lock, period, [&] { return lease_stop_; });
     if (lease_stop_) break;
     const auto now = std::chrono::steady_clock::now();
-    std::vector<std::string> lost;
+    std::vector<std::string> lost, serving;
     for (auto& [id, lease] : leases_) {
-      const bool releasing = lease.streams == 0 && std::find(releasing_.begin(), releasing_.end(),
-                                                             id) != releasing_.end();
+      if (lease.streams > 0) {
+        serving.push_back(id);
+        continue;
+      }
+      const bool releasing =
+          std::find(releasing_.begin(), releasing_.end(), id) != releasing_.end();
       if (releasing && now - lease.renewed < period) continue;  // Kept a moment (release()).
       try {
-        if (lease.streams == 0) {
-          store_->release_lease(id, params_.replica_name);
-          lease.renewed = {};  // Marks it for erasing below.
-          continue;
-        }
-        if (store_->acquire_lease(id, params_.replica_name, params_.lease_s)) {
-          lease.renewed = now;
-          continue;
-        }
-        lost.push_back(id);  // Expired here and taken by another replica.
+        store_->release_lease(id, params_.replica_name);
       } catch (const StoreError&) {
-        // The store is away: this replica drives on only while its last renewal runs, since
-        // another may take the session once the store's clock passes it.
-        if (now - lease.renewed >= ttl) lost.push_back(id);
+        // It expires on its own within lease_s.
+      }
+      lease.renewed = {};  // Marks it for erasing below.
+    }
+    // Every lease this replica serves, in one statement: a tick costs one round trip to the
+    // store however many sessions it serves.
+    try {
+      const std::vector<std::string> renewed =
+          store_->renew_leases(serving, params_.replica_name, params_.lease_s);
+      const std::set<std::string> ok(renewed.begin(), renewed.end());
+      for (const std::string& id : serving) {
+        if (ok.contains(id)) {
+          leases_[id].renewed = now;
+        } else {
+          lost.push_back(id);  // Expired here and taken by another replica, or deleted.
+        }
+      }
+    } catch (const StoreError&) {
+      // The store is away: this replica drives on only while its last renewal runs, since
+      // another may take the session once the store's clock passes it.
+      for (const std::string& id : serving) {
+        if (now - leases_[id].renewed >= ttl) lost.push_back(id);
       }
     }
     std::erase_if(releasing_, [&](const std::string& id) {
@@ -590,15 +604,8 @@ std::vector<std::shared_ptr<Session>> SessionManager::expire_idle() {
   }
   for (const auto& s : expired) release_plan(*s);
   if (writer_ && store_->shared()) {
-    // Another replica may serve it (this copy idles here): delete only what nobody leases.
-    for (const auto& s : expired) {
-      try {
-        if (store_->acquire_lease(s->id(), params_.replica_name, params_.lease_s)) {
-          writer_->removed(s->id());
-        }
-      } catch (const StoreError&) {
-      }
-    }
+    // This copy idled here, but another replica may have served the session meanwhile: the
+    // copy goes, and the record only when the store's own idle time says so (sweep_store).
     sweep_store();
   } else if (writer_) {
     for (const auto& s : expired) writer_->removed(s->id());

@@ -148,6 +148,8 @@ class SessionManager {
   Usage usage() const;
   /// Closes and forgets every session that has had no stream attached for
   /// session_idle_ttl_s; returns them (their streams, watchers' included, are to be ended).
+  /// With a store they are deleted from it; with a shared store only once the store's record
+  /// has been idle that long and no replica leases the session (checked once a minute).
   std::vector<std::shared_ptr<Session>> expire_idle();
   /// Refuses new sessions from now on and closes every session. With a store, writes what
   /// changed first, and keeps the sessions there (a restarted server takes them up again).

@@ -59,6 +59,11 @@ class SessionStore {
   /// @throws StoreError.
   virtual bool acquire_lease(const std::string& session_id, const std::string& replica,
                              double ttl_s) = 0;
+  /// Renews, in one statement, the leases `replica` holds on `session_ids`, until `ttl_s` from
+  /// now: the ids renewed. Those missing are no longer `replica`'s (taken by another replica
+  /// after they expired, or their session was deleted). @throws StoreError.
+  virtual std::vector<std::string> renew_leases(const std::vector<std::string>& session_ids,
+                                                const std::string& replica, double ttl_s) = 0;
   /// Gives the lease up, if `replica` holds it. @throws StoreError.
   virtual void release_lease(const std::string& session_id, const std::string& replica) = 0;
   /// Who holds the lease now (empty: nobody, or expired). @throws StoreError.

@@ -180,6 +180,35 @@ bool PostgresStore::acquire_lease(const std::string& id, const std::string& repl
   });
 }
 
+std::vector<std::string> PostgresStore::renew_leases(const std::vector<std::string>& ids,
+                                                     const std::string& replica, double ttl_s) {
+  std::vector<std::string> renewed;
+  if (ids.empty()) return renewed;
+  const std::lock_guard lock(mutex_);
+  return guarded("renew leases", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    // A text[] literal: session ids are "s" and hex digits, but quote them all the same.
+    std::string list = "{";
+    for (const std::string& id : ids) {
+      if (list.size() > 1) list += ',';
+      list += '"';
+      for (const char ch : id) {
+        if (ch == '"' || ch == '\\') list += '\\';
+        list += ch;
+      }
+      list += '"';
+    }
+    list += '}';
+    const pqxx::result r = w.exec_params(
+        std::string("UPDATE leases SET expires_unix_s = ") + kNow +
+            " + $3 WHERE replica = $2 AND session_id = ANY($1::text[]) RETURNING session_id",
+        list, replica, ttl_s);
+    w.commit();
+    for (const auto& row : r) renewed.push_back(row[0].as<std::string>());
+    return renewed;
+  });
+}
+
 void PostgresStore::release_lease(const std::string& id, const std::string& replica) {
   const std::lock_guard lock(mutex_);
   guarded("release a lease", [&](pqxx::connection& c) {

@@ -28,6 +28,8 @@ class PostgresStore final : public session::SessionStore {
   bool shared() const override;
   bool acquire_lease(const std::string& session_id, const std::string& replica,
                      double ttl_s) override;
+  std::vector<std::string> renew_leases(const std::vector<std::string>& session_ids,
+                                        const std::string& replica, double ttl_s) override;
   void release_lease(const std::string& session_id, const std::string& replica) override;
   std::string lease_holder(const std::string& session_id) override;
 

@@ -224,6 +224,31 @@ bool SqliteStore::acquire_lease(const std::string& id, const std::string& replic
   return taken;
 }
 
+std::vector<std::string> SqliteStore::renew_leases(const std::vector<std::string>& ids,
+                                                   const std::string& replica, double ttl_s) {
+  std::vector<std::string> renewed;
+  if (ids.empty()) return renewed;
+  const std::lock_guard lock(mutex_);
+  // The ids as a JSON array, read back by json_each: one statement for any number of them.
+  std::string list = "[";
+  for (const std::string& id : ids) {
+    if (list.size() > 1) list += ',';
+    list += '"';
+    for (const char c : id) {
+      if (c == '"' || c == '\\') list += '\\';
+      list += c;
+    }
+    list += '"';
+  }
+  list += ']';
+  Statement s(db_, std::string("UPDATE leases SET expires_unix_s = ") + kNow +
+                       " + ?3 WHERE replica = ?2 AND session_id IN "
+                       "(SELECT value FROM json_each(?1)) RETURNING session_id");
+  s.bind(1, list).bind(2, replica).bind(3, ttl_s);
+  while (s.step()) renewed.push_back(s.text(0));
+  return renewed;
+}
+
 void SqliteStore::release_lease(const std::string& id, const std::string& replica) {
   const std::lock_guard lock(mutex_);
   Statement s(db_, "DELETE FROM leases WHERE session_id = ?1 AND replica = ?2");

@@ -59,6 +59,19 @@ class MemoryStore final : public SessionStore {
     leases_[id] = {replica, now + ttl_s};
     return true;
   }
+  std::vector<std::string> renew_leases(const std::vector<std::string>& ids,
+                                        const std::string& replica, double ttl_s) override {
+    const std::lock_guard lock(mutex_);
+    if (fail_) throw StoreError("memory: made to fail");
+    std::vector<std::string> renewed;
+    for (const std::string& id : ids) {
+      auto it = leases_.find(id);
+      if (it == leases_.end() || it->second.first != replica) continue;
+      it->second.second = now_s() + ttl_s;
+      renewed.push_back(id);
+    }
+    return renewed;
+  }
   void release_lease(const std::string& id, const std::string& replica) override {
     const std::lock_guard lock(mutex_);
     if (auto it = leases_.find(id); it != leases_.end() && it->second.first == replica) {

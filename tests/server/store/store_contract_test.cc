@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -254,6 +255,22 @@ TEST_P(StoreContractTest, ALeaseIsOneReplicasUntilItExpiresOrIsReleased) {
   EXPECT_EQ(a->lease_holder("s1"), "") << "expired";
   EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0)) << "taken once expired";
   EXPECT_TRUE(b->acquire_lease("s2", "replica-b", 5.0)) << "leases are per session";
+}
+
+TEST_P(StoreContractTest, LeasesAreRenewedTogetherOnlyWhileTheyAreTheReplicas) {
+  auto a = backend_->open();
+  auto b = backend_->open();
+  ASSERT_TRUE(a->acquire_lease("s1", "replica-a", 0.3));
+  ASSERT_TRUE(a->acquire_lease("s2", "replica-a", 0.3));
+  ASSERT_TRUE(b->acquire_lease("s3", "replica-b", 5.0));
+  std::vector<std::string> renewed =
+      a->renew_leases({"s1", "s2", "s3", "s-none", "quote\"d"}, "replica-a", 5.0);
+  std::sort(renewed.begin(), renewed.end());
+  EXPECT_EQ(renewed, (std::vector<std::string>{"s1", "s2"})) << "not b's, not a missing one";
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_EQ(b->lease_holder("s1"), "replica-a") << "renewed past its first 0.3 s";
+  EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
+  EXPECT_TRUE(a->renew_leases({}, "replica-a", 5.0).empty());
 }
 
 TEST_P(StoreContractTest, RemovingASessionRemovesItsLease) {
