@@ -89,7 +89,8 @@ Session create_session(const std::string& address) {
 }
 
 TEST(DevicesProcessTest, KillingTheStationStopsTheRobotWithin300Ms) {
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
   const std::string address = start_server(server);
   const Session s = create_session(address);
   ChildProcess robot({kRobot, "--server", address, "--session", s.id, "--token", s.token});
@@ -112,7 +113,9 @@ TEST(DevicesProcessTest, KillingTheStationStopsTheRobotWithin300Ms) {
 }
 
 TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects) {
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string store = test_store();
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", store});
   const std::string address = start_server(server);
   const Session s = create_session(address);
   ChildProcess robot({kRobot, "--server", address, "--session", s.id, "--token", s.token});
@@ -126,9 +129,9 @@ TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects
   EXPECT_LT(*stopped - killed, 0.300) << "zero twist " << (*stopped - killed) * 1e3 << " ms after";
   EXPECT_GT(*stopped - killed, 0.0);
   std::fprintf(stderr, "server killed -> zero twist: %.0f ms\n", (*stopped - killed) * 1e3);
-  // The server comes back on the same port: the robot's retries reach it (the new server
-  // has no such session: sessions are not persisted, so it is told NOT_FOUND and keeps trying).
-  ChildProcess again({kServer, "--listen", address, "--metrics-listen", "off"});
+  // The server comes back on the same port and store: the robot's retries reach it and find
+  // the session again (conav_restart_test.cc follows such a drive to the goal).
+  ChildProcess again({kServer, "--listen", address, "--metrics-listen", "off", "--store", store});
   ASSERT_EQ(start_server(again), address);
   const Session fresh = create_session(address);
   EXPECT_FALSE(fresh.id.empty());
@@ -173,7 +176,8 @@ TEST(DevicesProcessTest, WithBothDevicesOnDds) {
 }
 
 TEST(DevicesProcessTest, ARobotCutOffFromALiveServerStopsReconnectsAndResumes) {
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
   const std::string address = start_server(server);
   const Session s = create_session(address);
   TcpProxy proxy(address);  // The robot's network path; the station talks to the server directly.

@@ -78,7 +78,8 @@ LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser) {
   const std::string world =
       write_file("world.yaml", std::string(kRoom) + hidden_yaml + "start: [1, 3, 0]\n");
 
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
   const std::string address = start_server(server);
   const ProcessResult made =
       run_process(kCtl + " --server " + address +

@@ -23,8 +23,8 @@ const std::string kLoad = CONAV_LOAD_PATH;
 class ServerProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    server_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+    server_ = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
     address_ = start_server(*server_);
   }
   void TearDown() override {

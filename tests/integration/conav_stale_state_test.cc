@@ -87,7 +87,8 @@ class FakeDriver {
 
 TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
   ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
   const std::string address = start_server(server);
   const ProcessResult made = run_process(kCtl + " --server " + address + " --json create-session");
   ASSERT_EQ(made.exit_code, 0) << made.err;

@@ -42,8 +42,9 @@ class TlsTest : public ::testing::Test {
   std::string serve(const std::string& config) {
     const std::string path = temp_path("server.yaml");
     std::ofstream(path) << config;
-    server_ = std::make_unique<ChildProcess>(std::vector<std::string>{
-        kServer, "--config", path, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+    server_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kServer, "--config", path, "--listen", "127.0.0.1:0",
+                                 "--metrics-listen", "off", "--store", test_store()});
     return start_server(*server_);
   }
   void TearDown() override {

@@ -1,5 +1,7 @@
 #include "tests/integration/process.h"
 
+#include <filesystem>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +25,12 @@ std::string temp_path(const std::string& name) {
   static std::atomic<int> counter{0};
   return ::testing::TempDir() + "conav_" + std::to_string(::getpid()) + "_" +
          std::to_string(counter++) + "_" + name;
+}
+
+std::string test_store() {
+  const std::string dir = temp_path("store");
+  std::filesystem::create_directories(dir);
+  return "sqlite://" + dir + "/sessions.db";
 }
 
 ProcessResult run_process(const std::string& command) {

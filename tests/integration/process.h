@@ -22,6 +22,10 @@ ProcessResult run_process(const std::string& command);
 /// A fresh file path under the test's temporary directory.
 std::string temp_path(const std::string& name);
 
+/// A session store of the test's own for a conav-server (`--store`): a SQLite file in a new
+/// folder under the test's temporary directory, so no two servers of the suite share one.
+std::string test_store();
+
 /// Reads a whole file ("" when missing).
 std::string read_text(const std::string& path);
 

@@ -35,7 +35,8 @@ const std::string kRelay = CONAV_RELAY_PATH;
 
 WholeSystemRun run_whole_system(const Wiring& w) {
   WholeSystemRun run;
-  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
   const std::string address = start_server(server);
   const ProcessResult made = run_process(kCtl + " --server " + address +
                                          " --json create-session --turn-toward-safe-velocity");
