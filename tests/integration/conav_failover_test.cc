@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
+#include "tests/support/free_port.h"
 #include "tests/support/postgres_server.h"
 
 namespace conav::testing {
@@ -39,18 +40,6 @@ const std::string kStation = CONAV_STATION_PATH;
 const std::string kNginx = "/usr/sbin/nginx";
 
 double now_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
-
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-  socklen_t len = sizeof(a);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 /// The deployed nginx file with loopback replicas and port, inside a main config that keeps
 /// every file nginx writes in `dir`.
@@ -109,7 +98,7 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
         kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
     addresses.push_back(start_server(*replicas[name]));
   }
-  const int port = free_port();
+  const int port = free_loopback_port();
   write_nginx_config(dir, addresses, port);
   const ProcessResult checked =
       run_process(kNginx + " -t -p " + dir + " -c " + dir + "/nginx.conf");

@@ -1,5 +1,7 @@
 #include "tests/support/postgres_server.h"
 
+#include "tests/support/free_port.h"
+
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -26,18 +28,6 @@ std::string run(const std::string& command) {
   return out;
 }
 
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-  socklen_t len = sizeof(a);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
 }  // namespace
 
 bool have_postgres_server() { return std::filesystem::exists(kBin + "pg_ctl"); }
@@ -53,7 +43,7 @@ PostgresServer::PostgresServer() {
   dir_ = tmpl;
   if (::geteuid() == 0) run("chown postgres: " + dir_);
   run(as_owner(kBin + "initdb -D " + dir_ + "/data -A trust -U conav -E UTF8 --no-sync"));
-  port_ = free_port();
+  port_ = free_loopback_port();
   start();
   run(kBin + "createdb -h 127.0.0.1 -p " + std::to_string(port_) + " -U conav conav");
 }
