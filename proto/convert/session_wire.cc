@@ -23,6 +23,7 @@ session::SessionRequest from_proto(const v1::CreateSessionRequest& req,
   r.guidance = defaults.guidance;
   apply_overrides(req.planner(), r.planner);
   apply_overrides(req.guidance(), r.guidance);
+  r.record = req.record();
   return r;
 }
 
@@ -57,29 +58,21 @@ void fill(const session::SessionInfo& i, v1::SessionInfo* out) {
   out->set_watchers(static_cast<std::uint32_t>(i.watchers));
 }
 
-std::string describe(const session::SessionEvent& e, const session::SessionInfo& info) {
-  switch (e.kind) {
-    case session::SessionEvent::Kind::kReady:
-      return "ready";
-    case session::SessionEvent::Kind::kFailed:
-      return "failed: " + info.failure;
-    case session::SessionEvent::Kind::kNewPath:
-      return "new path " + std::to_string(e.path_id);
-    case session::SessionEvent::Kind::kAtGoal:
-      return "at goal";
-  }
-  return "?";
-}
-
 void fill(const session::Snapshot& s, const std::vector<geometry::Pose2>& path,
           v1::SessionSnapshot* out) {
   fill(s.info, out->mutable_info());
   *out->mutable_force_n() = to_proto(s.force_n);
   *out->mutable_u_ref_mps() = to_proto(s.u_ref_mps);
   *out->mutable_temp_goal_m() = to_proto(s.temp_goal_m);
+  *out->mutable_u_clf_mps() = to_proto(s.u_clf_mps);
+  *out->mutable_u_cbf_mps() = to_proto(s.u_cbf_mps);
+  out->set_speed_mps(s.speed_mps);
+  out->set_clearance_m(s.clearance_m);
+  out->set_pilot_round_trip_s(s.pilot_round_trip_s);
+  out->set_stamp_s(s.stamp_s);
   fill(s.obstacles, out->mutable_obstacles());
   fill(s.sensed, out->mutable_sensed_obstacles());
-  for (const session::SessionEvent& e : s.events) out->add_events(describe(e, s.info));
+  for (const session::SessionEvent& e : s.events) out->add_events(session::describe(e, s.info.failure));
   for (const geometry::Pose2& p : path) *out->add_path() = to_proto(p);
 }
 

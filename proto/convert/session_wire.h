@@ -25,8 +25,6 @@ v1::SessionState to_proto(session::SessionState state);
 /// A snapshot; `path` (the suggested path, start to goal) is sent only when non-empty.
 void fill(const session::Snapshot& snapshot, const std::vector<geometry::Pose2>& path,
           v1::SessionSnapshot* out);
-/// "ready", "failed: WHY", "new path 17", "at goal".
-std::string describe(const session::SessionEvent& event, const session::SessionInfo& info);
 
 using DynamicObstacles = std::vector<std::pair<std::uint32_t, guidance::MovingCircle>>;
 /// @throws ServiceError for more than kMaxDynamicObstacles, non-finite values, a non-positive

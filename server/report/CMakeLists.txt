@@ -1,9 +1,11 @@
 # What conav shows people and scripts: SVG figures and JSON exports of plans.
 add_library(conav_report
   plan_svg.cc
+  scene_json.cc
   scene_svg.cc
   study_json.cc
   svg_canvas.cc
+  time_plot_svg.cc
   trial_svg.cc
   tree_json.cc
 )

@@ -21,6 +21,9 @@ struct Scene {
   std::vector<geometry::Pose2> track;                    ///< Where the robot went.
   std::optional<Eigen::Vector2d> start;
   std::optional<Eigen::Vector2d> goal;
+  /// The CBF's buffer (m^2): when > 0, each ring is its h = 0 circle, sqrt(r^2 + d_safe),
+  /// instead of ring_m outside.
+  double d_safe_m2 = 0.0;
 };
 
 /// The seed's Fig. 5a style, about 700 px across: the bounds, obstacles (grey) with their

@@ -50,6 +50,30 @@ void SvgCanvas::cross(const Eigen::Vector2d& p, double size_px, const std::strin
         << y - size_px << "\" stroke=\"" << stroke << "\" stroke-width=\"3\"/>\n";
 }
 
+void SvgCanvas::dot_px(const Eigen::Vector2d& p, double radius_px, const std::string& style) {
+  body_ << "<circle cx=\"" << px(p.x()) << "\" cy=\"" << py(p.y()) << "\" r=\"" << radius_px
+        << "\" " << style << "/>\n";
+}
+
+void SvgCanvas::cross_px(const Eigen::Vector2d& p, double size_px, const std::string& style) {
+  const double x = px(p.x());
+  const double y = py(p.y());
+  body_ << "<path d=\"M" << x - size_px << ',' << y - size_px << " L" << x + size_px << ','
+        << y + size_px << " M" << x - size_px << ',' << y + size_px << " L" << x + size_px << ','
+        << y - size_px << "\" fill=\"none\" " << style << "/>\n";
+}
+
+void SvgCanvas::paths(const std::vector<std::vector<geometry::Pose2>>& lines,
+                      const std::string& style) {
+  body_ << "<path d=\"";
+  for (const auto& line : lines) {
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      body_ << (i == 0 ? 'M' : 'L') << px(line[i].x) << ',' << py(line[i].y) << ' ';
+    }
+  }
+  body_ << "\" fill=\"none\" " << style << "/>\n";
+}
+
 void SvgCanvas::text(const Eigen::Vector2d& p, const std::string& text, const std::string& style) {
   body_ << "<text x=\"" << px(p.x()) << "\" y=\"" << py(p.y()) << "\" " << style << ">" << text
         << "</text>\n";

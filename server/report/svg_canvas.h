@@ -3,6 +3,7 @@
 #include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,12 @@ class SvgCanvas {
   void dot(const Eigen::Vector2d& p, double radius_px, const std::string& fill);
   /// An x mark of half-size `size_px` pixels.
   void cross(const Eigen::Vector2d& p, double size_px, const std::string& stroke);
+  /// A circle of `radius_px` pixels, with `style`.
+  void dot_px(const Eigen::Vector2d& p, double radius_px, const std::string& style);
+  /// An x mark of half-size `size_px` pixels, with `style` (its stroke).
+  void cross_px(const Eigen::Vector2d& p, double size_px, const std::string& style);
+  /// Several polylines as one <path> (a tree's thousands of edges in one element).
+  void paths(const std::vector<std::vector<geometry::Pose2>>& lines, const std::string& style);
   void text(const Eigen::Vector2d& p, const std::string& text, const std::string& style);
 
   /// The finished document.

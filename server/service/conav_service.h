@@ -26,6 +26,13 @@ struct ServiceHooks {
   /// A streamed message refused: its stream ("pilot", "robot") and reason ("non_finite",
   /// "out_of_range"; "robot_lost" for a pilot command answered without guidance).
   std::function<void(std::string_view stream, std::string_view reason)> on_rejected;
+  /// Every pilot command with the reply it got, and every robot state with its drive
+  /// command, as they leave (for recordings). Runs on the stream's thread: it must only copy
+  /// and hand over, never wait.
+  std::function<void(const session::Session&, const v1::PilotCommand&, const v1::GuidanceReply&)>
+      on_pilot_exchange;
+  std::function<void(const session::Session&, const v1::RobotState&, const v1::DriveCommand&)>
+      on_robot_exchange;
 };
 
 /// How the service treats its callers.

@@ -46,6 +46,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
       reply_.set_no_force(true);
       reply_.set_reject_reason(problem.message);
       if (svc_.hooks().on_rejected) svc_.hooks().on_rejected("pilot", problem.reason);
+      session_->note_rejected();
     } else {
       const session::PilotResult r = session_->guide(convert::from_proto(command_));
       convert::fill(r, &reply_);
@@ -56,6 +57,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     reply_.set_compute_time_us(us);
     if (svc_.hooks().on_pilot_command) svc_.hooks().on_pilot_command(us);
+    if (svc_.hooks().on_pilot_exchange) svc_.hooks().on_pilot_exchange(*session_, command_, reply_);
     if (state_.begin_write()) StartWrite(&reply_);
   }
 

@@ -94,7 +94,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   }
 
   void write_snapshot() {
-    const session::Snapshot s = session_->snapshot();
+    const session::Snapshot s = session_->snapshot(&event_cursor_);
     snapshot_.Clear();
     // The path itself only when it changed.
     const bool new_path = s.info.path_id != sent_path_;
@@ -110,6 +110,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
   StreamState state_;
   std::chrono::nanoseconds period_{100'000'000};
   planning::NodeId sent_path_ = planning::kNoNode;
+  std::uint64_t event_cursor_ = 0;  ///< This watcher's own: the events it has been sent.
   grpc::Alarm alarm_;
   v1::SessionSnapshot snapshot_;
 };

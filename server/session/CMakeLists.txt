@@ -3,6 +3,7 @@
 add_library(conav_session
   api_keys.cc
   credentials.cc
+  event_log.cc
   force_limit.cc
   map_store.cc
   planner_pool.cc

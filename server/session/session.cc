@@ -1,6 +1,8 @@
 #include "server/session/session.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "server/core/geometry/angle.h"
 #include "server/core/guidance/tree_path.h"
@@ -25,6 +27,7 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
   if (settings_.guidance.shield)
     shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();
+  event(SessionEvent::Kind::kPlanning);
 }
 
 namespace {
@@ -32,6 +35,7 @@ namespace {
 Session::Settings with_record_params(Session::Settings s, const SessionRecord& r) {
   s.planner = r.planner;
   s.guidance = r.guidance;
+  s.record = r.record;
   return s;
 }
 
@@ -62,6 +66,7 @@ Session::Session(const SessionRecord& r, Settings settings, const Clock& clock, 
   if (settings_.guidance.shield)
     shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
   rebuild_obstacles();
+  event(SessionEvent::Kind::kPlanning);
 }
 
 bool Session::has_tree() const {
@@ -91,6 +96,7 @@ SessionRecord Session::record(double now_unix_s) const {
   r.guidance = settings_.guidance;
   r.state = held_ ? restored_state_ : state_;  // Regrowing is not a state to keep.
   r.failure = failure_;
+  r.record = settings_.record;
   if (guidance_ && guidance_->tracker()) {
     r.path_id = guidance_->tracker()->path().first_node();
   } else {
@@ -151,11 +157,11 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
     state_ = held_ && restored_state_ == SessionState::kAtGoal ? SessionState::kAtGoal
                                                                : SessionState::kReady;
     held_ = false;
-    events_.push({SessionEvent::Kind::kReady});
+    event(SessionEvent::Kind::kReady);
   } else {
     failure_ = failure;
     state_ = SessionState::kFailed;
-    events_.push({SessionEvent::Kind::kFailed});
+    event(SessionEvent::Kind::kFailed);
   }
 }
 
@@ -189,6 +195,7 @@ PilotResult Session::guide(const PilotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
   PilotResult r;
+  rejecting_ = false;
   expire_sensed(now);
   r.server_stamp_s = seconds(now);
   r.setpoint.no_force = true;
@@ -239,14 +246,16 @@ PilotResult Session::guide(const PilotInput& in) {
   r.setpoint = guidance::setpoint_of(settings_.guidance, r.out.u_cbf_mps, pose.theta);
   r.setpoint.no_force = r.robot_lost || r.output_invalid || r.out.at_goal || r.out.invalid_input;
   last_output_ = r.out;
+  if (r.out.qp_infeasible && !qp_infeasible_) event(SessionEvent::Kind::kQpInfeasible);
+  qp_infeasible_ = r.out.qp_infeasible;
   if (r.out.new_path) {
-    events_.push({SessionEvent::Kind::kNewPath, r.out.path_id});
+    event(SessionEvent::Kind::kNewPath, r.out.path_id);
     changed();
   }
   if (r.out.at_goal && state_ != SessionState::kAtGoal) {
     changed();
     state_ = SessionState::kAtGoal;
-    events_.push({SessionEvent::Kind::kAtGoal});
+    event(SessionEvent::Kind::kAtGoal);
   }
   return r;
 }
@@ -267,7 +276,13 @@ DriveResult Session::drive(const RobotInput& in) {
   }
   const double silence =
       last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;
-  if (silence > settings_.pilot_timeout_s) return d;  // Zero twist, stale.
+  if (silence > settings_.pilot_timeout_s) {
+    // Once per silence, and only after a pilot had driven (not while none has come yet).
+    if (!pilot_stale_ && last_pilot_) event(SessionEvent::Kind::kPilotStale);
+    pilot_stale_ = true;
+    return d;  // Zero twist, stale.
+  }
+  pilot_stale_ = false;
   d.pilot_stale = false;
   const PilotInput& c = last_command_;
   d.pilot_seq = c.seq;
@@ -347,7 +362,7 @@ void Session::reroute_around_unknown() {
           .subspan(scenario_.map.obstacles.size());
   const planning::NodeId path = guidance_->reroute(robot_pose_, unknown);
   if (path != planning::kNoNode) {
-    events_.push({SessionEvent::Kind::kNewPath, path});
+    event(SessionEvent::Kind::kNewPath, path);
     changed();
   }
 }
@@ -362,17 +377,38 @@ void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::Movin
   reroute_around_unknown();
 }
 
-Snapshot Session::snapshot() {
+void Session::event(SessionEvent::Kind kind, planning::NodeId path) {
+  events_.push({kind, path, seconds(clock_.now())});
+}
+
+void Session::note_rejected() {
+  const std::lock_guard lock(mutex_);
+  if (!rejecting_) event(SessionEvent::Kind::kRejected);
+  rejecting_ = true;
+}
+
+Snapshot Session::snapshot(std::uint64_t* event_cursor) {
   Snapshot s;
   s.info = info();
+  const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
+  s.stamp_s = seconds(now);
   s.force_n = last_output_.force_n;
   s.u_ref_mps = last_u_ref_;
+  s.u_clf_mps = last_output_.u_clf_mps;
+  s.u_cbf_mps = last_output_.u_cbf_mps;
   s.temp_goal_m = last_output_.temp_goal_m;
+  s.speed_mps = robot_speed_mps_;
+  s.pilot_round_trip_s = last_command_.predict_s;
   s.obstacles = dynamic_;
-  expire_sensed(clock_.now());
+  expire_sensed(now);
   s.sensed = sensed_;
-  s.events = events_.drain();
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const guidance::MovingCircle& o : cbf_obstacles_) {
+    clearance = std::min(clearance, (robot_pose_.position() - o.center).norm() - o.radius_m);
+  }
+  s.clearance_m = std::isfinite(clearance) ? clearance : 0.0;
+  if (event_cursor) s.events = events_.since(event_cursor);
   return s;
 }
 

@@ -101,12 +101,21 @@ struct DriveResult {
 
 struct Snapshot {
   SessionInfo info;
+  double stamp_s = 0.0;  ///< The session clock when it was taken (s).
   Eigen::Vector2d force_n = Eigen::Vector2d::Zero();
   Eigen::Vector2d u_ref_mps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d u_clf_mps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d u_cbf_mps = Eigen::Vector2d::Zero();
   Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();
+  double speed_mps = 0.0;  ///< As the robot last reported it.
+  /// From the robot's centre to the nearest obstacle's edge (map, dynamic and sensed), m.
+  double clearance_m = 0.0;
+  /// The station's own measure of its round trip, as its last command carried it (predict_s);
+  /// 0 for a station that does not send it.
+  double pilot_round_trip_s = 0.0;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> sensed;  ///< Unexpired only.
-  std::vector<SessionEvent> events;  ///< Since the previous snapshot() that drained them.
+  std::vector<SessionEvent> events;  ///< Those after the caller's cursor (see snapshot()).
 };
 
 /// One robot, one pilot, any observers. Holds the guidance (Algorithm 1) over a shared tree
@@ -127,6 +136,9 @@ class Session {
     double max_prediction_s = 1.0;
     /// The sensed set (set_sensed_obstacles) is dropped this long after its last update.
     double sensed_obstacle_ttl_s = 0.5;
+    /// Recorded to an MCAP file whatever the server's recording.all_sessions says (when the
+    /// server records at all: recording.dir).
+    bool record = false;
   };
 
   /// What a token lets its holder do with this session.
@@ -185,7 +197,12 @@ class Session {
   std::size_t set_sensed_obstacles(
       std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obstacles);
   static constexpr double kMapMatchM = 0.1;
-  Snapshot snapshot();
+  /// The session now, with the events numbered `*event_cursor` on (the cursor moves past
+  /// them: each observer keeps its own); none without a cursor.
+  Snapshot snapshot(std::uint64_t* event_cursor = nullptr);
+  /// A pilot command was rejected at the edge (malformed, out of range): one kRejected event
+  /// for a run of them (the next usable command ends the run).
+  void note_rejected();
   /// The tree and the current path (empty while planning).
   std::shared_ptr<const planning::PlannedTree> tree() const;
   std::vector<geometry::Pose2> current_path() const;
@@ -220,6 +237,7 @@ class Session {
   void expire_sensed(TimePoint now);
   void note_detached();  // Requires mutex_.
   void changed() { version_.fetch_add(1, std::memory_order_acq_rel); }
+  void event(SessionEvent::Kind kind, planning::NodeId path = planning::kNoNode);  // mutex_.
 
   const std::string id_;
   std::atomic<std::uint64_t> version_{1};
@@ -256,6 +274,9 @@ class Session {
   Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();
   guidance::GuidanceOutput last_output_;
   EventLog events_;
+  bool rejecting_ = false;      ///< In a run of rejected commands (one event per run).
+  bool qp_infeasible_ = false;  ///< The last step's QP had no solution.
+  bool pilot_stale_ = false;    ///< The last drive() found the pilot silent.
   bool pilot_attached_ = false;
   bool robot_attached_ = false;
   std::size_t watchers_ = 0;

@@ -96,6 +96,7 @@ Session::Settings SessionManager::session_settings(const SessionRequest& r) cons
   s.pilot_timeout_s = params_.pilot_timeout_s;
   s.robot_timeout_s = params_.robot_timeout_s;
   s.max_prediction_s = params_.max_prediction_s;
+  s.record = r.record;
   return s;
 }
 

@@ -60,6 +60,7 @@ struct SessionRequest {
   geometry::Pose2 goal;
   planning::PlannerParams planner;
   guidance::GuidanceParams guidance;
+  bool record = false;  ///< Record it (see Session::Settings::record).
 };
 
 /// What a call on one session carries: the session it names, and a token (the session's or

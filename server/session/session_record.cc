@@ -129,6 +129,7 @@ std::string to_json(const SessionRecord& r) {
       {"written_unix_s", r.written_unix_s},
       {"written_by", r.written_by},
       {"tree_nodes", r.tree_nodes},
+      {"record", r.record},
   };
   return j.dump();
 }
@@ -161,6 +162,7 @@ SessionRecord session_record_from_json(std::string_view text) {
       malformed(e.what());
     }
     r.failure = j.at("failure").get<std::string>();
+    r.record = j.value("record", false);  // Not in records written before recordings came.
     const std::int64_t path = j.at("path_id").get<std::int64_t>();
     if (path < -1 || path >= static_cast<std::int64_t>(planning::kNoNode)) {
       malformed("path_id out of range");

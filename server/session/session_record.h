@@ -48,6 +48,7 @@ struct SessionRecord {
   double written_unix_s = 0.0;  ///< When the record was taken (Unix time, s).
   std::string written_by;       ///< The replica that wrote it (empty: a single server).
   std::size_t tree_nodes = 0;   ///< For lists: the tree's size when written (0: none yet).
+  bool record = false;          ///< Asked to be recorded (CreateSession's `record`).
 };
 
 /// An uploaded map as the store keeps it.

@@ -59,16 +59,6 @@ TEST(SessionWireTest, PathIdIsAbsentWithoutAPathAndZeroIsARealNode) {
   EXPECT_EQ(out.state(), v1::SESSION_STATE_AT_GOAL);
 }
 
-TEST(SessionWireTest, EventsAreDescribedForPeople) {
-  session::SessionInfo info;
-  info.failure = "no way";
-  using Kind = session::SessionEvent::Kind;
-  EXPECT_EQ(describe({Kind::kNewPath, 17}, info), "new path 17");
-  EXPECT_EQ(describe({Kind::kAtGoal}, info), "at goal");
-  EXPECT_EQ(describe({Kind::kReady}, info), "ready");
-  EXPECT_EQ(describe({Kind::kFailed}, info), "failed: no way");
-}
-
 v1::UpdateObstaclesRequest obstacles(std::size_t n) {
   v1::UpdateObstaclesRequest r;
   for (std::size_t i = 0; i < n; ++i) {

@@ -22,10 +22,12 @@ TEST(PlanSvgTest, DrawsMapRingsTreePathStartAndGoal) {
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   // Obstacles and their rings, plus the start dot.
   EXPECT_EQ(count(svg, "<circle"), 2 * s.map.obstacles.size() + 1);
-  // Two edges and the path.
-  EXPECT_EQ(count(svg, "<polyline"), 3u);
+  // The path; the tree's two edges are one <path>, the goal's cross another.
+  EXPECT_EQ(count(svg, "<polyline"), 1u);
   EXPECT_EQ(count(svg, "stroke-dasharray"), 1u);
-  EXPECT_EQ(count(svg, "<path"), 1u);  // The goal's cross.
+  EXPECT_EQ(count(svg, "<path"), 2u);
+  EXPECT_EQ(count(svg, "id=\"tree\""), 1u);
+  EXPECT_EQ(count(svg, " M"), 2u) << "the second edge starts a subpath, as the cross's stroke";
 }
 
 }  // namespace

@@ -70,12 +70,16 @@ TEST(SessionTest, GuidanceAllocatesNothingWithAThousandDynamicObstacles) {
   EXPECT_EQ(testing::stop_counting_allocations(), 0);
 }
 
-TEST(SessionTest, EventsReachTheSnapshotOnce) {
+TEST(SessionTest, EventsReachEachObserverOnce) {
   Ready r;
-  Snapshot s = r.session->snapshot();
-  ASSERT_EQ(s.events.size(), 1u);
-  EXPECT_EQ(s.events[0].kind, SessionEvent::Kind::kReady);
-  EXPECT_TRUE(r.session->snapshot().events.empty());
+  std::uint64_t cursor = 0, other = 0;
+  Snapshot s = r.session->snapshot(&cursor);
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(s.events[0].kind, SessionEvent::Kind::kPlanning);
+  EXPECT_EQ(s.events[1].kind, SessionEvent::Kind::kReady);
+  EXPECT_TRUE(r.session->snapshot(&cursor).events.empty());
+  EXPECT_EQ(r.session->snapshot(&other).events.size(), 2u) << "another observer's own";
+  EXPECT_TRUE(r.session->snapshot().events.empty()) << "no cursor, no events";
   // Far from the path (more than d_max): a new path, reported with its id.
   r.session->drive({{5.0, 1.5, 0.0}, 0, 0});
   PilotInput in;
@@ -83,10 +87,52 @@ TEST(SessionTest, EventsReachTheSnapshotOnce) {
   in.velocity_mps = {0.2, 0};
   const PilotResult res = r.session->guide(in);
   ASSERT_TRUE(res.out.new_path);
-  s = r.session->snapshot();
+  s = r.session->snapshot(&cursor);
   ASSERT_FALSE(s.events.empty());
   EXPECT_EQ(s.events.back().kind, SessionEvent::Kind::kNewPath);
   EXPECT_EQ(s.events.back().path_id, res.out.path_id);
+  EXPECT_GT(s.events.back().stamp_s, 0.0);
+}
+
+TEST(SessionTest, RejectedCommandsAndAStalePilotAreEachOneEventPerRun) {
+  Ready r;
+  std::uint64_t cursor = 0;
+  r.session->snapshot(&cursor);
+  r.session->note_rejected();
+  r.session->note_rejected();
+  PilotInput in;
+  in.speed_mps = 0.3;
+  r.session->guide(in);  // A usable command ends the run.
+  r.session->note_rejected();
+  const DriveResult driven = r.session->drive({{1.0, 5.0, 0.0}, 0, 0});
+  EXPECT_FALSE(driven.pilot_stale);
+  r.clock.advance(std::chrono::milliseconds(300));  // Past pilot_timeout_s (0.2 s).
+  EXPECT_TRUE(r.session->drive({{1.0, 5.0, 0.0}, 0, 0}).pilot_stale);
+  EXPECT_TRUE(r.session->drive({{1.0, 5.0, 0.0}, 0, 0}).pilot_stale);
+  std::vector<SessionEvent::Kind> kinds;
+  for (const SessionEvent& e : r.session->snapshot(&cursor).events) kinds.push_back(e.kind);
+  EXPECT_EQ(kinds, (std::vector<SessionEvent::Kind>{SessionEvent::Kind::kRejected,
+                                                     SessionEvent::Kind::kRejected,
+                                                     SessionEvent::Kind::kPilotStale}));
+}
+
+TEST(SessionTest, TheSnapshotCarriesTheStepsVectorsAndTheClearance) {
+  Ready r;
+  r.session->drive({{1.0, 5.0, 0.0}, 0.4, 0});
+  PilotInput in;
+  in.speed_mps = 0.4;
+  in.predict_s = 0.05;
+  const PilotResult res = r.session->guide(in);
+  const Snapshot s = r.session->snapshot();
+  EXPECT_EQ(s.u_cbf_mps, res.out.u_cbf_mps);
+  EXPECT_EQ(s.u_clf_mps, res.out.u_clf_mps);
+  EXPECT_DOUBLE_EQ(s.speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(s.pilot_round_trip_s, 0.05);
+  double nearest = 1e9;
+  for (const geometry::Circle& c : r.scenario.map.obstacles) {
+    nearest = std::min(nearest, (c.center - Eigen::Vector2d(1.0, 5.0)).norm() - c.radius_m);
+  }
+  EXPECT_DOUBLE_EQ(s.clearance_m, nearest);
 }
 
 TEST(SessionTest, APlanarCommandTurnsTheRobotWithTheDefaultHeadingGain) {
@@ -137,7 +183,8 @@ TEST(SessionTest, TheShieldFiltersThePilotsCommandBeforeItDrivesTheRobot) {
 TEST(SessionTest, AnObstacleTheLaserSeesOnThePathGetsAPathRoundItAndANewPathEvent) {
   Ready r;
   Session& session = *r.session;
-  session.snapshot();  // Drains "ready".
+  std::uint64_t cursor = 0;
+  session.snapshot(&cursor);  // Past "planning" and "ready".
   const std::vector<geometry::Pose2> before = session.current_path();
   const auto first_path = session.info().path_id;
   // Drive nowhere: the robot is at the start; a box 1.5 m along the path, on it.
@@ -153,7 +200,7 @@ TEST(SessionTest, AnObstacleTheLaserSeesOnThePathGetsAPathRoundItAndANewPathEven
   session.set_sensed_obstacles({{1, {box, 0.3, Eigen::Vector2d::Zero()}}});
   const auto second_path = session.info().path_id;
   EXPECT_NE(second_path, first_path);
-  const Snapshot snap = session.snapshot();
+  const Snapshot snap = session.snapshot(&cursor);
   ASSERT_EQ(snap.events.size(), 1u);
   EXPECT_EQ(snap.events[0].kind, SessionEvent::Kind::kNewPath);
   EXPECT_EQ(snap.events[0].path_id, second_path);
@@ -167,7 +214,7 @@ TEST(SessionTest, AnObstacleTheLaserSeesOnThePathGetsAPathRoundItAndANewPathEven
   // The same scan again: nothing new.
   session.set_sensed_obstacles({{1, {box, 0.3, Eigen::Vector2d::Zero()}}});
   EXPECT_EQ(session.info().path_id, second_path);
-  EXPECT_TRUE(session.snapshot().events.empty());
+  EXPECT_TRUE(session.snapshot(&cursor).events.empty());
 }
 
 TEST(SessionTest, SensedObstaclesAreASetOfTheirOwnThatTheCbfRespectsUntilTheyExpire) {
