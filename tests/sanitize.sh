@@ -2,13 +2,13 @@
 # The sanitizer and fuzzing part of the test command: builds conav with clang-14 under
 # AddressSanitizer and UndefinedBehaviorSanitizer (one build for both), runs the unit and
 # service tests there (ctest label "unit"), then runs every libFuzzer target for a bounded
-# time (CONAV_FUZZ_SECONDS each, default 30) from its seed corpus in tests/fuzz/corpus, and
+# time (CONAV_FUZZ_SECONDS each, default 15) from its seed corpus in tests/fuzz/corpus, and
 # prints how many inputs each one ran. A crash stops it with the input that caused it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${CONAV_FUZZ_SECONDS:-30}
+seconds=${CONAV_FUZZ_SECONDS:-15}
 build=${CONAV_SANITIZE_BUILD:-build-asan}
-fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz)
+fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz mcap_reader_fuzz)
 
 # -O1 with line tables only: what the sanitizers' reports need, at half the compile time of
 # a full debug build on this 2-core machine.

@@ -8,7 +8,8 @@ add_executable(conav-ctl
   list_maps.cc
   list_sessions.cc
   main.cc
+  replay.cc
   watch.cc
 )
-target_link_libraries(conav-ctl PRIVATE conav::client_common conav::config conav::report CLI11::CLI11
+target_link_libraries(conav-ctl PRIVATE conav::client_common conav::config conav::report conav::recording CLI11::CLI11
                       conav::warnings)

@@ -45,6 +45,7 @@ Command add_get_session(CLI::App& app);
 Command add_close_session(CLI::App& app);
 Command add_watch(CLI::App& app);
 Command add_health(CLI::App& app);
+Command add_replay(CLI::App& app);
 
 /// A failed call, as one line for people ("CODE: message").
 struct Failure : std::runtime_error {

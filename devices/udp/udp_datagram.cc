@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <string_view>
+
+#include "server/core/common/crc32.h"
 
 namespace conav::devices::udp {
 namespace {
@@ -10,18 +13,7 @@ constexpr std::uint32_t kMagic = 0x31564E43;  // "CNV1" read little-endian.
 constexpr std::uint8_t kVersion = 1;
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  return conav::crc32(0, std::string_view(reinterpret_cast<const char*>(data), n));
 }
 
 template <class T>

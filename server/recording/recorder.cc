@@ -1,0 +1,304 @@
+#include "server/recording/recorder.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <set>
+#include <stdexcept>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
+
+#include "proto/convert/geometry_wire.h"
+#include "proto/convert/session_wire.h"
+#include "proto/convert/tree_wire.h"
+
+namespace conav::recording {
+namespace {
+
+std::uint64_t unix_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
+/// A google.protobuf.FileDescriptorSet with the message's file and every file it imports,
+/// imports first: what MCAP's "protobuf" schema encoding asks for.
+std::string descriptor_set(const google::protobuf::Descriptor* d) {
+  google::protobuf::FileDescriptorSet set;
+  std::set<std::string> seen;
+  std::function<void(const google::protobuf::FileDescriptor*)> add =
+      [&](const google::protobuf::FileDescriptor* f) {
+        if (!seen.insert(f->name()).second) return;
+        for (int i = 0; i < f->dependency_count(); ++i) add(f->dependency(i));
+        f->CopyTo(set.add_file());
+      };
+  add(d->file());
+  return set.SerializeAsString();
+}
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+struct Recorder::File {
+  std::shared_ptr<session::Session> session;
+  std::string path;
+  std::unique_ptr<McapWriter> writer;
+  std::uint16_t channels[kChannelCount] = {};
+  std::uint64_t event_cursor = 0;
+  planning::NodeId path_id = planning::kNoNode;
+  bool tree_written = false;
+  std::string obstacles, sensed;  ///< The last written, serialized (written again on change).
+};
+
+Recorder::Recorder(Options options, session::SessionManager& manager, Log log)
+    : options_(std::move(options)), manager_(manager), log_(std::move(log)) {
+  struct stat st {};
+  if (::stat(options_.dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+      ::access(options_.dir.c_str(), W_OK) != 0) {
+    throw std::runtime_error("recording.dir " + options_.dir + " is not a writable directory");
+  }
+  if (!(options_.snapshot_hz > 0.0 && options_.snapshot_hz <= 1000.0)) {
+    throw std::runtime_error("recording snapshot rate must be in (0, 1000] Hz");
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+Recorder::~Recorder() {
+  {
+    const std::lock_guard lock(stop_mutex_);
+    stop_ = true;
+  }
+  stop_cv_.notify_all();
+  thread_.join();
+  tick(false);  // What came last.
+  for (auto& [id, f] : files_) close_file(*f, "");
+}
+
+bool Recorder::wants(const session::Session& s) const {
+  return options_.all_sessions || s.settings().record;
+}
+
+void Recorder::queue(const session::Session& s, Channel channel,
+                     const google::protobuf::Message& m) {
+  const std::uint64_t now = unix_ns();
+  std::string data = m.SerializeAsString();
+  const std::lock_guard lock(queue_mutex_);
+  if (queue_.size() >= options_.max_queued) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  queue_.push_back({s.id(), channel, now, std::move(data)});
+}
+
+void Recorder::on_pilot(const session::Session& s, const v1::PilotCommand& command,
+                        const v1::GuidanceReply& reply) {
+  if (!wants(s)) return;
+  queue(s, kPilotCommand, command);
+  queue(s, kGuidance, reply);
+}
+
+void Recorder::on_robot(const session::Session& s, const v1::RobotState& state,
+                        const v1::DriveCommand& drive) {
+  if (!wants(s)) return;
+  queue(s, kRobotState, state);
+  queue(s, kDrive, drive);
+}
+
+Recorder::Stats Recorder::stats() const {
+  const std::lock_guard lock(stats_mutex_);
+  Stats s = stats_;
+  s.dropped = dropped_.load(std::memory_order_relaxed);
+  return s;
+}
+
+std::map<std::string, std::string> Recorder::files() const {
+  const std::lock_guard lock(stats_mutex_);
+  return paths_;
+}
+
+void Recorder::run() {
+  const auto snapshot_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / options_.snapshot_hz));
+  auto next_snapshot = std::chrono::steady_clock::now();
+  for (;;) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool snapshots = now >= next_snapshot;
+    if (snapshots) next_snapshot = std::max(next_snapshot + snapshot_period, now);
+    tick(snapshots);
+    const auto wake = std::min(next_snapshot, std::chrono::steady_clock::now() + options_.period);
+    std::unique_lock lock(stop_mutex_);
+    if (stop_cv_.wait_until(lock, wake, [this] { return stop_; })) return;
+  }
+}
+
+Recorder::File* Recorder::file_for(const std::shared_ptr<session::Session>& s) {
+  if (auto it = files_.find(s->id()); it != files_.end()) return it->second.get();
+  auto f = std::make_unique<File>();
+  f->session = s;
+  f->path = options_.dir + "/" + s->id() + ".mcap";
+  for (int n = 1; exists(f->path); ++n) {
+    f->path = options_.dir + "/" + s->id() + "." + std::to_string(n) + ".mcap";
+  }
+  try {
+    f->writer = std::make_unique<McapWriter>(f->path);
+    const std::pair<Channel, std::pair<const char*, const google::protobuf::Descriptor*>> topics[] =
+        {{kPilotCommand, {kPilotCommandTopic, v1::PilotCommand::descriptor()}},
+         {kGuidance, {kGuidanceTopic, v1::GuidanceReply::descriptor()}},
+         {kRobotState, {kRobotStateTopic, v1::RobotState::descriptor()}},
+         {kDrive, {kDriveTopic, v1::DriveCommand::descriptor()}},
+         {kSnapshot, {kSnapshotTopic, v1::SessionSnapshot::descriptor()}},
+         {kObstacles, {kObstaclesTopic, v1::UpdateObstaclesRequest::descriptor()}},
+         {kTree, {kTreeTopic, v1::TreeResponse::descriptor()}},
+         {kPath, {kPathTopic, v1::TreeResponse::descriptor()}},
+         {kMap, {kMapTopic, v1::Map::descriptor()}}};
+    std::map<std::string, std::uint16_t> schemas;
+    for (const auto& [channel, topic] : topics) {
+      const std::string name = topic.second->full_name();
+      if (!schemas.contains(name)) {
+        schemas[name] = f->writer->add_schema(name, "protobuf", descriptor_set(topic.second));
+      }
+      f->channels[channel] = f->writer->add_channel(schemas[name], topic.first, "protobuf");
+    }
+    const geometry::Scenario& sc = s->scenario();
+    f->writer->add_metadata(
+        "conav.session", {{"session_id", s->id()},
+                          {"map_id", s->map_id()},
+                          {"start", std::to_string(sc.start.x) + " " + std::to_string(sc.start.y) +
+                                        " " + std::to_string(sc.start.theta)},
+                          {"goal", std::to_string(sc.goal.x) + " " + std::to_string(sc.goal.y) +
+                                       " " + std::to_string(sc.goal.theta)},
+                          {"d_safe_m2", std::to_string(s->settings().guidance.cbf.d_safe_m2)},
+                          {"replica", manager_.replica_name()}});
+    write(*f, kMap, unix_ns(), convert::to_proto(sc.map, s->map_id()).SerializeAsString());
+  } catch (const std::exception& e) {
+    log_("recording of session " + s->id() + " stopped: " + e.what(), true);
+    const std::lock_guard lock(stats_mutex_);
+    ++stats_.failed;
+    f->writer.reset();
+  }
+  {
+    const std::lock_guard lock(stats_mutex_);
+    paths_[s->id()] = f->path;
+    if (f->writer) ++stats_.open_files;
+  }
+  if (f->writer) log_("recording session " + s->id() + " to " + f->path, false);
+  return files_.emplace(s->id(), std::move(f)).first->second.get();
+}
+
+void Recorder::write(File& f, Channel channel, std::uint64_t log_ns, const std::string& data) {
+  if (!f.writer) return;  // Stopped.
+  try {
+    const std::uint64_t before = f.writer->bytes_written();
+    f.writer->write(f.channels[channel], log_ns, log_ns, data);
+    const std::uint64_t after = f.writer->bytes_written();
+    {
+      const std::lock_guard lock(stats_mutex_);
+      ++stats_.messages;
+      stats_.bytes += after - before;
+    }
+    if (options_.max_file_bytes > 0 && after > options_.max_file_bytes) {
+      close_file(f, "it reached recording.max_file_mb");
+    }
+  } catch (const std::exception& e) {
+    f.writer.reset();  // Its destructor tries to end the file; the disk may not allow it.
+    log_("recording of session " + f.session->id() + " stopped: " + e.what() +
+             "; the session goes on unrecorded",
+         true);
+    const std::lock_guard lock(stats_mutex_);
+    ++stats_.failed;
+    --stats_.open_files;
+  }
+}
+
+void Recorder::close_file(File& f, const std::string& why) {
+  if (!f.writer) return;
+  const std::uint64_t before = f.writer->bytes_written();
+  try {
+    f.writer->close();
+    if (!why.empty()) {
+      log_("recording of session " + f.session->id() + " stopped: " + why, true);
+    }
+  } catch (const std::exception& e) {
+    log_("recording of session " + f.session->id() + " could not be finished: " + e.what(), true);
+  }
+  const std::lock_guard lock(stats_mutex_);
+  stats_.bytes += f.writer->bytes_written() - before;
+  --stats_.open_files;
+  if (!why.empty()) ++stats_.failed;
+  f.writer.reset();
+}
+
+void Recorder::tick(bool snapshots) {
+  std::vector<Queued> batch;
+  {
+    const std::lock_guard lock(queue_mutex_);
+    batch.swap(queue_);
+  }
+  std::map<std::string, std::shared_ptr<session::Session>> live;
+  for (std::shared_ptr<session::Session>& s : manager_.all()) {
+    if (!s->closed() && wants(*s)) live.emplace(s->id(), std::move(s));
+  }
+  for (Queued& q : batch) {
+    auto it = live.find(q.session_id);
+    File* f = nullptr;
+    if (it != live.end()) {
+      f = file_for(it->second);
+    } else if (auto open = files_.find(q.session_id); open != files_.end()) {
+      f = open->second.get();  // It closed since: what it sent last is still its own.
+    }
+    if (f) write(*f, q.channel, q.log_ns, q.data);
+  }
+  if (snapshots) {
+    for (const auto& [id, s] : live) {
+      File& f = *file_for(s);
+      if (!f.writer) continue;
+      const std::uint64_t now = unix_ns();
+      const session::Snapshot snap = s->snapshot(&f.event_cursor);
+      const bool new_path = snap.info.path_id != f.path_id;
+      const std::vector<geometry::Pose2> path =
+          new_path ? s->current_path() : std::vector<geometry::Pose2>{};
+      v1::SessionSnapshot out;
+      convert::fill(snap, path, &out);
+      write(f, kSnapshot, now, out.SerializeAsString());
+      if (new_path) {
+        f.path_id = snap.info.path_id;
+        v1::TreeResponse p;
+        *p.mutable_path() = out.path();
+        if (snap.info.path_id != planning::kNoNode) p.set_start_node(snap.info.path_id);
+        write(f, kPath, now, p.SerializeAsString());
+      }
+      v1::UpdateObstaclesRequest given, sensed;
+      *given.mutable_obstacles() = out.obstacles();
+      *sensed.mutable_obstacles() = out.sensed_obstacles();
+      sensed.set_sensed(true);
+      for (auto [msg, last] : {std::pair{&given, &f.obstacles}, std::pair{&sensed, &f.sensed}}) {
+        std::string bytes = msg->SerializeAsString();
+        if (bytes != *last) {
+          write(f, kObstacles, now, bytes);
+          *last = std::move(bytes);
+        }
+      }
+      if (!f.tree_written) {
+        if (const auto tree = s->tree()) {
+          v1::TreeResponse t;
+          convert::fill(*tree, s->current_path(), &t);
+          write(f, kTree, now, t.SerializeAsString());
+          f.tree_written = true;
+        }
+      }
+    }
+  }
+  // Sessions that ended (closed, expired, handed over): their files are finished.
+  for (auto& [id, f] : files_) {
+    if (f->writer && !live.contains(id)) close_file(*f, "");
+  }
+}
+
+}  // namespace conav::recording

@@ -1,0 +1,124 @@
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "conav/v1/conav.pb.h"
+#include "server/recording/mcap_writer.h"
+#include "server/session/session_manager.h"
+
+namespace conav::recording {
+
+/// The topics a recording has, each a protobuf channel carrying its schema (README,
+/// "Recordings").
+inline constexpr const char* kPilotCommandTopic = "/pilot/command";
+inline constexpr const char* kGuidanceTopic = "/pilot/guidance";
+inline constexpr const char* kRobotStateTopic = "/robot/state";
+inline constexpr const char* kDriveTopic = "/robot/drive";
+inline constexpr const char* kSnapshotTopic = "/session/snapshot";
+inline constexpr const char* kObstaclesTopic = "/session/obstacles";
+inline constexpr const char* kTreeTopic = "/session/tree";
+inline constexpr const char* kPathTopic = "/session/path";
+inline constexpr const char* kMapTopic = "/session/map";
+
+/// Records sessions to MCAP files, one per session (DIR/SESSION_ID.mcap; .1.mcap, .2.mcap, ...
+/// when a restarted server records it again). Stream threads only hand their messages over
+/// (on_pilot, on_robot: serialize and queue, never wait); one recorder thread writes them,
+/// takes the session's snapshots (and from them the obstacles and the path when they change)
+/// at `snapshot_hz`, the tree once it is there, and closes a session's file when the session
+/// ends. A file that cannot be written (a full disk) stops that session's recording with one
+/// log line; the session goes on.
+class Recorder {
+ public:
+  struct Options {
+    std::string dir;            ///< Must exist and be writable.
+    bool all_sessions = false;  ///< Else only sessions created with `record`.
+    double snapshot_hz = 20.0;
+    std::size_t max_queued = 100'000;      ///< Messages waiting; past it new ones are dropped.
+    std::uint64_t max_file_bytes = 0;      ///< A recording stops past this size; 0: no limit.
+    std::chrono::milliseconds period{50};  ///< How often the thread writes.
+  };
+  struct Stats {
+    std::uint64_t messages = 0;  ///< Written.
+    std::uint64_t dropped = 0;   ///< Queue full.
+    std::uint64_t bytes = 0;     ///< Written to files so far.
+    std::size_t open_files = 0;
+    std::uint64_t failed = 0;  ///< Recordings stopped by a write error or the size limit.
+  };
+  using Log = std::function<void(const std::string& line, bool error)>;
+
+  /// @throws std::runtime_error when `options.dir` is not a writable directory.
+  Recorder(Options options, session::SessionManager& manager, Log log);
+  /// Writes what is queued and closes every file.
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Whether `session` is recorded.
+  bool wants(const session::Session& session) const;
+  void on_pilot(const session::Session& s, const v1::PilotCommand& command,
+                const v1::GuidanceReply& reply);
+  void on_robot(const session::Session& s, const v1::RobotState& state,
+                const v1::DriveCommand& drive);
+  Stats stats() const;
+  /// The files written so far, by session id (the newest for each).
+  std::map<std::string, std::string> files() const;
+
+ private:
+  enum Channel : std::uint16_t {
+    kPilotCommand,
+    kGuidance,
+    kRobotState,
+    kDrive,
+    kSnapshot,
+    kObstacles,
+    kTree,
+    kPath,
+    kMap,
+    kChannelCount
+  };
+  struct Queued {
+    std::string session_id;
+    Channel channel;
+    std::uint64_t log_ns;
+    std::string data;
+  };
+  struct File;  // One session's recording.
+
+  void queue(const session::Session& s, Channel channel, const google::protobuf::Message& m);
+  void run();
+  /// One pass: the queue written, snapshots taken, ended sessions' files closed.
+  void tick(bool snapshots);
+  File* file_for(const std::shared_ptr<session::Session>& s);
+  void write(File& f, Channel channel, std::uint64_t log_ns, const std::string& data);
+  void close_file(File& f, const std::string& why);
+
+  const Options options_;
+  session::SessionManager& manager_;
+  const Log log_;
+
+  mutable std::mutex queue_mutex_;
+  std::vector<Queued> queue_;
+  std::atomic<std::uint64_t> dropped_{0};
+
+  // The recorder thread's own (stats_mutex_ guards what stats()/files() read).
+  std::map<std::string, std::unique_ptr<File>> files_;
+  mutable std::mutex stats_mutex_;
+  Stats stats_;
+  std::map<std::string, std::string> paths_;
+
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace conav::recording
