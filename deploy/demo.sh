@@ -8,7 +8,9 @@
 #     conav-station over UDP, driving one more session to the goal (figure: out/system.svg).
 #     The server keeps its sessions in a SQLite store (out/sessions.db) and is SIGKILLed in
 #     the middle of that drive and started again: the robot and the station reconnect to the
-#     same session and drive on;
+#     same session and drive on. The server serves its operator page on a free loopback port
+#     (printed) and records that session (out/recordings/*.mcap); conav-ctl replay summarises
+#     and draws each recording;
 #  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
 # --station-delay-ms D runs the station's link to the server through conav-relay with D ms
@@ -44,8 +46,12 @@ tls:
 auth:
   api_keys_file: out/pki/api-keys
 store: sqlite://out/sessions.db
+http_listen: 127.0.0.1:0
+recording:
+  dir: out/recordings
 YAML
 rm -f out/sessions.db out/sessions.db-wal out/sessions.db-shm  # A fresh store for the demo.
+rm -rf out/recordings && mkdir -p out/recordings
 tls=(--tls-ca out/pki/ca.pem)
 coproc SERVER { exec "$bin/conav-server" --config out/pki/server.yaml --listen 127.0.0.1:0; }
 server_pid=$SERVER_PID
@@ -53,6 +59,8 @@ trap 'kill -INT "$server_pid" 2>/dev/null || true' EXIT
 read -r line <&"${SERVER[0]}"
 echo "$line"
 address=${line##* }
+read -r page_line <&"${SERVER[0]}"
+echo "$page_line (open it with: ${page_line##* }#session=ID&token=WATCH_TOKEN)"
 mock_status=0
 "$bin/conav-mock" --server "$address" "${tls[@]}" --sessions 4 --svg out/mock.svg || mock_status=$?
 
@@ -61,7 +69,7 @@ echo "== The whole system as separate processes on loopback: conav-sim-robot and
 echo "   conav-robot over Cyclone DDS (ROS 2 /odom, /cmd_vel); conav-sim-haptic and"
 echo "   conav-station over UDP; all through conav-server's gRPC API =="
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds.xml"
-session_json=$("$bin/conav-ctl" --server "$address" "${tls[@]}" --json create-session --turn-toward-safe-velocity)
+session_json=$("$bin/conav-ctl" --server "$address" "${tls[@]}" --json create-session --turn-toward-safe-velocity --record)
 session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
 token=$(sed -E 's/.*"token":"([^"]+)".*/\1/' <<<"$session_json")
 watch_token=$(sed -E 's/.*"watch_token":"([^"]+)".*/\1/' <<<"$session_json")
@@ -134,6 +142,14 @@ wait "$server_pid" || true
 trap - EXIT
 
 echo
+echo "== The recordings of that session (MCAP): the first server's, cut by the SIGKILL, and the"
+echo "   restarted server's, closed at its exit =="
+for f in out/recordings/"$session_id"*.mcap; do
+  echo "-- $f"
+  "$bin/conav-ctl" replay "$f" --svg "${f%.mcap}.svg" --plots-svg "${f%.mcap}-plots.svg" | head -9
+done
+
+echo
 echo "== The seed's study, RRT* + CLF only (eq. 11): the baseline =="
 "$bin/conav-sim" study --mode clf --trials "$trials" --seed 1 --trials-out out/study-clf.jsonl
 
@@ -148,7 +164,8 @@ echo "== One trial, drawn like the seed's Fig. 5 =="
 "$bin/conav-sim" trial --seed 1 --mode clf-cbf --svg out/trial.svg || true
 
 echo
-echo "Figures: out/mock.svg, out/system.svg, out/trial.svg; per-trial results: out/study-*.jsonl"
+echo "Figures: out/mock.svg, out/system.svg, out/trial.svg, out/recordings/*.svg; per-trial"
+echo "results: out/study-*.jsonl; recordings: out/recordings/*.mcap"
 if [ "$mock_status" != "0" ]; then
   echo "FAILED: a mock session missed the goal or collided" >&2
   exit 1

@@ -13,7 +13,11 @@ packages=(
   libssl-dev openssl
   clang-14 libfuzzer-14-dev
   libsqlite3-dev libpqxx-dev postgresql-15 nginx-light
+  chromium
 )
+# Node.js and npm for the browser and MCAP-reader tests (tests/browser): Debian's, unless a
+# Node.js is installed already (NodeSource's bundles its own npm and conflicts with Debian's).
+command -v npm > /dev/null || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -22,12 +26,20 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-[ "$(id -u)" -ne 0 ] && SUDO="sudo"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The tests' npm packages, pinned by tests/browser/package-lock.json (puppeteer-core drives
+# Debian's /usr/bin/chromium: it must download no browser of its own).
+browser_tests="$(dirname "$0")/../tests/browser"
+if ! cmp -s "$browser_tests/package-lock.json" "$browser_tests/node_modules/.conav-lock"; then
+  echo "install-deps: npm packages for tests/browser"
+  (cd "$browser_tests" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error &&
+    cp package-lock.json node_modules/.conav-lock)
+fi

@@ -1,6 +1,6 @@
 # conav-server's configuration: `conav-server --config deploy/server.yaml`.
 # This file is exactly the built-in default (a test holds it so). Flags override:
-# --listen, --metrics-listen, --store.
+# --listen, --metrics-listen, --http-listen, --store.
 listen: 127.0.0.1:50051          # gRPC; port 0 picks a free port (printed at start).
 metrics_listen: 127.0.0.1:9464   # Prometheus text at /metrics; empty for none.
 log_level: info                  # trace, debug, info, warn, error.
@@ -11,6 +11,16 @@ insecure: false
 # a single server) or postgresql://USER@HOST:PORT/DB (several servers sharing sessions).
 # Empty: sessions live in this process only. deploy/site/server.yaml names a SQLite file.
 store: ""
+# The operator page (a browser's live view of sessions, README "Operator page"): host:port,
+# port 0 picks a free port (printed on the second line at start). Empty: no page. It has no TLS
+# of its own: off loopback only with insecure: true (put a TLS proxy in front instead).
+http_listen: ""
+
+recording:                       # MCAP files of sessions (README "Recordings").
+  dir: ""                        # Where they go (an existing, writable folder); empty: none.
+  all_sessions: false            # Record every session; false: those created with `record`.
+  snapshot_hz: 20                # Session snapshots per second in the file (0 < hz <= 1000).
+  max_file_mb: 0                 # A recording stops past this size (a log line); 0: no limit.
 
 tls:                             # PEM files; all empty: plaintext (loopback only, see above).
   cert: ""                       # The server's certificate chain.

@@ -16,6 +16,8 @@ struct Options {
   bool forward_turn = false;
   std::string cbf_model;  ///< Empty: the server's.
   bool shield = false;
+  bool record = false;
+  double d_max_m = 0.0;
 };
 
 /// Uploads the map file; returns its id, and the file's start and goal where it has them.
@@ -51,6 +53,8 @@ int run(Ctl& ctl, const Options& o) {
   *req.mutable_goal() = convert::to_proto(goal);
   if (o.seed != 0) req.mutable_planner()->set_seed(o.seed);
   if (o.nodes != 0) req.mutable_planner()->set_max_nodes(o.nodes);
+  req.set_record(o.record);
+  if (o.d_max_m > 0.0) req.mutable_guidance()->set_d_max_m(o.d_max_m);
   if (o.forward_turn) req.mutable_guidance()->set_turn_toward_safe_velocity(true);
   if (o.cbf_model == "point") req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_POINT);
   if (o.cbf_model == "lookahead") req.mutable_guidance()->set_cbf_model(v1::CBF_MODEL_LOOKAHEAD);
@@ -86,6 +90,11 @@ Command add_create_session(CLI::App& app) {
                 "point (the seed's) or lookahead (a unicycle's look-ahead point); default: the "
                 "server's")
       ->check(CLI::IsMember({"point", "lookahead"}));
+  c->add_option("--d-max", o->d_max_m,
+                "Algorithm 3's d_max (m): how far off its path the robot may go before "
+                "another path is offered (default: the server's)");
+  c->add_flag("--record", o->record,
+              "Record it to an MCAP file (when the server records: its recording.dir)");
   c->add_flag("--shield", o->shield,
               "The safety shield: the pilot's commands pass the CBF before they drive the robot");
   return {c, [o](Ctl& ctl) { return run(ctl, *o); }};

@@ -18,6 +18,7 @@
 #include "clients/common/session_stream_loop.h"
 #include "clients/station/station_device.h"
 #include "proto/convert/wire_limits.h"
+#include "server/core/stylus/stylus_hand.h"
 
 namespace {
 
@@ -35,6 +36,9 @@ struct Options {
   bool exit_at_goal = false;
   bool predict = true;
   conav::clients::StylusMapping mapping;
+  /// The simulated pilot disagrees (steers sideways, ignoring the force) from this long after
+  /// start, for disagree_for_s; 0: never.
+  double disagree_at_s = 0.0, disagree_for_s = 2.0, disagree_lateral_m = 0.04;
 };
 
 /// What the station measured, for its summary at exit.
@@ -100,12 +104,23 @@ void render_loop(const Options& o, conav::devices::HapticDevice& device,
 }
 
 /// The simulated device's servo loop, at --device-hz: each step is one stylus sample.
-void sim_device_loop(conav::devices::SimHapticDevice& sim, int device_hz) {
-  const auto period = std::chrono::microseconds(1'000'000 / device_hz);
-  auto next = Clock::now();
+void sim_device_loop(conav::devices::SimHapticDevice& sim, const Options& o) {
+  const auto period = std::chrono::microseconds(1'000'000 / o.device_hz);
+  const auto start = Clock::now();
+  auto next = start;
+  int phase = 0;  // 0 before the disagreement, 1 during, 2 after.
   while (!g_stop) {
     next += period;
     std::this_thread::sleep_until(next);
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    if (o.disagree_at_s > 0.0 && phase == 0 && t >= o.disagree_at_s) {
+      // At the hand's usual pace, to one side: a pilot who wants to go round the other way.
+      sim.steer(Eigen::Vector3d(conav::stylus::StylusHand{}.engage_m, o.disagree_lateral_m, 0.0));
+      phase = 1;
+    } else if (phase == 1 && t >= o.disagree_at_s + o.disagree_for_s) {
+      sim.yield_to_force();
+      phase = 2;
+    }
     sim.step(std::chrono::duration<double>(period).count(), Clock::now());
   }
 }
@@ -244,6 +259,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
   app.add_flag("--exit-at-goal", o.exit_at_goal, "Exit 0 once the session reports the goal");
+  app.add_option("--sim-disagree-at-s", o.disagree_at_s,
+                 "With --device sim: the simulated pilot steers sideways, ignoring the force, "
+                 "this long after start (0: never)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--sim-disagree-for-s", o.disagree_for_s, "For this long")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--sim-disagree-lateral-m", o.disagree_lateral_m,
+                 "How far sideways the stylus goes then (+: left)")
+      ->check(CLI::Range(-0.08, 0.08))
+      ->capture_default_str();
   app.add_flag("!--no-predict", o.predict,
                "Ask for set-points at the robot's pose now, not one round trip ahead");
   if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-station")) {
@@ -264,7 +290,7 @@ int main(int argc, char** argv) {
   conav::clients::PilotLink link(o.max_in_flight);
   Stats stats;
   std::thread sim_thread;
-  if (d.sim != nullptr) sim_thread = std::thread([&] { sim_device_loop(*d.sim, o.device_hz); });
+  if (d.sim != nullptr) sim_thread = std::thread([&] { sim_device_loop(*d.sim, o); });
   std::thread render([&] { render_loop(o, device, link, stats); });
   // The device link's refusals, every 10 s while there are any.
   std::thread reporter([&] {

@@ -9,6 +9,12 @@ log_level: info
 # store thread. Several servers share sessions only through PostgreSQL
 # (store: postgresql://conav@DB:5432/conav; see README, "How a site grows").
 store: sqlite:///var/lib/conav/sessions.db
+# The operator page on the host only: reach it through an SSH tunnel or a TLS proxy.
+http_listen: 127.0.0.1:8080
+recording:
+  dir: /var/lib/conav/recordings   # Made by the unit (StateDirectory); sessions created
+                                   # with `record` only.
+  max_file_mb: 2000
 
 tls:
   cert: /etc/conav/tls/server.crt

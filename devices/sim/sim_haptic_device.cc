@@ -21,6 +21,8 @@ void SimHapticDevice::step(double dt_s, std::chrono::steady_clock::time_point no
   const std::lock_guard lock(mutex_);
   if (released_) {
     sample_.position_m.setZero();
+  } else if (steer_to_) {
+    params_.steer_to(sample_.position_m, *steer_to_, 0.1, dt_s);
   } else {
     params_.step(sample_.position_m, force_, dt_s);
   }
@@ -36,6 +38,16 @@ std::optional<StylusSample> SimHapticDevice::wait_for_sample(
 Eigen::Vector3d SimHapticDevice::rendered_force() const {
   const std::lock_guard lock(mutex_);
   return force_;
+}
+
+void SimHapticDevice::steer(const Eigen::Vector3d& target_m) {
+  const std::lock_guard lock(mutex_);
+  steer_to_ = target_m;
+}
+
+void SimHapticDevice::yield_to_force() {
+  const std::lock_guard lock(mutex_);
+  steer_to_.reset();
 }
 
 void SimHapticDevice::release() {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <mutex>
+#include <optional>
 
 #include "devices/api/haptic_device.h"
 #include "devices/api/sample_signal.h"
@@ -25,6 +26,10 @@ class SimHapticDevice final : public HapticDevice {
   Eigen::Vector3d rendered_force() const;
   /// The pilot lets go: the stylus returns to its centre and stays there.
   void release();
+  /// The pilot wants another way: from now the hand moves the stylus toward `target_m`
+  /// (time constant 0.1 s) whatever the force, until yield_to_force().
+  void steer(const Eigen::Vector3d& target_m);
+  void yield_to_force();
 
  private:
   const Params params_;
@@ -32,6 +37,7 @@ class SimHapticDevice final : public HapticDevice {
   StylusSample sample_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
   bool released_ = false;
+  std::optional<Eigen::Vector3d> steer_to_;
   SampleSignal signal_;  ///< Each step's sample, for wait_for_sample.
 };
 

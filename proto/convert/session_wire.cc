@@ -72,7 +72,8 @@ void fill(const session::Snapshot& s, const std::vector<geometry::Pose2>& path,
   out->set_stamp_s(s.stamp_s);
   fill(s.obstacles, out->mutable_obstacles());
   fill(s.sensed, out->mutable_sensed_obstacles());
-  for (const session::SessionEvent& e : s.events) out->add_events(session::describe(e, s.info.failure));
+  for (const session::SessionEvent& e : s.events)
+    out->add_events(session::describe(e, s.info.failure));
   for (const geometry::Pose2& p : path) *out->add_path() = to_proto(p);
 }
 

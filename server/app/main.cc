@@ -14,17 +14,21 @@
 #include "server/app/replica_header.h"
 #include "server/app/server_config.h"
 #include "server/core/planning/plan_tree.h"
+#include "server/http/operator_http.h"
+#include "server/recording/recorder.h"
 #include "server/service/conav_service.h"
 #include "server/session/clock.h"
 #include "server/store/open_store.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{"conav-server: planning and haptic guidance for human-robot co-navigation"};
-  std::string config_file, listen, metrics_listen, store_url;
+  std::string config_file, listen, metrics_listen, store_url, http_listen;
   cli.add_option("--config", config_file, "Server config (YAML); see deploy/server.yaml")
       ->check(CLI::ExistingFile);
   cli.add_option("--listen", listen, "gRPC address host:port (port 0: any free port)");
   cli.add_option("--metrics-listen", metrics_listen, "Prometheus address host:port; 'off': none");
+  cli.add_option("--http-listen", http_listen,
+                 "Operator page address host:port (port 0: any free port); 'off': none");
   cli.add_option("--store", store_url,
                  "Session store: sqlite:///PATH or postgresql://USER@HOST:PORT/DB; 'memory': none");
   try {
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
     if (!metrics_listen.empty())
       config.metrics_listen = metrics_listen == "off" ? "" : metrics_listen;
     if (!store_url.empty()) config.store = store_url == "memory" ? "" : store_url;
+    if (!http_listen.empty()) config.http_listen = http_listen == "off" ? "" : http_listen;
     if (config.params.replica_name.empty()) config.params.replica_name = conav::app::host_name();
     spdlog::set_level(spdlog::level::from_str(config.log_level));
     if (const std::string why = conav::app::insecure_reason(config); !why.empty()) {
@@ -108,9 +113,37 @@ int main(int argc, char** argv) {
   } else {
     store_notes.push_back("no store: sessions live in this process only");
   }
-  conav::service::CoNavService service(manager,
-                                       metrics ? metrics->hooks() : conav::service::ServiceHooks{},
-                                       {config.auth.trusted_proxies});
+  conav::service::ServiceHooks hooks = metrics ? metrics->hooks() : conav::service::ServiceHooks{};
+  // Declared before the service: the service's streams use it until they end.
+  std::unique_ptr<conav::recording::Recorder> recorder;
+  if (!config.recording.dir.empty()) {
+    try {
+      conav::recording::Recorder::Options o;
+      o.dir = config.recording.dir;
+      o.all_sessions = config.recording.all_sessions;
+      o.snapshot_hz = config.recording.snapshot_hz;
+      o.max_file_bytes = static_cast<std::uint64_t>(config.recording.max_file_mb * 1e6);
+      recorder = std::make_unique<conav::recording::Recorder>(
+          o, manager, [](const std::string& line, bool error) {
+            if (error) {
+              spdlog::error("recording: {}", line);
+            } else {
+              spdlog::info("recording: {}", line);
+            }
+          });
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-server: error: %s\n", e.what());
+      return 2;
+    }
+    conav::recording::Recorder* r = recorder.get();
+    hooks.on_pilot_exchange = [r](const auto& s, const auto& c, const auto& g) {
+      r->on_pilot(s, c, g);
+    };
+    hooks.on_robot_exchange = [r](const auto& s, const auto& st, const auto& d) {
+      r->on_robot(s, st, d);
+    };
+  }
+  conav::service::CoNavService service(manager, hooks, {config.auth.trusted_proxies});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -131,12 +164,30 @@ int main(int argc, char** argv) {
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
   // One line for people and scripts: the address actually bound.
   std::printf("conav-server: listening on %s:%d\n", host.c_str(), port);
+  std::unique_ptr<conav::http::OperatorHttp> page;
+  if (!config.http_listen.empty()) {
+    try {
+      page = std::make_unique<conav::http::OperatorHttp>(
+          conav::http::OperatorHttp::Options{config.http_listen}, manager);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-server: error: operator page: %s\n", e.what());
+      return 2;
+    }
+    const std::string page_host = config.http_listen.substr(0, config.http_listen.rfind(':'));
+    // The second line, only with a page: where to point a browser.
+    std::printf("conav-server: operator page on http://%s:%d/\n", page_host.c_str(), page->port());
+  }
   std::fflush(stdout);
   spdlog::info("replica {} serving gRPC on {}:{} ({}{}); metrics on {}", config.params.replica_name,
                host, port, config.tls.enabled() ? "TLS" : "plaintext",
                config.tls.client_ca.empty() ? "" : ", client certificates required",
                config.metrics_listen.empty() ? "(off)" : config.metrics_listen);
   for (const std::string& note : store_notes) spdlog::info("{}", note);
+  if (recorder) {
+    spdlog::info("recording {} to {}",
+                 config.recording.all_sessions ? "every session" : "sessions created with record",
+                 config.recording.dir);
+  }
   if (config.auth.api_keys_file.empty()) {
     spdlog::warn("no auth.api_keys_file: server-wide calls need no API key");
   }
@@ -157,6 +208,7 @@ int main(int argc, char** argv) {
   }
   spdlog::info("signal {}: stopping robots, ending streams", sig);
   if (auto* health = server->GetHealthCheckService()) health->SetServingStatus(false);
+  page.reset();  // No page reads sessions while they close.
   service.begin_shutdown();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   spdlog::info("stopped");

@@ -21,16 +21,17 @@ ServerConfig default_server_config() {
 ServerConfig parse_server_config(const std::string& text, const std::string& source) {
   const YAML::Node root = config::detail::load_mapping(text, source, "a server config");
   ServerConfig c = default_server_config();
-  const std::set<std::string> known{
-      "listen", "metrics_listen", "log_level", "insecure", "store",
-      "tls",    "auth",           "server",    "planner",  "guidance"};
+  const std::set<std::string> known{"listen",   "metrics_listen", "http_listen", "log_level",
+                                    "insecure", "store",          "tls",         "auth",
+                                    "server",   "planner",        "guidance",    "recording"};
   for (const auto& kv : root) {
     const std::string key = config::detail::key_of(kv.first, source, "the server config");
     if (!known.contains(key)) fail(source, "unknown key '" + key + "'");
   }
   for (auto [key, field] :
        {std::pair{"listen", &c.listen}, std::pair{"metrics_listen", &c.metrics_listen},
-        std::pair{"log_level", &c.log_level}, std::pair{"store", &c.store}}) {
+        std::pair{"log_level", &c.log_level}, std::pair{"store", &c.store},
+        std::pair{"http_listen", &c.http_listen}}) {
     if (const YAML::Node v = root[key]) {
       if (!v.IsScalar()) fail(source, std::string(key) + " must be a string");
       *field = v.Scalar();
@@ -81,6 +82,12 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
   if (!c.tls.client_ca.empty() && c.tls.cert.empty()) {
     fail(source, "tls.client_ca needs tls.cert and tls.key (mutual TLS is TLS first)");
   }
+  config::detail::read_section(
+      root["recording"], "recording", [&](auto&& f) { visit_recording(c.recording, f); }, source);
+  if (!(c.recording.snapshot_hz > 0.0 && c.recording.snapshot_hz <= 1000.0)) {
+    fail(source, "recording.snapshot_hz must be in (0, 1000]");
+  }
+  if (!(c.recording.max_file_mb >= 0.0)) fail(source, "recording.max_file_mb must be >= 0");
   session::ServerParams& p = c.params;
   config::detail::read_section(
       root["server"], "server", [&](auto&& f) { visit_server_params(p, f); }, source);
@@ -107,7 +114,15 @@ bool is_loopback_address(const std::string& host_port) {
 }
 
 std::string insecure_reason(const ServerConfig& c) {
-  if (c.insecure || is_loopback_address(c.listen)) return "";
+  if (c.insecure) return "";
+  // The page has no TLS of its own (put a TLS proxy in front): plaintext off loopback only
+  // when said so.
+  if (!c.http_listen.empty() && !is_loopback_address(c.http_listen)) {
+    return "refusing to serve the operator page in plaintext on " + c.http_listen +
+           ", which is not a loopback address: serve it on loopback behind a TLS proxy, or "
+           "insecure: true";
+  }
+  if (is_loopback_address(c.listen)) return "";
   if (!c.tls.enabled()) {
     return "refusing to serve plaintext on " + c.listen +
            ", which is not a loopback address: set tls.cert and tls.key, or insecure: true";

@@ -26,8 +26,26 @@ struct AuthConfig {
   std::vector<std::string> trusted_proxies;
 };
 
+/// Recordings (server/recording/recorder.h): off while `dir` is empty.
+struct RecordingConfig {
+  std::string dir;
+  bool all_sessions = false;  ///< Else only sessions created with `record`.
+  double snapshot_hz = 20.0;
+  double max_file_mb = 0.0;  ///< A recording stops past this size; 0: no limit.
+};
+
+template <class R, class F>
+void visit_recording(R& r, F&& f) {
+  f("dir", r.dir);
+  f("all_sessions", r.all_sessions);
+  f("snapshot_hz", r.snapshot_hz);
+  f("max_file_mb", r.max_file_mb);
+}
+
 /// conav-server's settings (deploy/server.yaml documents each):
-///   listen, metrics_listen (empty: no metrics), log_level (trace|debug|info|warn|error),
+///   listen, metrics_listen (empty: no metrics), http_listen (empty: no operator page),
+///   log_level (trace|debug|info|warn|error), recording: {dir, all_sessions, snapshot_hz,
+///   max_file_mb},
 ///   store (empty: sessions in memory only),
 ///   insecure (plaintext or open calls on a non-loopback address), tls: {cert, key,
 ///   client_ca}, auth: {api_keys_file, trusted_proxies},
@@ -36,6 +54,8 @@ struct AuthConfig {
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen = "127.0.0.1:9464";
+  std::string http_listen;  ///< The operator page; off unless set.
+  RecordingConfig recording;
   std::string log_level = "info";
   bool insecure = false;
   /// Where sessions outlive the process: sqlite://PATH or postgresql://USER@HOST:PORT/DB

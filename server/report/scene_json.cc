@@ -55,9 +55,8 @@ json arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& v, double scale, 
 json path_layer(const std::vector<geometry::Pose2>& path) {
   json items = json::array();
   if (!path.empty()) {
-    items.push_back(polyline(path, "path",
-                             {{"stroke", "black"}, {"stroke-width", 2.5},
-                              {"stroke-dasharray", "8,5"}}));
+    items.push_back(polyline(
+        path, "path", {{"stroke", "black"}, {"stroke-width", 2.5}, {"stroke-dasharray", "8,5"}}));
   }
   return layer("path", std::move(items));
 }
@@ -73,16 +72,15 @@ json trail_layer(const std::vector<geometry::Pose2>& track) {
 json scene_drawing(const Scene& s) {
   const geometry::Bounds& b = s.map.bounds;
   json map = json::array();
-  json bounds = item("rect", "bounds", "", {{"fill", "none"}, {"stroke", "black"},
-                                            {"stroke-width", 1.5}});
+  json bounds =
+      item("rect", "bounds", "", {{"fill", "none"}, {"stroke", "black"}, {"stroke-width", 1.5}});
   bounds["b"] = json::array({b.x_min, b.y_min, b.x_max, b.y_max});
   map.push_back(std::move(bounds));
   for (const geometry::Circle& c : s.map.obstacles) {
     map.push_back(circle(c.center, c.radius_m, "", "obstacle", {{"fill", "#9a9a9a"}}));
     if (s.ring_m > 0.0 || s.d_safe_m2 > 0.0) {
-      const double ring = s.d_safe_m2 > 0.0
-                              ? std::sqrt(c.radius_m * c.radius_m + s.d_safe_m2)
-                              : c.radius_m + s.ring_m;
+      const double ring = s.d_safe_m2 > 0.0 ? std::sqrt(c.radius_m * c.radius_m + s.d_safe_m2)
+                                            : c.radius_m + s.ring_m;
       map.push_back(circle(c.center, ring, "", "obstacle-ring",
                            {{"fill", "none"}, {"stroke", "#d62728"}, {"stroke-width", 1}}));
     }
@@ -133,12 +131,13 @@ json live_layer(const LiveView& v) {
     items.push_back(std::move(d));
   }
   const Eigen::Vector2d p = v.robot.position();
-  json robot = circle(p, kRobotDrawRadiusM, "robot", "robot",
-                      {{"fill", "#2ca02c"}, {"fill-opacity", 0.5}, {"stroke", "#185c18"},
-                       {"stroke-width", 1.5}});
+  json robot = circle(
+      p, kRobotDrawRadiusM, "robot", "robot",
+      {{"fill", "#2ca02c"}, {"fill-opacity", 0.5}, {"stroke", "#185c18"}, {"stroke-width", 1.5}});
   robot["data"] = {{"x", v.robot.x}, {"y", v.robot.y}, {"theta", v.robot.theta}};
   items.push_back(std::move(robot));
-  json heading = item("line", "robot-heading", "robot", {{"stroke", "#185c18"}, {"stroke-width", 2}});
+  json heading =
+      item("line", "robot-heading", "robot", {{"stroke", "#185c18"}, {"stroke-width", 2}});
   heading["a"] = xy(p);
   heading["b"] = xy(p + kRobotDrawRadiusM * v.robot.heading());
   items.push_back(std::move(heading));
@@ -205,8 +204,8 @@ std::string attributes(const json& i) {
 
 std::string render_svg(const json& d) {
   const json& b = d.at("bounds");
-  const geometry::Bounds bounds{b.at(0).get<double>(), b.at(1).get<double>(),
-                                b.at(2).get<double>(), b.at(3).get<double>()};
+  const geometry::Bounds bounds{b.at(0).get<double>(), b.at(1).get<double>(), b.at(2).get<double>(),
+                                b.at(3).get<double>()};
   SvgCanvas svg(bounds, d.at("px_per_m").get<double>(), d.at("margin_px").get<double>());
   for (const json& l : d.at("layers")) {
     for (const json& i : l.at("items")) {

@@ -43,7 +43,8 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       convert::fill(session_->drive(convert::from_proto(state_in_)), &command_);
     }
     command_.set_seq(state_in_.seq());
-    if (svc_.hooks().on_robot_exchange) svc_.hooks().on_robot_exchange(*session_, state_in_, command_);
+    if (svc_.hooks().on_robot_exchange)
+      svc_.hooks().on_robot_exchange(*session_, state_in_, command_);
     if (state_.begin_write()) StartWrite(&command_);
   }
 

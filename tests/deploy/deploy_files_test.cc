@@ -69,7 +69,8 @@ TEST(SystemdUnitsTest, EachRunsAConavProgramAsConavHardenedAndRestarted) {
     EXPECT_EQ(unit.at("Install").at("WantedBy"), "multi-user.target");
   }
   const auto server = parse_unit(read(kDeploy / "systemd" / "conav-server.service"));
-  EXPECT_EQ(server.at("Service").at("StateDirectory"), "conav") << "/var/lib/conav: the store";
+  EXPECT_EQ(server.at("Service").at("StateDirectory"), "conav conav/recordings")
+      << "/var/lib/conav: the store; its recordings folder, which the site's config names";
   EXPECT_THAT(server.at("Service").at("ExecStart"), HasSubstr("/etc/conav/server.yaml"));
 }
 

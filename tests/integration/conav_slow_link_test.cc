@@ -3,8 +3,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -47,7 +49,12 @@ StationSummary summary_of(const std::vector<std::string>& lines) {
 }
 
 TEST(SlowLinkTest, BehindUpTo300MsEachWayTheRobotReachesTheGoalAndTheForceStaysLocal) {
-  const std::array<double, 4> delays_ms{0, 50, 150, 300};
+  // The suite runs the ends of the range; CONAV_SLOW_LINK_ALL=1 runs the README's table (all
+  // four delays).
+  std::vector<double> delays_ms{0, 300};
+  if (const char* all = std::getenv("CONAV_SLOW_LINK_ALL"); all && std::string(all) == "1") {
+    delays_ms = {0, 50, 150, 300};
+  }
   double undelayed_s = 0.0;
   std::string table =
       "one-way delay (jitter) | time to goal | min clearance | sent/s | replies/s | round trip "

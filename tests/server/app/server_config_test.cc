@@ -14,7 +14,8 @@ std::string fields(const ServerConfig& c) {
   std::ostringstream s;
   s << c.listen << '|' << c.metrics_listen << '|' << c.log_level << '|' << c.insecure << '|'
     << c.store << '|' << c.tls.cert << '|' << c.tls.key << '|' << c.tls.client_ca << '|'
-    << c.auth.api_keys_file << '|' << c.auth.trusted_proxies.size();
+    << c.auth.api_keys_file << '|' << c.auth.trusted_proxies.size() << '|' << c.http_listen;
+  visit_recording(c.recording, [&](const char* k, auto v) { s << '|' << k << v; });
   visit_server_params(c.params, [&](const char* k, auto v) { s << '|' << k << v; });
   config::visit_planner_params(c.params.planner,
                                [&](const char* k, auto v) { s << '|' << k << v; });
@@ -47,6 +48,32 @@ TEST(ServerConfigTest, TheStoreIsMemoryUnlessNamedAndTheSiteFileNamesSqlite) {
   const ServerConfig site =
       load_server_config(std::string(CONAV_SOURCE_DIR) + "/deploy/site/server.yaml");
   EXPECT_EQ(site.store, "sqlite:///var/lib/conav/sessions.db");
+}
+
+TEST(ServerConfigTest, ThePageAndRecordingsAreOffUnlessNamed) {
+  const ServerConfig d = default_server_config();
+  EXPECT_EQ(d.http_listen, "");
+  EXPECT_EQ(d.recording.dir, "");
+  const ServerConfig c = parse_server_config(
+      "http_listen: 127.0.0.1:8080\nrecording:\n  dir: /tmp/r\n  all_sessions: true\n"
+      "  max_file_mb: 5\n",
+      "s.yaml");
+  EXPECT_EQ(c.http_listen, "127.0.0.1:8080");
+  EXPECT_EQ(c.recording.dir, "/tmp/r");
+  EXPECT_TRUE(c.recording.all_sessions);
+  EXPECT_DOUBLE_EQ(c.recording.max_file_mb, 5.0);
+  EXPECT_THAT(error_of("recording:\n  path: /tmp\n"), HasSubstr("unknown key 'path' in recording"));
+  EXPECT_THAT(error_of("recording:\n  snapshot_hz: 0\n"), HasSubstr("snapshot_hz"));
+  EXPECT_THAT(error_of("recording:\n  max_file_mb: -1\n"), HasSubstr("max_file_mb"));
+  // The page has no TLS: off loopback only when said so.
+  ServerConfig open_page = parse_server_config("http_listen: 0.0.0.0:8080\n", "s.yaml");
+  EXPECT_THAT(insecure_reason(open_page), HasSubstr("operator page in plaintext"));
+  open_page.insecure = true;
+  EXPECT_EQ(insecure_reason(open_page), "");
+  const ServerConfig site =
+      load_server_config(std::string(CONAV_SOURCE_DIR) + "/deploy/site/server.yaml");
+  EXPECT_EQ(insecure_reason(site), "") << "the site's page is on loopback";
+  EXPECT_EQ(site.recording.dir, "/var/lib/conav/recordings");
 }
 
 TEST(ServerConfigTest, OverridesWhatItNames) {

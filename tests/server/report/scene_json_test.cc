@@ -26,8 +26,13 @@ const json* find_item(const json& drawing, const std::string& id) {
 
 Scene a_scene() {
   const geometry::Scenario s = geometry::builtin_scenario("default");
-  Scene scene{s.map, 0.7, {{{1, 1, 0}, {2, 1, 0}}, {{2, 1, 0}, {3, 2, 0}}},
-              {{1, 1, 0}, {5, 5, 0}}, {}, s.start.position(), s.goal.position()};
+  Scene scene{s.map,
+              0.7,
+              {{{1, 1, 0}, {2, 1, 0}}, {{2, 1, 0}, {3, 2, 0}}},
+              {{1, 1, 0}, {5, 5, 0}},
+              {},
+              s.start.position(),
+              s.goal.position()};
   return scene;
 }
 

@@ -112,8 +112,8 @@ TEST(SessionTest, RejectedCommandsAndAStalePilotAreEachOneEventPerRun) {
   std::vector<SessionEvent::Kind> kinds;
   for (const SessionEvent& e : r.session->snapshot(&cursor).events) kinds.push_back(e.kind);
   EXPECT_EQ(kinds, (std::vector<SessionEvent::Kind>{SessionEvent::Kind::kRejected,
-                                                     SessionEvent::Kind::kRejected,
-                                                     SessionEvent::Kind::kPilotStale}));
+                                                    SessionEvent::Kind::kRejected,
+                                                    SessionEvent::Kind::kPilotStale}));
 }
 
 TEST(SessionTest, TheSnapshotCarriesTheStepsVectorsAndTheClearance) {

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "server/session/session_manager.h"
+
+namespace conav::http {
+
+/// The operator page's server (conav-server's `http_listen`): the page's files at "/",
+/// the session list at GET /api/sessions (API key in "Authorization: Bearer KEY"), and one
+/// session live over the WebSocket /api/live (credentials in its first message, never in a
+/// URL). Sessions are read through the SessionManager, with the same checks as Watch.
+/// One thread of its own; a bad or slow client costs only its own connection.
+class OperatorHttp {
+ public:
+  struct Options {
+    std::string listen = "127.0.0.1:8080";  ///< host:port; port 0: any free port.
+    double frame_hz = 25.0;                 ///< Live updates per second (the page asks >= 20).
+    std::size_t max_connections = 64;       ///< Past it: 503.
+  };
+
+  /// Listens at once. @throws std::runtime_error when it cannot.
+  OperatorHttp(Options options, session::SessionManager& manager);
+  /// Closes every connection and joins the thread.
+  ~OperatorHttp();
+  OperatorHttp(const OperatorHttp&) = delete;
+  OperatorHttp& operator=(const OperatorHttp&) = delete;
+
+  /// The port bound.
+  int port() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace conav::http
