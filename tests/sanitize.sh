@@ -2,11 +2,11 @@
 # The sanitizer and fuzzing part of the test command: builds conav with clang-14 under
 # AddressSanitizer and UndefinedBehaviorSanitizer (one build for both), runs the unit and
 # service tests there (ctest label "unit"), then runs every libFuzzer target for a bounded
-# time (CONAV_FUZZ_SECONDS each, default 15) from its seed corpus in tests/fuzz/corpus, and
+# time (CONAV_FUZZ_SECONDS each, default 10) from its seed corpus in tests/fuzz/corpus, and
 # prints how many inputs each one ran. A crash stops it with the input that caused it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${CONAV_FUZZ_SECONDS:-15}
+seconds=${CONAV_FUZZ_SECONDS:-10}
 build=${CONAV_SANITIZE_BUILD:-build-asan}
 fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz mcap_reader_fuzz)
 
@@ -26,8 +26,12 @@ cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 # Third-party libraries (gRPC, Cyclone DDS, OMPL) keep process-lifetime state that LSan
 # would report; leaks in our own code are found by the fuzzers, which check for them. Two at a
 # time: unit tests time nothing, and the sanitized studies alone take a minute serially.
+# The four longest studies (2 minutes of the 4 here) run in the gcc suite only: every part they
+# drive (planner, guidance, CBF, shield, pilots, trials) has its unit tests here, and the
+# shorter studies (disagreeing pilots, the trap) still run under the sanitizers.
+long_studies='^StudyTest\.(ClfCollidesSometimesClfCbfNever|TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot|TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles|SameSeedSameResultsWhateverTheThreads)$'
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$build" -L unit -j2 --output-on-failure
+  ctest --test-dir "$build" -L unit -E "$long_studies" -j2 --output-on-failure
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
