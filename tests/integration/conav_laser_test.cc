@@ -66,7 +66,10 @@ struct LaserRun {
 };
 
 /// One drive in a world with `hidden` (at rest or shuttling), the laser on or off.
-LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser) {
+/// `stop_below_m`: a run without the laser ends once its clearance falls below this (what it
+/// shows is shown; the rest of the drive is not needed).
+LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser,
+               double stop_below_m = -1e9) {
   LaserRun run;
   const std::string map = write_file("room.yaml", std::string(kRoom) + kStart);
   char hidden_yaml[256];
@@ -98,7 +101,7 @@ LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser) {
 
   std::optional<double> world_start;
   const double started = monotonic_s();
-  while (!run.at_goal && monotonic_s() - started < 45.0) {
+  while (!run.at_goal && run.min_clearance_m >= stop_below_m && monotonic_s() - started < 45.0) {
     const std::string line = watch.read_line(2000);
     if (line.empty()) break;
     const double now = monotonic_s();
@@ -170,7 +173,7 @@ TEST_F(LaserTest, TheRobotGoesRoundAnObstacleOnlyTheLaserSees) {
   sensing::ShuttlingCircle hidden;  // On the suggested path, at rest.
   hidden.start = {Eigen::Vector2d(4.86, 3.19), 0.3};
 
-  const LaserRun off = drive(hidden, false);
+  const LaserRun off = drive(hidden, false, 0.0);
   EXPECT_LT(off.min_clearance_m, 0.0) << "without the laser the drive runs into it";
   EXPECT_TRUE(off.centre_errors_m.empty()) << "and nothing was sensed";
 
@@ -198,7 +201,7 @@ TEST_F(LaserTest, TheRobotWaitsForAMovingObstacleCrossingItsPath) {
   crossing.velocity_mps = Eigen::Vector2d(0.0, 0.3);
   crossing.span_m = 3.0;
 
-  const LaserRun off = drive(crossing, false);
+  const LaserRun off = drive(crossing, false, kRingM - 0.3 - kRobotRadiusM);
   EXPECT_LT(off.min_clearance_m, kRingM - 0.3 - kRobotRadiusM)
       << "without the laser the robot comes inside its safety ring";
 
