@@ -233,6 +233,13 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
                         self->timer_.cancel();
                         return;
                       }
+                      if (self->closing_ && self->last_) {
+                        // The error or end message, held back by a frame being written.
+                        const json last = std::move(*self->last_);
+                        self->last_.reset();
+                        self->send(last);
+                        return;
+                      }
                       if (self->closing_) {
                         self->ws_.async_close(websocket::close_code::normal,
                                               [self](beast::error_code) { self->closed_ = true; });
@@ -245,7 +252,11 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   void finish(const json& last) {
     closing_ = true;
     timer_.cancel();
-    if (!writing_) send(last);
+    if (writing_) {
+      last_ = last;
+    } else {
+      send(last);
+    }
   }
 
   websocket::stream<beast::tcp_stream> ws_;
@@ -257,6 +268,7 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   std::shared_ptr<session::Session> session_;  ///< Set once it counts as a watcher.
   std::string out_;
   bool writing_ = false, closing_ = false, closed_ = false;
+  std::optional<json> last_;  ///< The message to end with, once the frame in flight is out.
   std::chrono::steady_clock::time_point next_frame_;
 };
 

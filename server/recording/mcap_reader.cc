@@ -178,7 +178,6 @@ McapFile parse_mcap(std::string_view bytes, const std::string& path) {
     if (summary_start > 0 && summary_start < summary_end) {
       bool summary_ended = false;
       McapFile summary;
-      summary.channels = f.channels;
       read_records(bytes.substr(summary_start, summary_end - summary_start), path, summary, false,
                    &summary_ended);
       f.summary_message_count = summary.summary_message_count;

@@ -47,7 +47,7 @@ bool exists(const std::string& path) {
 }  // namespace
 
 struct Recorder::File {
-  std::shared_ptr<session::Session> session;
+  std::string session_id;  ///< Not the session itself: a finished file must not keep it alive.
   std::string path;
   std::unique_ptr<McapWriter> writer;
   std::uint16_t channels[kChannelCount] = {};
@@ -141,7 +141,7 @@ void Recorder::run() {
 Recorder::File* Recorder::file_for(const std::shared_ptr<session::Session>& s) {
   if (auto it = files_.find(s->id()); it != files_.end()) return it->second.get();
   auto f = std::make_unique<File>();
-  f->session = s;
+  f->session_id = s->id();
   f->path = options_.dir + "/" + s->id() + ".mcap";
   for (int n = 1; exists(f->path); ++n) {
     f->path = options_.dir + "/" + s->id() + "." + std::to_string(n) + ".mcap";
@@ -208,7 +208,7 @@ void Recorder::write(File& f, Channel channel, std::uint64_t log_ns, const std::
     }
   } catch (const std::exception& e) {
     f.writer.reset();  // Its destructor tries to end the file; the disk may not allow it.
-    log_("recording of session " + f.session->id() + " stopped: " + e.what() +
+    log_("recording of session " + f.session_id + " stopped: " + e.what() +
              "; the session goes on unrecorded",
          true);
     const std::lock_guard lock(stats_mutex_);
@@ -223,10 +223,10 @@ void Recorder::close_file(File& f, const std::string& why) {
   try {
     f.writer->close();
     if (!why.empty()) {
-      log_("recording of session " + f.session->id() + " stopped: " + why, true);
+      log_("recording of session " + f.session_id + " stopped: " + why, true);
     }
   } catch (const std::exception& e) {
-    log_("recording of session " + f.session->id() + " could not be finished: " + e.what(), true);
+    log_("recording of session " + f.session_id + " could not be finished: " + e.what(), true);
   }
   const std::lock_guard lock(stats_mutex_);
   stats_.bytes += f.writer->bytes_written() - before;
@@ -295,9 +295,16 @@ void Recorder::tick(bool snapshots) {
       }
     }
   }
-  // Sessions that ended (closed, expired, handed over): their files are finished.
-  for (auto& [id, f] : files_) {
-    if (f->writer && !live.contains(id)) close_file(*f, "");
+  // Sessions that ended (closed, expired, handed over): their files are finished and
+  // forgotten (what comes for them later is dropped). A live session whose recording stopped
+  // keeps its entry, so that it is not opened again.
+  for (auto it = files_.begin(); it != files_.end();) {
+    if (live.contains(it->first)) {
+      ++it;
+      continue;
+    }
+    close_file(*it->second, "");
+    it = files_.erase(it);
   }
 }
 

@@ -68,8 +68,7 @@ struct LaserRun {
 /// One drive in a world with `hidden` (at rest or shuttling), the laser on or off.
 /// `stop_below_m`: a run without the laser ends once its clearance falls below this (what it
 /// shows is shown; the rest of the drive is not needed).
-LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser,
-               double stop_below_m = -1e9) {
+LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser, double stop_below_m = -1e9) {
   LaserRun run;
   const std::string map = write_file("room.yaml", std::string(kRoom) + kStart);
   char hidden_yaml[256];

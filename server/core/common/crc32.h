@@ -19,7 +19,8 @@ inline std::uint32_t crc32(std::uint32_t crc, std::string_view bytes) {
     return t;
   }();
   crc = ~crc;
-  for (const char ch : bytes) crc = table[(crc ^ static_cast<std::uint8_t>(ch)) & 0xff] ^ (crc >> 8);
+  for (const char ch : bytes)
+    crc = table[(crc ^ static_cast<std::uint8_t>(ch)) & 0xff] ^ (crc >> 8);
   return ~crc;
 }
 
