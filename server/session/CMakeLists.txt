@@ -2,9 +2,11 @@
 # the session store's interface (its back ends are server/store's).
 add_library(conav_session
   api_keys.cc
+  auth_throttle.cc
   credentials.cc
   event_log.cc
   force_limit.cc
+  lease_keeper.cc
   map_store.cc
   planner_pool.cc
   session.cc

@@ -157,6 +157,7 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
     state_ = held_ && restored_state_ == SessionState::kAtGoal ? SessionState::kAtGoal
                                                                : SessionState::kReady;
     held_ = false;
+    ready_at_ = clock_.now();
     event(SessionEvent::Kind::kReady);
   } else {
     failure_ = failure;
@@ -176,6 +177,8 @@ SessionInfo Session::info() const {
   i.robot_pose = robot_pose_;
   if (outcome_ && outcome_->tree) i.tree_nodes = outcome_->tree->tree().size();
   if (outcome_) i.plan_time_s = outcome_->plan_time_s;
+  if (ready_at_)
+    i.ready_stamp_s = std::chrono::duration<double>(ready_at_->time_since_epoch()).count();
   if (guidance_ && guidance_->tracker()) i.path_id = guidance_->tracker()->path().first_node();
   i.shared_tree = shared_tree_;
   i.failure = failure_;

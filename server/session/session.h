@@ -34,6 +34,8 @@ struct SessionInfo {
   std::size_t tree_nodes = 0;
   planning::NodeId path_id = planning::kNoNode;
   double plan_time_s = 0.0;
+  /// The session clock's time (s) when the guidance went live in this process; 0 before.
+  double ready_stamp_s = 0.0;
   bool shared_tree = false;
   std::string failure;
   bool pilot_connected = false;
@@ -262,6 +264,7 @@ class Session {
   SessionState restored_state_ = SessionState::kPlanning;
   planning::NodeId restored_path_ = planning::kNoNode;
   bool held_ = false;
+  std::optional<TimePoint> ready_at_;  ///< When the guidance went live in this process.
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;
   std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.

@@ -64,14 +64,7 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
-  if (lease_thread_.joinable()) {
-    {
-      const std::lock_guard lock(lease_mutex_);
-      lease_stop_ = true;
-    }
-    lease_wake_.notify_all();
-    lease_thread_.join();
-  }
+  leases_.reset();  // Its turns hand sessions over: before the sessions go.
   writer_.reset();  // Its last flush reads the sessions: before anything else goes.
   // A plan still running would finish into cache_, which is destroyed before pool_: stop it
   // (and drop queued ones) while everything is alive.
@@ -265,8 +258,12 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
   if (!expired.empty()) store.apply(expired);
   out.expired = expired.removed_sessions.size();
   writer_ = std::make_unique<StoreWriter>(
-      store, [this] { return writable(); }, std::move(report), period, params_.replica_name);
-  if (store.shared()) lease_thread_ = std::thread([this] { keep_leases(); });
+      store, clock_, [this] { return writable(); }, std::move(report), period, params_.replica_name);
+  if (store.shared()) {
+    leases_ = std::make_unique<LeaseKeeper>(store, params_.replica_name, params_.lease_s, clock_,
+                                            [this](const std::string& id) { hand_over(id); });
+    leases_->start();
+  }
   maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
                       [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
   return out;
@@ -311,44 +308,25 @@ std::shared_ptr<Session> SessionManager::find(const std::string& id) const {
 }
 
 std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s) {
-  if (!store_ || !store_->shared()) return s;
-  const std::lock_guard lease_lock(lease_mutex_);
-  Lease& lease = leases_[s->id()];
-  if (lease.streams > 0) {  // Held and renewed by the lease thread.
-    ++lease.streams;
-    return s;
-  }
-  const auto sent = std::chrono::steady_clock::now();
+  if (!leases_) return s;
+  // One claim at a time: a second stream must not get the copy the first is replacing.
+  const std::lock_guard claim_lock(claim_mutex_);
+  if (leases_->claim(s->id()) == LeaseKeeper::Claim::kAlreadyHeld) return s;
   std::optional<SessionRecord> newest;
   try {
-    if (!store_->acquire_lease(s->id(), params_.replica_name, params_.lease_s)) {
-      leases_.erase(s->id());
-      std::string holder;
-      try {
-        holder = store_->lease_holder(s->id());
-      } catch (const StoreError&) {
-      }
-      throw ServiceError(ErrorCode::kUnavailable,
-                         "session '" + s->id() + "' is served by replica '" + holder +
-                             "'; its lease lasts up to " + std::to_string(params_.lease_s) +
-                             " s unless renewed: try again");
-    }
     newest = store_->load_session(s->id());
   } catch (const StoreError& e) {
-    leases_.erase(s->id());
+    leases_->abandon(s->id());
     throw ServiceError(ErrorCode::kUnavailable,
                        "the session store did not answer for the lease: " + std::string(e.what()));
   }
   if (!newest) {  // Closed by another replica meanwhile.
-    leases_.erase(s->id());
-    store_->release_lease(s->id(), params_.replica_name);
+    leases_->abandon(s->id());
     s->close();
     const std::lock_guard lock(mutex_);
     sessions_.erase(s->id());
     throw ServiceError(ErrorCode::kNotFound, "session '" + s->id() + "' was closed");
   }
-  lease.streams = 1;
-  lease.renewed = sent;
   // This copy is the newest unless another replica wrote the session since it was made.
   if (newest->written_by == params_.replica_name ||
       newest->written_unix_s <= s->restored_from_unix_s()) {
@@ -364,7 +342,7 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
   try {
     restore(*newest, 0.0);
   } catch (const std::invalid_argument& e) {
-    leases_.erase(s->id());
+    leases_->abandon(s->id());
     throw ServiceError(ErrorCode::kFailedPrecondition,
                        "session '" + s->id() + "' in the store cannot be used: " + e.what());
   }
@@ -373,91 +351,28 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
 }
 
 void SessionManager::release(const Session& s) {
-  if (!store_ || !store_->shared()) return;
-  const std::lock_guard lock(lease_mutex_);
-  const auto it = leases_.find(s.id());
-  if (it == leases_.end() || it->second.streams == 0) return;
-  // Kept one lease period past the last stream: a robot that reconnects at once (a blip)
-  // finds it still here, and the writer still writes what the stream last changed.
-  if (--it->second.streams == 0) releasing_.push_back(s.id());
-  lease_wake_.notify_all();
+  // Kept a turn past the last stream: a robot that reconnects at once (a blip) finds it still
+  // here, and the writer still writes what the stream last changed.
+  if (leases_) leases_->release(s.id());
+}
+
+void SessionManager::hand_over(const std::string& id) {
+  std::shared_ptr<Session> s;
+  {
+    const std::lock_guard lock(mutex_);
+    if (const auto it = sessions_.find(id); it != sessions_.end()) {
+      s = it->second;
+      sessions_.erase(it);
+    }
+  }
+  if (s) s->hand_over();  // Its streams end; another replica may have it.
 }
 
 std::vector<std::shared_ptr<Session>> SessionManager::writable() const {
   std::vector<std::shared_ptr<Session>> out = all();
-  if (!store_ || !store_->shared()) return out;
-  const std::lock_guard lock(lease_mutex_);
-  std::erase_if(out, [&](const std::shared_ptr<Session>& s) { return !leases_.contains(s->id()); });
+  if (!leases_) return out;
+  std::erase_if(out, [&](const std::shared_ptr<Session>& s) { return !leases_->holds(s->id()); });
   return out;
-}
-
-void SessionManager::keep_leases() {
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(params_.lease_s / 3.0));
-  const auto ttl = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(params_.lease_s));
-  std::unique_lock lock(lease_mutex_);
-  while (!lease_stop_) {
-    lease_wake_.wait_for(lock, period, [&] { return lease_stop_; });
-    if (lease_stop_) break;
-    const auto now = std::chrono::steady_clock::now();
-    std::vector<std::string> lost, serving;
-    for (auto& [id, lease] : leases_) {
-      if (lease.streams > 0) {
-        serving.push_back(id);
-        continue;
-      }
-      const bool releasing =
-          std::find(releasing_.begin(), releasing_.end(), id) != releasing_.end();
-      if (releasing && now - lease.renewed < period) continue;  // Kept a moment (release()).
-      try {
-        store_->release_lease(id, params_.replica_name);
-      } catch (const StoreError&) {
-        // It expires on its own within lease_s.
-      }
-      lease.renewed = {};  // Marks it for erasing below.
-    }
-    // Every lease this replica serves, in one statement: a tick costs one round trip to the
-    // store however many sessions it serves.
-    try {
-      const std::vector<std::string> renewed =
-          store_->renew_leases(serving, params_.replica_name, params_.lease_s);
-      const std::set<std::string> ok(renewed.begin(), renewed.end());
-      for (const std::string& id : serving) {
-        if (ok.contains(id)) {
-          leases_[id].renewed = now;
-        } else {
-          lost.push_back(id);  // Expired here and taken by another replica, or deleted.
-        }
-      }
-    } catch (const StoreError&) {
-      // The store is away: this replica drives on only while its last renewal runs, since
-      // another may take the session once the store's clock passes it.
-      for (const std::string& id : serving) {
-        if (now - leases_[id].renewed >= ttl) lost.push_back(id);
-      }
-    }
-    std::erase_if(releasing_, [&](const std::string& id) {
-      const auto it = leases_.find(id);
-      return it == leases_.end() || it->second.streams > 0 ||
-             it->second.renewed == decltype(it->second.renewed){};
-    });
-    std::erase_if(leases_, [&](const auto& entry) {
-      return entry.second.streams == 0 && entry.second.renewed == decltype(entry.second.renewed){};
-    });
-    for (const std::string& id : lost) {
-      leases_.erase(id);
-      std::shared_ptr<Session> s;
-      {
-        const std::lock_guard sessions_lock(mutex_);
-        if (const auto it = sessions_.find(id); it != sessions_.end()) {
-          s = it->second;
-          sessions_.erase(it);
-        }
-      }
-      if (s) s->hand_over();  // Its streams end; the other replica has it.
-    }
-  }
 }
 
 std::vector<SessionInfo> SessionManager::list_info(const Caller& caller) const {

@@ -1,18 +1,17 @@
 #pragma once
 
-#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "server/core/guidance/guidance_params.h"
 #include "server/core/planning/planner_params.h"
 #include "server/session/api_keys.h"
 #include "server/session/clock.h"
+#include "server/session/lease_keeper.h"
 #include "server/session/map_store.h"
 #include "server/session/planner_pool.h"
 #include "server/session/session.h"
@@ -199,19 +198,11 @@ class SessionManager {
   PlannerPool pool_;
   TreeCache cache_;  ///< Uses pool_; the destructor stops pool_ before either is destroyed.
   SessionStore* store_ = nullptr;
-  /// This replica's leases (shared store only): drive streams attached, and when the last
-  /// renewal that succeeded was sent.
-  struct Lease {
-    std::size_t streams = 0;
-    std::chrono::steady_clock::time_point renewed{};
-  };
-  mutable std::mutex lease_mutex_;  ///< Taken before mutex_ when both are.
-  std::map<std::string, Lease> leases_;
-  std::vector<std::string> releasing_;  ///< Leases to give up, from the lease thread.
-  std::condition_variable lease_wake_;
-  bool lease_stop_ = false;
-  std::thread lease_thread_;
-  void keep_leases();  ///< The lease thread: renews, releases, hands lost sessions over.
+  /// This replica's leases (shared store only).
+  std::unique_ptr<LeaseKeeper> leases_;
+  std::mutex claim_mutex_;  ///< Taken before mutex_ when both are.
+  /// A session whose lease was lost: forgotten here, its streams ended.
+  void hand_over(const std::string& id);
   /// Sessions the writer writes: all of them, or with a shared store those leased here.
   std::vector<std::shared_ptr<Session>> writable() const;
   std::chrono::steady_clock::time_point last_sweep_{};

@@ -15,9 +15,10 @@ constexpr std::chrono::milliseconds kMaxRetryWait{5000};
 
 }  // namespace
 
-StoreWriter::StoreWriter(SessionStore& store, Source sessions, Reporter report,
-                         std::chrono::milliseconds period, std::string replica)
+StoreWriter::StoreWriter(SessionStore& store, const Clock& clock, Source sessions,
+                         Reporter report, std::chrono::milliseconds period, std::string replica)
     : store_(store),
+      clock_(clock),
       sessions_(std::move(sessions)),
       report_(std::move(report)),
       period_(period),
@@ -37,20 +38,20 @@ StoreWriter::~StoreWriter() {
 void StoreWriter::removed(const std::string& session_id) {
   const std::lock_guard lock(mutex_);
   removed_.push_back(session_id);
-  if (!unwritten_since_) unwritten_since_ = std::chrono::steady_clock::now();
+  if (!unwritten_since_) unwritten_since_ = clock_.now();
 }
 
 void StoreWriter::map_stored(MapRecord map) {
   const std::lock_guard lock(mutex_);
   std::string id = map.id;
   maps_[id] = std::move(map);
-  if (!unwritten_since_) unwritten_since_ = std::chrono::steady_clock::now();
+  if (!unwritten_since_) unwritten_since_ = clock_.now();
 }
 
 void StoreWriter::map_removed(const std::string& map_id) {
   const std::lock_guard lock(mutex_);
   maps_[map_id] = std::nullopt;
-  if (!unwritten_since_) unwritten_since_ = std::chrono::steady_clock::now();
+  if (!unwritten_since_) unwritten_since_ = clock_.now();
 }
 
 bool StoreWriter::flush() {
@@ -63,7 +64,7 @@ StoreWriter::Stats StoreWriter::stats() const {
   Stats s = stats_;
   s.lag_s =
       unwritten_since_
-          ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *unwritten_since_)
+          ? std::chrono::duration<double>(clock_.now() - *unwritten_since_)
                 .count()
           : 0.0;
   return s;
@@ -121,7 +122,7 @@ bool StoreWriter::write_pending() {
   }
   if (found_change) {
     const std::lock_guard lock(mutex_);
-    if (!unwritten_since_) unwritten_since_ = std::chrono::steady_clock::now();
+    if (!unwritten_since_) unwritten_since_ = clock_.now();
   }
 
   StoreBatch batch;
@@ -159,7 +160,7 @@ bool StoreWriter::write_pending() {
       stats_.failing = false;
       // Anything queued meanwhile waits for the next batch, from now.
       unwritten_since_.reset();
-      if (!removed_.empty() || !maps_.empty()) unwritten_since_ = std::chrono::steady_clock::now();
+      if (!removed_.empty() || !maps_.empty()) unwritten_since_ = clock_.now();
     }
   }
   if (!error.empty()) {

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "server/session/clock.h"
 #include "server/session/session.h"
 #include "server/session/session_store.h"
 
@@ -31,8 +32,9 @@ class StoreWriter {
   /// works again: one line each, not one per batch.
   using Reporter = std::function<void(const std::string& line, bool error)>;
 
-  /// `replica` signs every record it writes (SessionRecord::written_by).
-  StoreWriter(SessionStore& store, Source sessions, Reporter report,
+  /// `replica` signs every record it writes (SessionRecord::written_by). `clock` dates the
+  /// changes waiting (Stats::lag_s); the thread's period and its retry waits are real time.
+  StoreWriter(SessionStore& store, const Clock& clock, Source sessions, Reporter report,
               std::chrono::milliseconds period = std::chrono::milliseconds(100),
               std::string replica = "");
   /// Stops the thread after one last flush.
@@ -64,6 +66,7 @@ class StoreWriter {
   bool write_pending();  // Requires write_mutex_.
 
   SessionStore& store_;
+  const Clock& clock_;
   const Source sessions_;
   const Reporter report_;
   const std::chrono::milliseconds period_;
@@ -81,7 +84,7 @@ class StoreWriter {
   std::map<std::string, std::optional<MapRecord>> maps_;  ///< nullopt: removed.
   Stats stats_;
   /// Since when something has been waiting to be written (queued or pending).
-  std::optional<std::chrono::steady_clock::time_point> unwritten_since_;
+  std::optional<TimePoint> unwritten_since_;
   bool stopping_ = false;
   std::thread thread_;
 };

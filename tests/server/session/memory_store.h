@@ -4,6 +4,7 @@
 #include <map>
 #include <mutex>
 
+#include "server/session/clock.h"
 #include "server/session/session_store.h"
 
 namespace conav::session {
@@ -97,6 +98,11 @@ class MemoryStore final : public SessionStore {
     const std::lock_guard lock(mutex_);
     return sessions_.size();
   }
+  /// The store's own clock, which its leases run on (the steady clock unless told).
+  void use_clock(const Clock* clock) {
+    const std::lock_guard lock(mutex_);
+    clock_ = clock;
+  }
   /// Puts raw text where a session record goes (a corrupt row).
   void put_raw(const std::string& id, const std::string& text) {
     const std::lock_guard lock(mutex_);
@@ -110,9 +116,10 @@ class MemoryStore final : public SessionStore {
   bool fail_ = false;
   bool shared_ = false;
   std::map<std::string, std::pair<std::string, double>> leases_;
-  static double now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
+  const Clock* clock_ = nullptr;
+  double now_s() const {
+    const TimePoint now = clock_ ? clock_->now() : std::chrono::steady_clock::now();
+    return std::chrono::duration<double>(now.time_since_epoch()).count();
   }
 };
 

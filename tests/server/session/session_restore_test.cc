@@ -209,10 +209,12 @@ TEST(SessionRestoreTest, UploadedMapsOutliveTheServer) {
 namespace conav::session {
 namespace {
 
-/// Two replicas on one shared store.
+/// Two replicas on one shared store, on the manual clock (the store's leases too): a lease
+/// runs out only when the test moves the clock, however busy the machine is.
 struct Replicas {
   explicit Replicas(double lease_s) {
     store.set_shared(true);
+    store.use_clock(&clock);
     ServerParams p = small();
     p.lease_s = lease_s;
     p.replica_name = "a";
@@ -222,7 +224,7 @@ struct Replicas {
     a->use_store(store, nullptr, 10ms);
     b->use_store(store, nullptr, 10ms);
   }
-  SteadyClock clock;
+  ManualClock clock;
   MemoryStore store;
   std::unique_ptr<SessionManager> a, b;
 };
@@ -251,7 +253,8 @@ TEST(SessionLeaseTest, AnyReplicaLoadsASessionOneAtATimeDrivesIt) {
   ASSERT_TRUE(wait_for([&] { return driving->info().state == SessionState::kReady; }));
   driving->drive({{2.5, 4.5, 0.2}, 0.0, 0.0});
   r.a->release(*driving);
-  r.a->release(*driving);  // Both streams gone: given up at the lease thread's next turn.
+  r.a->release(*driving);  // Both streams gone: given up at a turn a turn's time later.
+  r.clock.advance(200ms);
   std::shared_ptr<Session> now_b;
   ASSERT_TRUE(wait_for([&] {
     try {
@@ -270,13 +273,15 @@ TEST(SessionLeaseTest, AnyReplicaLoadsASessionOneAtATimeDrivesIt) {
   EXPECT_EQ(r.b->list_info(kOpenCaller).size(), 1u);
 }
 
-TEST(SessionLeaseTest, AReplicaThatCannotRenewStopsDrivingBeforeItsLeaseRunsOut) {
+// When (before the lease runs out) is lease_keeper_test.cc's, on the manual clock; here, what
+// the manager does then.
+TEST(SessionLeaseTest, AReplicaThatCannotRenewHandsItsSessionOverAndTheStoreKeepsIt) {
   Replicas r(0.3);
   const SessionManager::Created made = r.a->create(request(small()));
   const std::shared_ptr<Session> s = r.a->claim(made.session);
-  std::this_thread::sleep_for(400ms);
-  EXPECT_FALSE(s->handed_over()) << "renewed while the store answers";
+  EXPECT_FALSE(s->handed_over());
   r.store.set_failing(true);
+  r.clock.advance(300ms);  // The next turn finds its last renewal a lease old.
   ASSERT_TRUE(wait_for([&] { return s->handed_over(); }));
   EXPECT_TRUE(s->closed()) << "its streams end with the session";
   r.store.set_failing(false);

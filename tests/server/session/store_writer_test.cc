@@ -23,12 +23,12 @@ std::shared_ptr<Session> make_session(const std::string& id, const Clock& clock)
 
 /// A writer that only writes when flush() is called (its period is an hour).
 struct Fixture {
-  SteadyClock clock;
+  ManualClock clock;
   MemoryStore store;
   std::vector<std::shared_ptr<Session>> sessions;
   std::vector<std::pair<std::string, bool>> reports;
   std::mutex mutex;
-  StoreWriter writer{store,
+  StoreWriter writer{store, clock,
                      [this] {
                        const std::lock_guard lock(mutex);
                        return sessions;
@@ -105,11 +105,11 @@ TEST(StoreWriterTest, AFailingStoreKeepsTheChangesSaysSoOnceAndCatchesUp) {
   EXPECT_FALSE(f.writer.flush());
   f.writer.map_stored({"map-a", "room", "ops", geometry::builtin_scenario("default").map});
   EXPECT_FALSE(f.writer.flush());
-  std::this_thread::sleep_for(20ms);
+  f.clock.advance(20ms);
   const StoreWriter::Stats failing = f.writer.stats();
   EXPECT_TRUE(failing.failing);
   EXPECT_EQ(failing.failures, 3u);
-  EXPECT_GT(failing.lag_s, 0.015) << "the oldest change waits";
+  EXPECT_DOUBLE_EQ(failing.lag_s, 0.02) << "the oldest change waits, since the first failure";
   ASSERT_EQ(f.reports.size(), 1u) << "one line when it starts failing, not one per batch";
   EXPECT_TRUE(f.reports[0].second);
   EXPECT_THAT(f.reports[0].first, HasSubstr("made to fail"));
@@ -131,7 +131,7 @@ TEST(StoreWriterTest, ItsThreadWritesEveryPeriodAndMapsGoThrough) {
   auto s = make_session("s1", clock);
   {
     StoreWriter writer(
-        store, [&] { return std::vector{s}; }, nullptr, 10ms);
+        store, clock, [&] { return std::vector{s}; }, nullptr, 10ms);
     const auto deadline = std::chrono::steady_clock::now() + 5s;
     while (!store.load_session("s1") && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(5ms);

@@ -1,0 +1,153 @@
+#include "server/session/lease_keeper.h"
+
+#include <set>
+
+#include "server/session/service_error.h"
+
+namespace conav::session {
+namespace {
+
+std::chrono::steady_clock::duration seconds_of(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+LeaseKeeper::LeaseKeeper(SessionStore& store, std::string replica, double lease_s,
+                         const Clock& clock, std::function<void(const std::string&)> on_lost)
+    : store_(store),
+      replica_(std::move(replica)),
+      lease_s_(lease_s),
+      // In whole ticks, so that three turns never outlast the lease (no rounding of doubles).
+      period_(seconds_of(lease_s) / 3),
+      ttl_(seconds_of(lease_s)),
+      clock_(clock),
+      on_lost_(std::move(on_lost)) {}
+
+LeaseKeeper::~LeaseKeeper() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  if (const auto it = leases_.find(id); it != leases_.end() && it->second.streams > 0) {
+    ++it->second.streams;  // Held and renewed by the turns.
+    return Claim::kAlreadyHeld;
+  }
+  const TimePoint sent = clock_.now();
+  try {
+    if (!store_.acquire_lease(id, replica_, lease_s_)) {
+      std::string holder;
+      try {
+        holder = store_.lease_holder(id);
+      } catch (const StoreError&) {
+      }
+      throw ServiceError(ErrorCode::kUnavailable, "session '" + id + "' is served by replica '" +
+                                                      holder + "'; its lease lasts up to " +
+                                                      std::to_string(lease_s_) +
+                                                      " s unless renewed: try again");
+    }
+  } catch (const StoreError& e) {
+    throw ServiceError(ErrorCode::kUnavailable,
+                       "the session store did not answer for the lease: " + std::string(e.what()));
+  }
+  Lease& lease = leases_[id];  // Perhaps one being released: taken again.
+  lease.streams = 1;
+  lease.renewed = sent;
+  return Claim::kTaken;
+}
+
+void LeaseKeeper::abandon(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  leases_.erase(id);
+  try {
+    store_.release_lease(id, replica_);
+  } catch (const StoreError&) {
+    // It runs out on its own within lease_s.
+  }
+}
+
+void LeaseKeeper::release(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  const auto it = leases_.find(id);
+  if (it == leases_.end() || it->second.streams == 0) return;
+  if (--it->second.streams == 0) it->second.released = clock_.now();
+}
+
+bool LeaseKeeper::holds(const std::string& id) const {
+  const std::lock_guard lock(mutex_);
+  return leases_.contains(id);
+}
+
+void LeaseKeeper::turn(TimePoint now) {
+  std::vector<std::string> lost;
+  {
+    const std::lock_guard lock(mutex_);
+    ++turns_;
+    std::vector<std::string> serving;
+    for (auto it = leases_.begin(); it != leases_.end();) {
+      if (it->second.streams > 0) {
+        serving.push_back(it->first);
+        ++it;
+        continue;
+      }
+      if (now - it->second.released < period_) {  // Kept a turn for a quick reconnect.
+        ++it;
+        continue;
+      }
+      try {
+        store_.release_lease(it->first, replica_);
+      } catch (const StoreError&) {
+        // It runs out on its own within lease_s.
+      }
+      it = leases_.erase(it);
+    }
+    // Every lease this replica serves, in one statement: a turn costs one round trip to the
+    // store however many sessions it serves.
+    try {
+      const std::vector<std::string> renewed = store_.renew_leases(serving, replica_, lease_s_);
+      const std::set<std::string> ok(renewed.begin(), renewed.end());
+      for (const std::string& id : serving) {
+        if (ok.contains(id)) {
+          leases_[id].renewed = now;
+        } else {
+          lost.push_back(id);  // Run out here and taken by another replica, or deleted.
+        }
+      }
+    } catch (const StoreError&) {
+      // The store is away: drive on only while the last renewal surely holds, and never
+      // wait for a turn that would come after it ran out.
+      for (const std::string& id : serving) {
+        if (now + period_ >= leases_[id].renewed + ttl_) lost.push_back(id);
+      }
+    }
+    for (const std::string& id : lost) leases_.erase(id);
+  }
+  for (const std::string& id : lost) on_lost_(id);
+}
+
+void LeaseKeeper::start() {
+  thread_ = std::thread([this] {
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      wake_.wait_for(lock, period_, [&] { return stop_; });
+      if (stop_) break;
+      lock.unlock();
+      turn(clock_.now());
+      lock.lock();
+    }
+  });
+}
+
+std::uint64_t LeaseKeeper::turns() const {
+  const std::lock_guard lock(mutex_);
+  return turns_;
+}
+
+}  // namespace conav::session

@@ -1,0 +1,87 @@
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/session/clock.h"
+#include "server/session/session_store.h"
+
+namespace conav::session {
+
+/// This replica's leases on the sessions of a shared store (PostgreSQL), so that one replica
+/// at a time serves a session's drive streams. A lease is taken when a session's first drive
+/// stream attaches here, renewed with every other one in one statement each turn (a third of
+/// lease_s apart), and given up a turn after the last stream went (a robot that reconnects at
+/// once finds it still here).
+///
+/// The safety rule: a replica whose renewals fail gives a session up at the last turn before
+/// its last good renewal could run out: when the next turn would come at or after
+/// renewed + lease_s, with `renewed` the time the renewal was sent (so the store, which
+/// stamps it later, lets it run at least that long). Two replicas never drive one session.
+///
+/// Time is the Clock's. The turns run on a thread of their own (start()), or are called by
+/// tests with a ManualClock (turn()). Thread-safe.
+class LeaseKeeper {
+ public:
+  /// `on_lost(id)` is told of each session given up that way (another replica may take it);
+  /// called from turn() with no lock of the keeper's held. The store must outlive the keeper.
+  LeaseKeeper(SessionStore& store, std::string replica, double lease_s, const Clock& clock,
+              std::function<void(const std::string&)> on_lost);
+  /// Stops the thread.
+  ~LeaseKeeper();
+  LeaseKeeper(const LeaseKeeper&) = delete;
+  LeaseKeeper& operator=(const LeaseKeeper&) = delete;
+
+  enum class Claim {
+    kAlreadyHeld,  ///< Another drive stream of a session leased here: counted.
+    kTaken,        ///< The lease was taken now.
+  };
+  /// A drive stream of `id` attaches.
+  /// @throws ServiceError(kUnavailable) while another replica's lease runs (naming it), or
+  ///   when the store does not answer.
+  Claim claim(const std::string& id);
+  /// Gives up a lease claim() just took, when the caller cannot use the session after all.
+  void abandon(const std::string& id);
+  /// A drive stream of `id` ended: the lease is given up a turn after the last one.
+  void release(const std::string& id);
+  /// Whether a lease on `id` is held here (served or being released).
+  bool holds(const std::string& id) const;
+
+  /// One turn at `now`: renews what is served, gives up what was released a turn ago, and
+  /// gives up (on_lost) what can no longer be renewed in time.
+  void turn(TimePoint now);
+  /// Turns every lease_s / 3 on a thread of its own until the keeper is destroyed.
+  void start();
+  /// Turns taken so far (for tests that wait for one).
+  std::uint64_t turns() const;
+  /// How often the turns come.
+  std::chrono::steady_clock::duration period() const { return period_; }
+
+ private:
+  struct Lease {
+    std::size_t streams = 0;
+    TimePoint renewed{};   ///< When the last renewal that succeeded (or the take) was sent.
+    TimePoint released{};  ///< When the last stream ended.
+  };
+
+  SessionStore& store_;
+  const std::string replica_;
+  const double lease_s_;
+  const std::chrono::steady_clock::duration period_, ttl_;
+  const Clock& clock_;
+  const std::function<void(const std::string&)> on_lost_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Lease> leases_;
+  std::uint64_t turns_ = 0;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace conav::session

@@ -1,0 +1,103 @@
+// The leases on the manual clock: every turn is called here at a time the test chooses, and
+// the store's leases run on the same clock, so "before it runs out" is checked exactly.
+#include "server/session/lease_keeper.h"
+
+#include <gtest/gtest.h>
+
+#include "server/session/service_error.h"
+#include "tests/server/session/memory_store.h"
+
+namespace conav::session {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Fixture {
+  Fixture() {
+    store.set_shared(true);
+    store.use_clock(&clock);
+  }
+  ManualClock clock;
+  MemoryStore store;
+  std::vector<std::string> lost;
+  LeaseKeeper a{store, "a", 0.3, clock, [this](const std::string& id) { lost.push_back(id); }};
+  LeaseKeeper b{store, "b", 0.3, clock, [](const std::string&) {}};
+  void step(std::chrono::milliseconds d) {
+    clock.advance(d);
+    a.turn(clock.now());
+  }
+};
+
+TEST(LeaseKeeperTest, OneReplicaAtATimeAndRenewedWhileItServes) {
+  Fixture f;
+  EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
+  EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kAlreadyHeld) << "a second stream";
+  try {
+    f.b.claim("s1");
+    ADD_FAILURE() << "b took a lease a holds";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnavailable);
+    EXPECT_NE(std::string(e.what()).find("replica 'a'"), std::string::npos) << e.what();
+  }
+  for (int i = 0; i < 30; ++i) f.step(100ms);  // Three seconds, ten leases long.
+  EXPECT_TRUE(f.lost.empty()) << "renewed every turn";
+  EXPECT_EQ(f.store.lease_holder("s1"), "a");
+  EXPECT_THROW(f.b.claim("s1"), ServiceError);
+}
+
+// Breaking it looks like: the replica keeps serving until its lease has run out in the store
+// (the rule before issue 26 gave up only once the last renewal was a whole lease old, when
+// another replica could already be driving the session).
+TEST(LeaseKeeperTest, AReplicaThatCannotRenewGivesUpBeforeItsLeaseRunsOut) {
+  Fixture f;
+  ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
+  f.step(100ms);  // Renewed at t = 100 ms: the store's lease runs to 400 ms.
+  f.store.set_failing(true);
+  f.step(100ms);  // 200 ms: the next turn (300 ms) is still before 400 ms.
+  EXPECT_TRUE(f.lost.empty());
+  f.store.set_failing(false);
+  EXPECT_EQ(f.store.lease_holder("s1"), "a");
+  f.store.set_failing(true);
+  f.step(100ms);  // 300 ms: the next turn (400 ms) would be too late.
+  ASSERT_EQ(f.lost, std::vector<std::string>{"s1"});
+  f.store.set_failing(false);
+  EXPECT_EQ(f.store.lease_holder("s1"), "a") << "given up while the store still had it";
+  EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_THROW(f.b.claim("s1"), ServiceError) << "and nobody else may take it yet";
+  f.clock.advance(101ms);
+  EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken) << "once it ran out";
+}
+
+TEST(LeaseKeeperTest, ALeaseOutlivesItsLastStreamByATurnThenGoes) {
+  Fixture f;
+  ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
+  f.a.release("s1");
+  f.step(50ms);
+  EXPECT_TRUE(f.a.holds("s1")) << "kept for a robot that reconnects at once";
+  EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken) << "which finds it here";
+  f.a.release("s1");
+  f.step(100ms);
+  f.step(100ms);
+  EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_EQ(f.store.lease_holder("s1"), "") << "given up in the store too";
+  EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken);
+  EXPECT_TRUE(f.lost.empty()) << "a release is not a loss";
+}
+
+TEST(LeaseKeeperTest, AnAbandonedClaimAndAFailingStoreAreUnavailable) {
+  Fixture f;
+  ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
+  f.a.abandon("s1");
+  EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken);
+  f.store.set_failing(true);
+  try {
+    f.a.claim("s2");
+    ADD_FAILURE() << "a lease taken from a failing store";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnavailable);
+  }
+}
+
+}  // namespace
+}  // namespace conav::session
