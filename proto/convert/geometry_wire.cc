@@ -3,13 +3,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
-#include "server/session/service_error.h"
 
 namespace conav::convert {
-
-using session::ErrorCode;
-using session::ServiceError;
 
 v1::Pose2D to_proto(const geometry::Pose2& p) {
   v1::Pose2D out;
@@ -26,7 +23,7 @@ geometry::Pose2 checked_pose(const v1::Pose2D& p, const char* field) {
     std::ostringstream s;
     s << field << " must be finite, got (" << p.x_m() << ", " << p.y_m() << ", " << p.theta_rad()
       << ")";
-    throw ServiceError(ErrorCode::kInvalidArgument, s.str());
+    throw WireError(s.str());
   }
   return from_proto(p);
 }
@@ -58,9 +55,8 @@ v1::Map to_proto(const geometry::Map& m, const std::string& name) {
 
 geometry::Map from_proto(const v1::Map& m) {
   if (static_cast<std::size_t>(m.obstacles_size()) > kMaxMapObstacles) {
-    throw ServiceError(ErrorCode::kInvalidArgument,
-                       "map: at most " + std::to_string(kMaxMapObstacles) + " obstacles, got " +
-                           std::to_string(m.obstacles_size()));
+    throw WireError("map: at most " + std::to_string(kMaxMapObstacles) + " obstacles, got " +
+                    std::to_string(m.obstacles_size()));
   }
   geometry::Map out;
   out.bounds = {m.x_min_m(), m.y_min_m(), m.x_max_m(), m.y_max_m()};

@@ -11,20 +11,20 @@
 namespace conav::convert {
 
 /// Poses, vectors, circles and maps between conav.v1 and the core. The from_proto forms that
-/// take untrusted input check it and throw session::ServiceError(kInvalidArgument) naming the
+/// take untrusted input check it and throw WireError naming the
 /// field and its values.
 
 v1::Pose2D to_proto(const geometry::Pose2& p);
 /// Unchecked: for values the caller produced itself.
 geometry::Pose2 from_proto(const v1::Pose2D& p);
-/// @throws ServiceError(kInvalidArgument) when a value is not finite; `field` names it.
+/// @throws WireError when a value is not finite; `field` names it.
 geometry::Pose2 checked_pose(const v1::Pose2D& p, const char* field);
 
 v1::Vector2 to_proto(const Eigen::Vector2d& v);
 Eigen::Vector2d from_proto(const v1::Vector2& v);
 
 v1::Map to_proto(const geometry::Map& m, const std::string& name);
-/// @throws ServiceError(kInvalidArgument) for more than kMaxMapObstacles obstacles; the map's
+/// @throws WireError for more than kMaxMapObstacles obstacles; the map's
 ///   geometry (finite, bounds, radii) is checked where it is stored.
 geometry::Map from_proto(const v1::Map& m);
 

@@ -4,7 +4,7 @@
 
 #include "server/config/param_fields.h"
 #include "server/config/yaml_fields.h"
-#include "server/core/sim/study_params.h"
+#include "server/core/guidance/tuned_defaults.h"
 
 namespace conav::app {
 
@@ -12,9 +12,9 @@ using config::detail::fail;
 
 ServerConfig default_server_config() {
   ServerConfig c;
-  const sim::StudyParams study = sim::StudyParams::defaults();
-  c.params.planner = study.planner;
-  c.params.guidance = study.guidance;
+  const guidance::TunedDefaults tuned = guidance::tuned_defaults();
+  c.params.planner = tuned.planner;
+  c.params.guidance = tuned.guidance;
   return c;
 }
 

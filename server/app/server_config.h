@@ -98,7 +98,8 @@ std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsConfig& tls
 /// calls, on a non-loopback address without `insecure: true`.
 std::string insecure_reason(const ServerConfig& config);
 
-/// The defaults: the study's planner and guidance constants, 2,000-node trees.
+/// The defaults: the tuned planner and guidance constants (guidance::tuned_defaults(), the
+/// study's too), 2,000-node trees.
 ServerConfig default_server_config();
 
 /// @throws std::invalid_argument "SOURCE: what is wrong" for unknown keys, mistyped or

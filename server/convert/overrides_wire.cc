@@ -1,4 +1,4 @@
-#include "proto/convert/overrides_wire.h"
+#include "server/convert/overrides_wire.h"
 
 #include <cmath>
 #include <sstream>
@@ -6,17 +6,17 @@
 #include <string>
 #include <type_traits>
 
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
 #include "server/core/guidance/guidance_fields.h"
 #include "server/core/planning/planner_fields.h"
-#include "server/session/service_error.h"
 
 namespace conav::convert {
 namespace {
 
 using google::protobuf::FieldDescriptor;
 
-/// @throws ServiceError(kInvalidArgument) outside the field's kOverrideRanges entry;
+/// @throws WireError outside the field's kOverrideRanges entry;
 ///   std::logic_error for a numeric override that has none.
 void check_range(const google::protobuf::Descriptor* d, const char* name, double v) {
   for (const OverrideRange& r : kOverrideRanges) {
@@ -26,7 +26,7 @@ void check_range(const google::protobuf::Descriptor* d, const char* name, double
     std::ostringstream s;
     s << d->name() << "." << name << " must be in " << (r.min_included ? "[" : "(") << r.min << ", "
       << r.max << "], got " << v;
-    throw session::ServiceError(session::ErrorCode::kInvalidArgument, s.str());
+    throw WireError(s.str());
   }
   throw std::logic_error(std::string(d->full_name()) + "." + name + " has no range in " +
                          "kOverrideRanges");

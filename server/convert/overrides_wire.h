@@ -13,7 +13,7 @@ namespace conav::convert {
 /// and a field of the same name in the proto (with its range in wire_limits.h); nothing here
 /// changes. Each numeric value is checked against its physical range (kOverrideRanges).
 
-/// @throws session::ServiceError(kInvalidArgument) for a value outside its range;
+/// @throws WireError for a value outside its range;
 ///   std::logic_error when a proto field's type cannot hold its parameter's, or a numeric one
 ///   has no range (programming errors, caught by the tests).
 void apply_overrides(const v1::PlannerOverrides& overrides, planning::PlannerParams& params);

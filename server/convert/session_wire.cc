@@ -1,17 +1,15 @@
-#include "proto/convert/session_wire.h"
+#include "server/convert/session_wire.h"
 
 #include <cmath>
 #include <sstream>
 
 #include "proto/convert/geometry_wire.h"
-#include "proto/convert/overrides_wire.h"
+#include "proto/convert/obstacles_wire.h"
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
-#include "server/session/service_error.h"
+#include "server/convert/overrides_wire.h"
 
 namespace conav::convert {
-
-using session::ErrorCode;
-using session::ServiceError;
 
 session::SessionRequest from_proto(const v1::CreateSessionRequest& req,
                                    const session::ServerParams& defaults) {
@@ -51,6 +49,7 @@ void fill(const session::SessionInfo& i, v1::SessionInfo* out) {
   out->set_tree_nodes(static_cast<std::uint32_t>(i.tree_nodes));
   if (i.path_id != planning::kNoNode) out->set_path_id(i.path_id);
   out->set_plan_time_s(i.plan_time_s);
+  out->set_ready_stamp_s(i.ready_stamp_s);
   out->set_shared_tree(i.shared_tree);
   out->set_failure(i.failure);
   out->set_pilot_connected(i.pilot_connected);
@@ -77,54 +76,13 @@ void fill(const session::Snapshot& s, const std::vector<geometry::Pose2>& path,
   for (const geometry::Pose2& p : path) *out->add_path() = to_proto(p);
 }
 
-DynamicObstacles from_proto(const v1::UpdateObstaclesRequest& req) {
-  if (static_cast<std::size_t>(req.obstacles_size()) > kMaxDynamicObstacles) {
-    throw ServiceError(ErrorCode::kInvalidArgument,
-                       "at most " + std::to_string(kMaxDynamicObstacles) +
-                           " dynamic obstacles, got " + std::to_string(req.obstacles_size()));
-  }
-  DynamicObstacles out;
-  out.reserve(static_cast<std::size_t>(req.obstacles_size()));
-  for (const v1::DynamicObstacle& o : req.obstacles()) {
-    const v1::Circle& c = o.circle();
-    const std::string name = "obstacle " + std::to_string(o.id());
-    for (double v : {c.x_m(), c.y_m(), c.radius_m(), o.velocity_mps().x(), o.velocity_mps().y()}) {
-      if (!std::isfinite(v)) {
-        throw ServiceError(ErrorCode::kInvalidArgument, name + " has a non-finite value");
-      }
-    }
-    if (!(c.radius_m() > 0.0)) {
-      throw ServiceError(ErrorCode::kInvalidArgument, name + " needs a positive radius");
-    }
-    if (std::abs(c.x_m()) > kMaxCoordinateM || std::abs(c.y_m()) > kMaxCoordinateM) {
-      throw ServiceError(ErrorCode::kInvalidArgument,
-                         name + "'s centre is beyond " + std::to_string(kMaxCoordinateM) + " m");
-    }
-    out.push_back(
-        {o.id(), {Eigen::Vector2d(c.x_m(), c.y_m()), c.radius_m(), from_proto(o.velocity_mps())}});
-  }
-  return out;
-}
-
-void fill(const DynamicObstacles& obstacles,
-          google::protobuf::RepeatedPtrField<v1::DynamicObstacle>* out) {
-  for (const auto& [id, o] : obstacles) {
-    v1::DynamicObstacle* d = out->Add();
-    d->set_id(id);
-    d->mutable_circle()->set_x_m(o.center.x());
-    d->mutable_circle()->set_y_m(o.center.y());
-    d->mutable_circle()->set_radius_m(o.radius_m);
-    *d->mutable_velocity_mps() = to_proto(o.velocity_mps);
-  }
-}
-
 std::chrono::nanoseconds watch_period(const v1::WatchRequest& req) {
   const double rate = req.rate_hz() == 0.0 ? kDefaultWatchRateHz : req.rate_hz();
   if (!std::isfinite(rate) || rate <= 0.0 || rate > kMaxWatchRateHz) {
     std::ostringstream s;
     s << "rate_hz must be in (0, " << kMaxWatchRateHz << "] (0 means " << kDefaultWatchRateHz
       << "), got " << req.rate_hz();
-    throw ServiceError(ErrorCode::kInvalidArgument, s.str());
+    throw WireError(s.str());
   }
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(1.0 / rate));

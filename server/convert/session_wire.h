@@ -6,16 +6,18 @@
 #include <vector>
 
 #include "conav/v1/conav.pb.h"
+#include "proto/convert/obstacles_wire.h"
 #include "server/session/session.h"
 #include "server/session/session_manager.h"
 
 namespace conav::convert {
 
-/// Sessions between conav.v1 and the session layer: requests in (checked), what observers
-/// see out. Checks throw session::ServiceError(kInvalidArgument) naming the field and value.
+/// Sessions between conav.v1 and the session layer (the server's side of the wire): requests
+/// in (checked), what observers see out. Checks throw WireError naming the field and value.
 
 /// The request with the server's parameters `defaults` and the client's overrides applied.
-/// An empty map id is kDefaultMapId. @throws ServiceError for non-finite poses.
+/// An empty map id is kDefaultMapId. @throws WireError for non-finite poses or overrides
+/// out of range.
 session::SessionRequest from_proto(const v1::CreateSessionRequest& request,
                                    const session::ServerParams& defaults);
 
@@ -26,14 +28,7 @@ v1::SessionState to_proto(session::SessionState state);
 void fill(const session::Snapshot& snapshot, const std::vector<geometry::Pose2>& path,
           v1::SessionSnapshot* out);
 
-using DynamicObstacles = std::vector<std::pair<std::uint32_t, guidance::MovingCircle>>;
-/// @throws ServiceError for more than kMaxDynamicObstacles, non-finite values, a non-positive
-///   radius or a centre beyond kMaxCoordinateM.
-DynamicObstacles from_proto(const v1::UpdateObstaclesRequest& request);
-void fill(const DynamicObstacles& obstacles,
-          google::protobuf::RepeatedPtrField<v1::DynamicObstacle>* out);
-
-/// The period between snapshots a Watch asks for. @throws ServiceError outside
+/// The period between snapshots a Watch asks for. @throws WireError outside
 ///   (0, kMaxWatchRateHz] (0 means kDefaultWatchRateHz).
 std::chrono::nanoseconds watch_period(const v1::WatchRequest& request);
 

@@ -8,9 +8,10 @@
 
 namespace conav::convert {
 
-/// The streams' messages between conav.v1 and the session layer. Streamed input is never an
-/// error: a command or state that cannot be used is answered with `rejected` and its reason,
-/// and the stream goes on.
+/// The streams' messages between conav.v1 and the session layer (the server's side of the
+/// wire; the reply's set-point, which stations read too, is proto/convert/reply_wire.h).
+/// Streamed input is never an error: a command or state that cannot be used is answered
+/// with `rejected` and its reason, and the stream goes on.
 
 /// Why a streamed message cannot be used: `reason` for metrics ("non_finite",
 /// "out_of_range"), `message` for people; both empty when it can.
@@ -25,15 +26,9 @@ WireProblem pilot_command_problem(const v1::PilotCommand& command);
 /// For a command whose pilot_command_problem() is empty.
 session::PilotInput from_proto(const v1::PilotCommand& command);
 
-/// The reply to one command (its `seq` and compute time are the caller's).
+/// The reply to one command (its `seq` and compute time are the caller's), its set-point
+/// included.
 void fill(const session::PilotResult& result, v1::GuidanceReply* out);
-/// The guidance output a reply carries, for clients that act on it as the core would (the
-/// virtual pilots of conav-mock). Fields the wire does not carry stay at their defaults.
-guidance::GuidanceOutput guidance_output(const v1::GuidanceReply& reply);
-/// The set-point a reply carries, for stations that render the force themselves
-/// (guidance::force_at); no_force for any reply whose force is zero whatever the command, and
-/// for one with a non-finite value.
-guidance::ForceSetpoint setpoint(const v1::GuidanceReply& reply);
 
 /// Why the state cannot be used, if it cannot.
 WireProblem robot_state_problem(const v1::RobotState& state);

@@ -31,8 +31,22 @@ struct OperatorHttp::Impl {
   std::size_t connections = 0;  ///< The io thread's only.
   std::thread thread;
 
-  Impl(Options o, session::SessionManager& m) : options(std::move(o)), manager(m) {}
+  std::shared_ptr<session::AuthThrottle> throttle;
+
+  Impl(Options o, session::SessionManager& m)
+      : options(std::move(o)),
+        manager(m),
+        throttle(options.throttle ? options.throttle : std::make_shared<session::AuthThrottle>()) {}
   void accept();
+  /// A failed credential from `peer`: how long to hold its answer back.
+  std::chrono::milliseconds on_auth_failure(const tcp::socket& peer,
+                                            const std::string& forwarded_for) {
+    beast::error_code ec;
+    const tcp::endpoint from = peer.remote_endpoint(ec);
+    const std::string host = ec ? std::string() : from.address().to_string();
+    return throttle->on_failure(session::client_of(host, forwarded_for, options.trusted_proxies),
+                                session::AuthThrottle::Clock::now());
+  }
 };
 
 namespace {
@@ -89,6 +103,16 @@ bhttp::status http_status(session::ErrorCode code) {
   }
 }
 
+bool is_auth_failure(session::ErrorCode code) {
+  return code == session::ErrorCode::kUnauthenticated ||
+         code == session::ErrorCode::kPermissionDenied;
+}
+
+std::string header(const Request& req, std::string_view name) {
+  const auto it = req.find(boost::string_view(name.data(), name.size()));
+  return it == req.end() ? std::string() : std::string(it->value().data(), it->value().size());
+}
+
 std::string content_type(const std::string& path) {
   if (path.ends_with(".html")) return "text/html; charset=utf-8";
   if (path.ends_with(".js")) return "text/javascript; charset=utf-8";
@@ -142,6 +166,7 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   }
 
   void run(Request req) {
+    forwarded_for_ = header(req, "X-Forwarded-For");
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(4096);
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
@@ -178,7 +203,18 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
     try {
       s = impl_.manager.authorize(c, session::Need::kWatch);
     } catch (const session::ServiceError& e) {
-      fail(e.what());
+      const auto delay = is_auth_failure(e.code())
+                             ? impl_.on_auth_failure(ws_.next_layer().socket(), forwarded_for_)
+                             : std::chrono::milliseconds(0);
+      if (delay.count() == 0) {
+        fail(e.what());
+        return;
+      }
+      timer_.expires_after(delay);
+      timer_.async_wait(
+          [self = shared_from_this(), why = std::string(e.what())](beast::error_code ec) {
+            if (!ec) self->fail(why);
+          });
       return;
     }
     if (!s->add_watcher(impl_.manager.params().max_watchers_per_session)) {
@@ -266,7 +302,7 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   beast::flat_buffer in_;
   std::unique_ptr<LiveFeed> feed_;
   std::shared_ptr<session::Session> session_;  ///< Set once it counts as a watcher.
-  std::string out_;
+  std::string out_, forwarded_for_;
   bool writing_ = false, closing_ = false, closed_ = false;
   std::optional<json> last_;  ///< The message to end with, once the frame in flight is out.
   std::chrono::steady_clock::time_point next_frame_;
@@ -302,7 +338,24 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
       write(error_json(req, bhttp::status::not_found, "WebSockets are served at /api/live only"));
       return;
     }
-    write(handle(impl_, req));
+    answer(handle(impl_, req), header(req, "X-Forwarded-For"));
+  }
+
+  /// A 401 or 403 from a client that keeps failing is written late (the throttle).
+  void answer(Response res, const std::string& forwarded_for) {
+    const bool failed =
+        res.result() == bhttp::status::unauthorized || res.result() == bhttp::status::forbidden;
+    const auto delay = failed ? impl_.on_auth_failure(stream_.socket(), forwarded_for)
+                              : std::chrono::milliseconds(0);
+    if (delay.count() == 0) {
+      write(std::move(res));
+      return;
+    }
+    auto r = std::make_shared<Response>(std::move(res));
+    held_.expires_after(delay);
+    held_.async_wait([self = shared_from_this(), r](beast::error_code ec) {
+      if (!ec) self->write(std::move(*r));
+    });
   }
 
   void write(Response res) {
@@ -322,6 +375,7 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
   beast::tcp_stream stream_;
   OperatorHttp::Impl& impl_;
   Counted counted_;
+  net::steady_timer held_{stream_.get_executor()};
   beast::flat_buffer buffer_;
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
 };

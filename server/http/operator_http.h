@@ -5,6 +5,7 @@
 #include <string>
 #include <thread>
 
+#include "server/session/auth_throttle.h"
 #include "server/session/session_manager.h"
 
 namespace conav::http {
@@ -12,7 +13,8 @@ namespace conav::http {
 /// The operator page's server (conav-server's `http_listen`): the page's files at "/",
 /// the session list at GET /api/sessions (API key in "Authorization: Bearer KEY"), and one
 /// session live over the WebSocket /api/live (credentials in its first message, never in a
-/// URL). Sessions are read through the SessionManager, with the same checks as Watch.
+/// URL). Sessions are read through the SessionManager, with the same checks as Watch, and
+/// failed credentials are throttled as the gRPC service's are.
 /// One thread of its own; a bad or slow client costs only its own connection.
 class OperatorHttp {
  public:
@@ -20,6 +22,11 @@ class OperatorHttp {
     std::string listen = "127.0.0.1:8080";  ///< host:port; port 0: any free port.
     double frame_hz = 25.0;                 ///< Live updates per second (the page asks >= 20).
     std::size_t max_connections = 64;       ///< Past it: 503.
+    /// Peers whose X-Forwarded-For names the real client, for the throttle.
+    std::vector<std::string> trusted_proxies;
+    /// Failed API keys (401/403 from /api/sessions) and failed WebSocket credentials are
+    /// answered late by this throttle, shared with the gRPC service; one of its own if none.
+    std::shared_ptr<session::AuthThrottle> throttle;
   };
 
   /// Listens at once. @throws std::runtime_error when it cannot.

@@ -1,11 +1,11 @@
-#include "server/recording/mcap_reader.h"
+#include "server/mcap/mcap_reader.h"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
 
-namespace conav::recording {
+namespace conav::mcap {
 namespace {
 
 constexpr std::string_view kMagic("\x89MCAP0\r\n", 8);
@@ -187,4 +187,4 @@ McapFile parse_mcap(std::string_view bytes, const std::string& path) {
   return f;
 }
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

@@ -6,9 +6,9 @@
 #include <string_view>
 #include <vector>
 
-#include "server/recording/mcap_writer.h"
+#include "server/mcap/mcap_writer.h"
 
-namespace conav::recording {
+namespace conav::mcap {
 
 /// An MCAP file read whole (conav-ctl replay's input): every record of its data section in
 /// order, messages taken out of their chunks (uncompressed chunks only, each CRC checked).
@@ -47,4 +47,4 @@ McapFile read_mcap(const std::string& path);
 /// The same from the file's bytes; `name` names it in messages.
 McapFile parse_mcap(std::string_view bytes, const std::string& name);
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

@@ -1,4 +1,4 @@
-#include "server/recording/mcap_writer.h"
+#include "server/mcap/mcap_writer.h"
 
 #include "server/core/common/crc32.h"
 
@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace conav::recording {
+namespace conav::mcap {
 namespace {
 
 constexpr std::string_view kMagic("\x89MCAP0\r\n", 8);
@@ -284,4 +284,4 @@ void McapWriter::close() {
   if (rc != 0) fail(std::strerror(errno));
 }
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

@@ -9,7 +9,7 @@
 
 #include "server/core/common/crc32.h"
 
-namespace conav::recording {
+namespace conav::mcap {
 
 /// String-to-string pairs, as MCAP's Channel and Metadata records carry them.
 using StringMap = std::map<std::string, std::string>;
@@ -87,4 +87,4 @@ class McapWriter {
 
 using conav::crc32;  // server/core/common/crc32.h: the chunks' and the summary's CRC.
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

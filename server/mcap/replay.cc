@@ -1,4 +1,4 @@
-#include "server/recording/replay.h"
+#include "server/mcap/replay.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,10 @@
 
 #include "conav/v1/conav.pb.h"
 #include "proto/convert/geometry_wire.h"
-#include "server/recording/recorder.h"
+#include "server/core/guidance/obstacle.h"
+#include "server/mcap/recording_topics.h"
 
-namespace conav::recording {
+namespace conav::mcap {
 namespace {
 
 Spread spread(std::vector<double> v) {
@@ -187,4 +188,4 @@ Replay replay(const McapFile& f) {
   return r;
 }
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

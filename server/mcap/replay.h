@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "server/recording/mcap_reader.h"
+#include "server/mcap/mcap_reader.h"
 #include "server/report/scene_svg.h"
 #include "server/report/time_plot_svg.h"
 
-namespace conav::recording {
+namespace conav::mcap {
 
 /// Percentiles of a sample (NaN-free), for the summary.
 struct Spread {
@@ -50,4 +50,4 @@ struct Replay {
 ///   a message that does not decode).
 Replay replay(const McapFile& file);
 
-}  // namespace conav::recording
+}  // namespace conav::mcap

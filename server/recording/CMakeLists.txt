@@ -1,13 +1,10 @@
-# Recordings: MCAP files (writer, reader) and the recorder thread that writes sessions' streams
-# and snapshots to them with protobuf schemas.
+# The recorder thread that writes sessions' streams and snapshots to MCAP files
+# (server/mcap) with protobuf schemas.
 add_library(conav_recording
-  mcap_reader.cc
-  mcap_writer.cc
   recorder.cc
-  replay.cc
 )
 add_library(conav::recording ALIAS conav_recording)
 target_include_directories(conav_recording PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_recording
-  PUBLIC conav::session conav::proto conav::report conav::common nlohmann_json::nlohmann_json
-  PRIVATE conav::proto_convert conav::warnings)
+  PUBLIC conav::session conav::mcap conav::proto
+  PRIVATE conav::server_convert conav::warnings)

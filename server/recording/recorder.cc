@@ -12,11 +12,18 @@
 #include <google/protobuf/descriptor.pb.h>
 
 #include "proto/convert/geometry_wire.h"
-#include "proto/convert/session_wire.h"
 #include "proto/convert/tree_wire.h"
+#include "server/convert/session_wire.h"
+#include "server/mcap/mcap_writer.h"
+#include "server/mcap/recording_topics.h"
 
 namespace conav::recording {
 namespace {
+
+using mcap::kDriveTopic, mcap::kGuidanceTopic, mcap::kMapTopic, mcap::kObstaclesTopic,
+    mcap::kPathTopic, mcap::kPilotCommandTopic, mcap::kRobotStateTopic, mcap::kSnapshotTopic,
+    mcap::kTreeTopic;
+using mcap::McapWriter;
 
 std::uint64_t unix_ns() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(

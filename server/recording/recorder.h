@@ -12,22 +12,9 @@
 #include <vector>
 
 #include "conav/v1/conav.pb.h"
-#include "server/recording/mcap_writer.h"
 #include "server/session/session_manager.h"
 
 namespace conav::recording {
-
-/// The topics a recording has, each a protobuf channel carrying its schema (README,
-/// "Recordings").
-inline constexpr const char* kPilotCommandTopic = "/pilot/command";
-inline constexpr const char* kGuidanceTopic = "/pilot/guidance";
-inline constexpr const char* kRobotStateTopic = "/robot/state";
-inline constexpr const char* kDriveTopic = "/robot/drive";
-inline constexpr const char* kSnapshotTopic = "/session/snapshot";
-inline constexpr const char* kObstaclesTopic = "/session/obstacles";
-inline constexpr const char* kTreeTopic = "/session/tree";
-inline constexpr const char* kPathTopic = "/session/path";
-inline constexpr const char* kMapTopic = "/session/map";
 
 /// Records sessions to MCAP files, one per session (DIR/SESSION_ID.mcap; .1.mcap, .2.mcap, ...
 /// when a restarted server records it again). Stream threads only hand their messages over

@@ -1,7 +1,6 @@
 # The gRPC service: each rpc converts in (proto/convert), calls the session layer, converts
 # out, and maps errors to status codes. No decisions.
 add_library(conav_service
-  auth_throttle.cc
   conav_service.cc
   delayed_calls.cc
   pilot_reactor.cc
@@ -13,4 +12,4 @@ add_library(conav_service
 add_library(conav::service ALIAS conav_service)
 target_include_directories(conav_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_service PUBLIC conav::session conav::proto
-                      PRIVATE conav::proto_convert conav::warnings)
+                      PRIVATE conav::server_convert conav::warnings)

@@ -1,8 +1,9 @@
 #include "server/service/conav_service.h"
 
 #include "proto/convert/geometry_wire.h"
-#include "proto/convert/session_wire.h"
 #include "proto/convert/tree_wire.h"
+#include "proto/convert/wire_error.h"
+#include "server/convert/session_wire.h"
 #include "server/service/reactors.h"
 #include "server/service/session_stream.h"
 #include "server/service/status.h"
@@ -25,6 +26,8 @@ grpc::ServerUnaryReactor* unary(CoNavService& svc, grpc::CallbackServerContext* 
     body();
   } catch (const ServiceError& e) {
     status = svc.failed(to_status(e));
+  } catch (const convert::WireError& e) {
+    status = svc.failed(Status(StatusCode::INVALID_ARGUMENT, e.what()));
   } catch (const std::exception& e) {
     status = svc.failed(Status(StatusCode::INTERNAL, e.what()));
   }
@@ -41,7 +44,10 @@ bool is_auth_failure(const Status& s) {
 
 CoNavService::CoNavService(session::SessionManager& manager, ServiceHooks hooks,
                            ServiceOptions options)
-    : manager_(manager), hooks_(std::move(hooks)), options_(std::move(options)) {
+    : manager_(manager),
+      hooks_(std::move(hooks)),
+      options_(std::move(options)),
+      throttle_(options_.throttle ? options_.throttle : std::make_shared<session::AuthThrottle>()) {
   if (hooks_.on_plan) manager_.set_plan_observer(hooks_.on_plan);
 }
 
@@ -58,9 +64,9 @@ void CoNavService::answer(const grpc::CallbackServerContext* ctx, const Status& 
     finish(status);
     return;
   }
-  const std::string client =
-      client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"), options_.trusted_proxies);
-  const auto delay = throttle_.on_failure(client, AuthThrottle::Clock::now());
+  const std::string client = session::client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"),
+                                                     options_.trusted_proxies);
+  const auto delay = throttle_->on_failure(client, session::AuthThrottle::Clock::now());
   if (hooks_.on_auth_failure) hooks_.on_auth_failure(status.error_code(), delay.count() > 0);
   if (delay.count() == 0) {
     finish(status);
@@ -73,11 +79,6 @@ bool CoNavService::add_watcher() {
   if (++watchers_ <= manager_.params().max_watchers) return true;
   --watchers_;
   return false;
-}
-
-void CoNavService::authenticated(const grpc::CallbackServerContext* ctx) {
-  throttle_.on_success(
-      client_address(ctx->peer(), metadata(ctx, "x-forwarded-for"), options_.trusted_proxies));
 }
 
 void CoNavService::add_stream(StoppableStream* s) {
@@ -212,7 +213,6 @@ grpc::ServerUnaryReactor* CoNavService::CloseSession(grpc::CallbackServerContext
   return unary(*this, ctx, [&] {
     const auto s = manager_.close({metadata(ctx, "x-conav-session"), metadata(ctx, "x-conav-token"),
                                    metadata(ctx, "x-conav-api-key")});
-    authenticated(ctx);
     // Idle streams too: the robot gets its zero twist now, not at its next message.
     stop_streams_of(s.get(), closed_status(*s));
     if (hooks_.on_sessions) hooks_.on_sessions(manager_.all().size());

@@ -9,8 +9,8 @@
 #include <grpcpp/grpcpp.h>
 
 #include "conav/v1/conav.grpc.pb.h"
-#include "server/service/auth_throttle.h"
 #include "server/service/delayed_calls.h"
+#include "server/session/auth_throttle.h"
 #include "server/session/session_manager.h"
 
 namespace conav::service {
@@ -39,6 +39,9 @@ struct ServiceHooks {
 struct ServiceOptions {
   /// Peers (addresses, no port) whose x-forwarded-for names the real client, for throttling.
   std::vector<std::string> trusted_proxies;
+  /// The throttle of authentication failures, shared with the server's other doors (the
+  /// operator page); the service makes one of its own when none is given.
+  std::shared_ptr<session::AuthThrottle> throttle;
 };
 
 /// A stream the service can end from outside its own callbacks (at shutdown).
@@ -114,11 +117,9 @@ class CoNavService final : public v1::CoNav::CallbackService {
   /// Reports an error status to the hooks and returns it.
   grpc::Status failed(const grpc::Status& s) const;
   /// Answers a failed call with `finish(status)`: at once, or, for an authentication failure
-  /// from a client that keeps failing, later (from another thread; see AuthThrottle).
+  /// from a client that keeps failing, later (from another thread; see session::AuthThrottle).
   void answer(const grpc::CallbackServerContext* ctx, const grpc::Status& status,
               std::function<void(const grpc::Status&)> finish);
-  /// A call from this client passed its credential checks.
-  void authenticated(const grpc::CallbackServerContext* ctx);
   /// Ends every stream of `s` with `status` (robots get a zero twist first).
   void stop_streams_of(const session::Session* s, const grpc::Status& status);
 
@@ -126,7 +127,7 @@ class CoNavService final : public v1::CoNav::CallbackService {
   session::SessionManager& manager_;
   ServiceHooks hooks_;
   ServiceOptions options_;
-  AuthThrottle throttle_;
+  std::shared_ptr<session::AuthThrottle> throttle_;
   DelayedCalls delayed_;
   std::atomic<bool> shutting_down_{false};
   std::atomic<std::size_t> watchers_{0};

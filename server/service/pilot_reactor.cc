@@ -1,6 +1,6 @@
 #include <chrono>
 
-#include "proto/convert/stream_wire.h"
+#include "server/convert/stream_wire.h"
 #include "server/service/reactors.h"
 #include "server/service/session_stream.h"
 

@@ -1,4 +1,4 @@
-#include "proto/convert/stream_wire.h"
+#include "server/convert/stream_wire.h"
 #include "server/service/reactors.h"
 #include "server/service/session_stream.h"
 

@@ -76,15 +76,11 @@ std::shared_ptr<session::Session> authorize(CoNavService& svc,
                                 "the request names session '" + body_session_id +
                                     "' but x-conav-session says '" + c.session_id + "'");
   }
-  std::shared_ptr<session::Session> s = svc.manager().authorize(c, need);
-  svc.authenticated(ctx);
-  return s;
+  return svc.manager().authorize(c, need);
 }
 
 session::Caller caller(CoNavService& svc, const grpc::CallbackServerContext* ctx) {
-  session::Caller c = svc.manager().caller(metadata(ctx, "x-conav-api-key"));
-  svc.authenticated(ctx);
-  return c;
+  return svc.manager().caller(metadata(ctx, "x-conav-api-key"));
 }
 
 Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,

@@ -2,7 +2,8 @@
 
 #include <grpcpp/alarm.h>
 
-#include "proto/convert/session_wire.h"
+#include "proto/convert/wire_error.h"
+#include "server/convert/session_wire.h"
 #include "server/service/reactors.h"
 #include "server/service/session_stream.h"
 #include "server/service/status.h"
@@ -25,6 +26,9 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
       period_ = convert::watch_period(*req);
     } catch (const session::ServiceError& e) {
       svc_.answer(ctx, svc_.failed(to_status(e)), [this](const Status& st) { finish(st); });
+      return;
+    } catch (const convert::WireError& e) {
+      finish(svc_.failed(Status(grpc::StatusCode::INVALID_ARGUMENT, e.what())));
       return;
     }
     if (!svc_.add_watcher()) {

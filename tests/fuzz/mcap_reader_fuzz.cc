@@ -5,12 +5,11 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "server/recording/mcap_reader.h"
+#include "server/mcap/mcap_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    conav::recording::parse_mcap(std::string_view(reinterpret_cast<const char*>(data), size),
-                                 "fuzz");
+    conav::mcap::parse_mcap(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
   } catch (const std::runtime_error&) {
   }
   return 0;

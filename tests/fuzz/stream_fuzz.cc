@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "conav/v1/conav.pb.h"
-#include "proto/convert/stream_wire.h"
+#include "server/convert/stream_wire.h"
 #include "server/core/planning/plan_tree.h"
 #include "server/session/session.h"
 

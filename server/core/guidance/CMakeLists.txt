@@ -14,6 +14,7 @@ add_library(conav_guidance
   setpoint_force.cc
   shield.cc
   tree_path.cc
+  tuned_defaults.cc
 )
 add_library(conav::guidance ALIAS conav_guidance)
 target_include_directories(conav_guidance PUBLIC ${PROJECT_SOURCE_DIR})

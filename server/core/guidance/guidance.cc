@@ -29,6 +29,7 @@ ForceSetpoint setpoint_of(const GuidanceParams& p, const Eigen::Vector2d& u_targ
   s.k_v = p.k_v;
   s.k_omega = p.k_omega;
   s.zero_command_mps = p.zero_command_mps;
+  s.max_force_n = p.max_force_n;
   s.turn_toward_safe_velocity = p.turn_toward_safe_velocity;
   s.lookahead_m = p.cbf_model == CbfModel::kLookahead ? p.cbf.lookahead_m : 0.0;
   return s;

@@ -20,6 +20,9 @@ struct ForceSetpoint {
   double k_v = 1.0;
   double k_omega = 1.0;
   double zero_command_mps = 1e-6;  ///< Algorithm 1, line 8.
+  /// The most force (N) of F_v and of F_omega each: guidance.max_force_n, the bound on every
+  /// force the server sends, which a station rendering locally applies to its own too.
+  double max_force_n = 25.0;
   bool turn_toward_safe_velocity = false;
   /// The CBF model's look-ahead distance l (m): 0 for the point model, where a unicycle
   /// command enters as u_ref = v e(theta); > 0 for the look-ahead model, where it enters as

@@ -42,7 +42,7 @@ void StylusPilot::update(const guidance::GuidanceOutput& out, const Eigen::Vecto
     planar += detour_.detour_push(out, out.control_point_m, known, seen_only_by_pilot,
                                   std::abs(robot.speed_mps), dt_s);
     const guidance::HapticForce h = guidance::haptic_of(out.setpoint, planar);
-    force = mapping_.to_stylus_force(h.linear_n, h.angular_n);
+    force = mapping_.to_stylus_force(h.linear_n, h.angular_n, out.setpoint.max_force_n);
   }
   hand_.step(stylus_m_, force, dt_s);
 }

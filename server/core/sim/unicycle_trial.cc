@@ -26,7 +26,6 @@ TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMo
   stylus::StylusMapping mapping;
   mapping.max_speed_mps = robot.max_speed_mps;
   mapping.max_yaw_rate_radps = robot.max_yaw_rate_radps;
-  mapping.guidance_max_force_n = gp.max_force_n;
   // The study's hand never re-engages on its own: the seed's pilot, and results comparable
   // with the tables measured before conav-sim-haptic's hand learnt to.
   StylusPilot pilot(pilot_kind, gp, sim.pilot_d_safe_m2, stylus::StylusHand{.reengage_s = 0.0},

@@ -23,13 +23,13 @@ StylusMapping::Command StylusMapping::to_command(const Eigen::Vector3d& p) const
   return c;
 }
 
-Eigen::Vector3d StylusMapping::to_stylus_force(double force_linear_n,
-                                               double force_angular_n) const {
-  if (!std::isfinite(force_linear_n) || !std::isfinite(force_angular_n)) {
+Eigen::Vector3d StylusMapping::to_stylus_force(double force_linear_n, double force_angular_n,
+                                               double max_force_n) const {
+  if (!std::isfinite(force_linear_n) || !std::isfinite(force_angular_n) || !(max_force_n >= 0.0)) {
     return Eigen::Vector3d::Zero();
   }
-  const double v = std::clamp(force_linear_n, -guidance_max_force_n, guidance_max_force_n);
-  const double w = std::clamp(force_angular_n, -guidance_max_force_n, guidance_max_force_n);
+  const double v = std::clamp(force_linear_n, -max_force_n, max_force_n);
+  const double w = std::clamp(force_angular_n, -max_force_n, max_force_n);
   Eigen::Vector3d f(force_gain * v, force_gain * w, 0.0);
   const double n = f.norm();
   if (!std::isfinite(n)) return Eigen::Vector3d::Zero();  // A gain that overflows.

@@ -5,8 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
-#include "server/session/service_error.h"
 
 namespace conav::convert {
 namespace {
@@ -37,13 +37,12 @@ TEST(GeometryWireTest, ANonFinitePoseIsRefusedNamingTheField) {
   try {
     checked_pose(p, "start");
     FAIL() << "a NaN heading was accepted";
-  } catch (const session::ServiceError& e) {
-    EXPECT_EQ(e.code(), session::ErrorCode::kInvalidArgument);
+  } catch (const WireError& e) {
     EXPECT_THAT(e.what(), HasSubstr("start must be finite"));
   }
   p.set_theta_rad(0);
   p.set_x_m(INFINITY);
-  EXPECT_THROW(checked_pose(p, "goal"), session::ServiceError);
+  EXPECT_THROW(checked_pose(p, "goal"), WireError);
 }
 
 TEST(GeometryWireTest, AMapOverTheObstacleLimitIsRefused) {
@@ -56,8 +55,7 @@ TEST(GeometryWireTest, AMapOverTheObstacleLimitIsRefused) {
   try {
     from_proto(m);
     FAIL() << "a map over the limit was accepted";
-  } catch (const session::ServiceError& e) {
-    EXPECT_EQ(e.code(), session::ErrorCode::kInvalidArgument);
+  } catch (const WireError& e) {
     EXPECT_THAT(e.what(), HasSubstr("at most 10000 obstacles, got 10001"));
   }
 }

@@ -1,4 +1,4 @@
-#include "proto/convert/overrides_wire.h"
+#include "server/convert/overrides_wire.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
-#include "server/session/service_error.h"
 
 #include "server/core/guidance/guidance_fields.h"
 #include "server/core/planning/planner_fields.h"
@@ -104,7 +104,7 @@ TEST(OverridesWireTest, TheCbfModelMapsToTheCoreAndUnspecifiedKeepsTheServers) {
   apply_overrides(o, p);
   EXPECT_EQ(p.cbf_model, guidance::CbfModel::kPoint);
   o.set_cbf_lookahead_m(2.5);  // Past its range: refused, nothing applied.
-  EXPECT_THROW(apply_overrides(o, p), session::ServiceError);
+  EXPECT_THROW(apply_overrides(o, p), WireError);
 }
 
 TEST(OverridesWireTest, UnsetFieldsKeepTheServersValuesAndModeMapsToTheCore) {
@@ -133,8 +133,7 @@ TEST(OverridesWireTest, EveryNumericOverrideIsBoundedToItsPhysicalRange) {
   const auto refusal = [](auto&& apply) {
     try {
       apply();
-    } catch (const session::ServiceError& e) {
-      EXPECT_EQ(e.code(), session::ErrorCode::kInvalidArgument);
+    } catch (const WireError& e) {
       return std::string(e.what());
     }
     return std::string("(accepted)");

@@ -1,24 +1,22 @@
-#include "proto/convert/session_wire.h"
+#include "server/convert/session_wire.h"
 
 #include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "proto/convert/wire_error.h"
 #include "proto/convert/wire_limits.h"
-#include "server/session/service_error.h"
 
 namespace conav::convert {
 namespace {
 
-using session::ServiceError;
 using ::testing::HasSubstr;
 
 std::string refusal(const std::function<void()>& f) {
   try {
     f();
-  } catch (const ServiceError& e) {
-    EXPECT_EQ(e.code(), session::ErrorCode::kInvalidArgument);
+  } catch (const WireError& e) {
     return e.what();
   }
   return "(accepted)";

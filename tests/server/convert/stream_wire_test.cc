@@ -1,10 +1,11 @@
-#include "proto/convert/stream_wire.h"
+#include "server/convert/stream_wire.h"
 
 #include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "proto/convert/reply_wire.h"
 #include "proto/convert/wire_limits.h"
 
 namespace conav::convert {

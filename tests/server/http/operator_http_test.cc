@@ -35,7 +35,8 @@ struct Fixture {
       params, clock,
       session::ApiKeys::parse(
           "root admin aaaaaaaaaaaaaaaaaaaa\nann operator bbbbbbbbbbbbbbbbbbbb\n", "keys")};
-  OperatorHttp page{{"127.0.0.1:0", 50.0, 8}, manager};
+  std::shared_ptr<session::AuthThrottle> throttle = std::make_shared<session::AuthThrottle>();
+  OperatorHttp page{{"127.0.0.1:0", 50.0, 8, {}, throttle}, manager};
   Fixture() { planning::silence_planner_info_logs(); }
 
   session::SessionManager::Created session(const std::string& key) {
@@ -197,6 +198,40 @@ TEST(OperatorHttpTest, ALiveSessionIsASceneThenFramesAndWrongCredentialsAnErrorA
                  json({{"session", created.id}, {"api_key", "aaaaaaaaaaaaaaaaaaaa"}}).dump(),
                  1)[0]["type"],
             "scene");
+}
+
+}  // namespace
+}  // namespace conav::http
+
+namespace conav::http {
+namespace {
+
+// Breaking it looks like: ten wrong keys each answered in under a millisecond (the page's
+// doors outside the throttle, as before issue 26), or the page keeping a throttle of its
+// own that the gRPC service's failures never reach.
+TEST(OperatorHttpTest, WrongKeysAndWrongWebSocketCredentialsAreAnsweredLate) {
+  Fixture f;
+  const auto created = f.session("bbbbbbbbbbbbbbbbbbbb");
+  const auto timed_get = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(get(f.page.port(), "/api/sessions", "wrong-key-wrong-key").result(),
+              bhttp::status::unauthorized);
+    return std::chrono::steady_clock::now() - t0;
+  };
+  for (int i = 0; i < session::AuthThrottle::kFreeFailures; ++i) timed_get();
+  // Lower bounds only: the answer is held back at least this long, however busy the machine.
+  EXPECT_GE(timed_get(), session::AuthThrottle::kFirstDelay);
+  EXPECT_EQ(get(f.page.port(), "/api/sessions", "bbbbbbbbbbbbbbbbbbbb").result(), bhttp::status::ok)
+      << "a valid key is answered, and at once";
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<json> r =
+      live(f.page.port(), json({{"session", created.id}, {"token", "not-the-token"}}).dump(), 1);
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 2 * session::AuthThrottle::kFirstDelay)
+      << "the WebSocket's wrong token counts with the keys, after a valid key";
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0]["type"], "error");
+  EXPECT_GE(f.throttle->failures("127.0.0.1", session::AuthThrottle::Clock::now()), 6.5)
+      << "the throttle handed in is the one counting";
 }
 
 }  // namespace

@@ -1,3 +1,3 @@
-conav_add_test(conav_recording_test
+conav_add_test(conav_mcap_test
   SOURCES mcap_test.cc
-  LIBS conav::recording)
+  LIBS conav::mcap conav::test_support)

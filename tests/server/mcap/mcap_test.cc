@@ -7,10 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "server/recording/mcap_reader.h"
-#include "server/recording/mcap_writer.h"
+#include "server/mcap/mcap_reader.h"
+#include "server/mcap/mcap_writer.h"
+#include "tests/support/dependency.h"
 
-namespace conav::recording {
+namespace conav::mcap {
 namespace {
 
 /// This process's scratch folder, removed when it exits.
@@ -136,7 +137,7 @@ TEST(McapTest, ACorruptChunkIsAnErrorAndACutFileIsReadToItsLastWholeRecord) {
 }
 
 TEST(McapTest, AFullDiskIsAnErrorThatNamesTheFileAndTheReason) {
-  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  CONAV_REQUIRE(std::filesystem::exists("/dev/full"), "/dev/full");
   McapWriter::Options o;
   o.chunk_bytes = 100;
   McapWriter w("/dev/full", o);
@@ -161,4 +162,4 @@ TEST(McapTest, UnknownChannelsAndSchemasAreRefused) {
 }
 
 }  // namespace
-}  // namespace conav::recording
+}  // namespace conav::mcap

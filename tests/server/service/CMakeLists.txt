@@ -1,3 +1,3 @@
 conav_add_test(conav_service_test
-  SOURCES auth_throttle_test.cc conav_service_test.cc
-  LIBS conav::service)
+  SOURCES conav_service_test.cc
+  LIBS conav::service conav::server_convert)

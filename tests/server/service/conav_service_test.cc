@@ -11,13 +11,15 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
-#include "proto/convert/stream_wire.h"
+#include "proto/convert/reply_wire.h"
+#include "server/convert/stream_wire.h"
 #include "server/core/geometry/scenario.h"
 #include "server/core/planning/plan_tree.h"
 
 namespace conav::service {
 namespace {
 
+using session::AuthThrottle;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
@@ -700,6 +702,33 @@ TEST_F(ServiceTest, AClientThatKeepsFailingIsAnsweredEverMoreSlowly) {
   // Meanwhile the server answers everyone else at once, and a held-back answer comes at
   // shutdown at the latest (TearDown).
   wait_ready(s.session_id());
+}
+
+// Breaking it looks like: every failure answered in a millisecond or two, because the
+// operator's valid call in between cleared the record (the throttle before issue 26).
+TEST_F(ServiceTest, AValidCredentialBetweenGuessesDoesNotLiftTheThrottle) {
+  start(session::ApiKeys::parse("ann operator aaaaaaaaaaaaaaaaaaaa\n", "keys"));
+  const auto s = create(5.0, 800, nullptr, "aaaaaaaaaaaaaaaaaaaa");
+  const auto guess = [&] {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", s.session_id());
+    ctx.AddMetadata("x-conav-token", "a-guess");
+    v1::SessionInfo info;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(stub_->GetSession(&ctx, {}, &info).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    return std::chrono::steady_clock::now() - t0;
+  };
+  const auto valid_call = [&] {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-api-key", "aaaaaaaaaaaaaaaaaaaa");
+    v1::ListSessionsResponse resp;
+    EXPECT_TRUE(stub_->ListSessions(&ctx, {}, &resp).ok());
+  };
+  for (int i = 0; i < AuthThrottle::kFreeFailures; ++i) guess();
+  valid_call();
+  EXPECT_GE(guess(), AuthThrottle::kFirstDelay) << "the sixth guess, after a valid call";
+  valid_call();
+  EXPECT_GE(guess(), 2 * AuthThrottle::kFirstDelay) << "and the seventh";
 }
 
 TEST_F(ServiceTest, ClosingASessionEndsItsIdleStreamsAtOnceTheRobotStoppedFirst) {

@@ -18,6 +18,7 @@
 #include "server/store/open_store.h"
 #include "server/store/postgres_store.h"
 #include "server/store/sqlite_store.h"
+#include "tests/support/dependency.h"
 #include "tests/support/postgres_server.h"
 
 namespace conav::store {
@@ -130,7 +131,7 @@ class StoreContractTest : public ::testing::TestWithParam<Kind> {
  protected:
   void SetUp() override {
     if (GetParam() == Kind::kPostgres) {
-      if (!testing::have_postgres_server()) GTEST_SKIP() << "no postgresql-15 server binaries";
+      CONAV_REQUIRE(testing::have_postgres_server(), "a PostgreSQL server (postgresql-15)");
       backend_ = std::make_unique<PostgresBackend>();
     } else {
       backend_ = std::make_unique<SqliteBackend>();
@@ -324,7 +325,7 @@ TEST(OpenStoreTest, APostgresServerThatIsNotThereIsAnErrorNotAHang) {
 }
 
 TEST(PostgresStoreTest, ARestartedDatabaseIsReconnectedOnTheNextCall) {
-  if (!testing::have_postgres_server()) GTEST_SKIP() << "no postgresql-15 server binaries";
+  CONAV_REQUIRE(testing::have_postgres_server(), "a PostgreSQL server (postgresql-15)");
   PostgresBackend backend;
   auto store = backend.open();
   store->apply({{record("s1")}, {}, {}, {}});
