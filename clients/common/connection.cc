@@ -83,6 +83,18 @@ void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>& 
   }
 }
 
+bool retrying_can_change(const grpc::Status& status) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::NOT_FOUND:
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return false;
+    default:
+      return true;
+  }
+}
+
 void authorize(grpc::ClientContext& ctx, const std::string& session_id, const std::string& token) {
   ctx.AddMetadata("x-conav-session", session_id);
   ctx.AddMetadata("x-conav-token", token);

@@ -1,6 +1,6 @@
 #include "clients/common/pilot_link.h"
 
-#include "proto/convert/stream_wire.h"
+#include "proto/convert/reply_wire.h"
 
 namespace conav::clients {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "proto/convert/session_wire.h"
+#include "proto/convert/obstacles_wire.h"
 #include "proto/convert/wire_limits.h"
 
 namespace conav::clients {

@@ -45,30 +45,45 @@ struct SessionLogin {
   std::string token;
 };
 
+/// Whether retrying could ever change `status`: UNAVAILABLE (a server down, a lease held
+/// elsewhere), a cut link, a stream that ended can heal; NOT_FOUND, UNAUTHENTICATED,
+/// PERMISSION_DENIED and INVALID_ARGUMENT say the credentials or the session are wrong, and
+/// asking again with the same ones only gets the same answer (later, once throttled).
+bool retrying_can_change(const grpc::Status& status);
+
 /// The device clients' loop: until `stop`, wait for the link, open the session's stream with
 /// its credentials (`open(stub, ctx)` returns the stream), run `body(stream, ctx)` until the
-/// stream breaks or `stop` (it returns whether the stream carried anything; it may cancel
-/// `ctx` to unblock a Read or Write of its own threads), end the stream, say why
-/// on stderr, back off (Backoff) and resume the same session.
+/// stream ends or `stop` (it returns whether the stream carried anything; it must not cancel
+/// `ctx` unless stopping, or the server's answer is lost to CANCELLED), end the stream, say
+/// why on stderr with the server's status as it came, back off (Backoff) and resume the same
+/// session. Returns OK once stopped, or the server's answer when retrying cannot change it
+/// (retrying_can_change), said on stderr; the client then exits non-zero.
 template <class Open, class Body>
-void run_session_stream(const std::shared_ptr<grpc::Channel>& channel, const SessionLogin& login,
-                        const std::atomic<bool>& stop, const char* program, Open open, Body body) {
+grpc::Status run_session_stream(const std::shared_ptr<grpc::Channel>& channel,
+                                const SessionLogin& login, const std::atomic<bool>& stop,
+                                const char* program, Open open, Body body) {
   Backoff backoff;
   while (!stop) {
-    if (!wait_for_link(*channel, stop)) return;
+    if (!wait_for_link(*channel, stop)) return grpc::Status::OK;
     auto stub = v1::CoNav::NewStub(channel);
     grpc::ClientContext ctx;
     authorize(ctx, login.session_id, login.token);
     auto stream = open(*stub, ctx);
     const bool streamed = body(*stream, ctx);
-    ctx.TryCancel();
+    if (stop) ctx.TryCancel();  // Only then: a stream that ended by itself keeps its status.
     const grpc::Status status = stream->Finish();
-    if (stop) return;
+    if (stop) return grpc::Status::OK;
+    if (!retrying_can_change(status)) {
+      std::fprintf(stderr, "%s: error: the server refused session '%s': %s; not retrying\n",
+                   program, login.session_id.c_str(), describe(status).c_str());
+      return status;
+    }
     const std::chrono::milliseconds wait = backoff.next(streamed);
     std::fprintf(stderr, "%s: stream ended (%s); reconnecting in %lld ms\n", program,
                  describe(status).c_str(), static_cast<long long>(wait.count()));
     sleep_unless_stopped(wait, stop);
   }
+  return grpc::Status::OK;
 }
 
 }  // namespace conav::clients

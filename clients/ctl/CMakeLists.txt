@@ -11,5 +11,5 @@ add_executable(conav-ctl
   replay.cc
   watch.cc
 )
-target_link_libraries(conav-ctl PRIVATE conav::client_common conav::config conav::report conav::recording CLI11::CLI11
+target_link_libraries(conav-ctl PRIVATE conav::client_common conav::config conav::report conav::mcap CLI11::CLI11
                       conav::warnings)

@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "clients/ctl/ctl.h"
-#include "server/recording/mcap_reader.h"
-#include "server/recording/replay.h"
+#include "server/mcap/mcap_reader.h"
+#include "server/mcap/replay.h"
 #include "server/report/scene_svg.h"
 #include "server/report/svg_canvas.h"
 #include "server/report/time_plot_svg.h"
@@ -18,7 +18,7 @@ struct Options {
   bool json = false;
 };
 
-void print_spread(const char* name, const recording::Spread& s, const char* unit) {
+void print_spread(const char* name, const mcap::Spread& s, const char* unit) {
   if (s.n == 0) {
     std::printf("%-22s none\n", name);
     return;
@@ -28,8 +28,8 @@ void print_spread(const char* name, const recording::Spread& s, const char* unit
 }
 
 int run(const Ctl& ctl, const Options& o) {
-  const recording::Replay r = recording::replay(recording::read_mcap(o.file));
-  const recording::ReplaySummary& s = r.summary;
+  const mcap::Replay r = mcap::replay(mcap::read_mcap(o.file));
+  const mcap::ReplaySummary& s = r.summary;
   if (!o.svg.empty()) report::write_file(o.svg, report::scene_svg(r.scene));
   if (!o.plots_svg.empty()) report::write_file(o.plots_svg, report::time_plots_svg(r.plots));
   if (ctl.json || o.json) {

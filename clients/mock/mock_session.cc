@@ -7,7 +7,7 @@
 
 #include "clients/common/connection.h"
 #include "proto/convert/geometry_wire.h"
-#include "proto/convert/stream_wire.h"
+#include "proto/convert/reply_wire.h"
 #include "server/core/sim/virtual_pilot.h"
 
 namespace conav::mock {

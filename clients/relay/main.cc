@@ -9,6 +9,7 @@
 
 #include "clients/common/command_line.h"
 #include "clients/relay/link_relay.h"
+#include "clients/relay/relay_options.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -21,40 +22,21 @@ double steady_s(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-relay: forwards TCP through an impaired link (loopback only)"};
-  std::string listen = "127.0.0.1:0", target;
-  conav::clients::Impairment m;
-  app.add_option("--listen", listen, "Where clients connect (HOST:PORT, port 0 for any)")
-      ->capture_default_str();
-  app.add_option("--target", target, "Where to forward (HOST:PORT)")->required();
-  app.add_option("--delay-ms", m.delay_ms, "One-way delay, each way")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60000.0));
-  app.add_option("--jitter-ms", m.jitter_ms, "Uniform jitter on that delay (order is kept)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60000.0));
-  app.add_option("--kbps", m.kbps, "Bandwidth cap each way in kilobits/s (0: none)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e7));
-  app.add_option("--cut-at-s", m.cut_at_s, "Seconds after start when the link goes down")
-      ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--cut-for-s", m.cut_for_s, "How long it stays down")->check(CLI::Range(0.0, 1e6));
-  app.add_option("--seed", m.seed, "Seed of the jitter")->capture_default_str();
+  conav::clients::RelayOptions o;
+  conav::clients::add_relay_flags(app, o);
   if (const auto code = conav::clients::parse_command_line(app, argc, argv, "conav-relay")) {
     return *code;
   }
-  if (m.jitter_ms > m.delay_ms) {
-    std::fprintf(stderr, "conav-relay: error: --jitter-ms %.1f is more than --delay-ms %.1f\n",
-                 m.jitter_ms, m.delay_ms);
+  if (const std::string why = conav::clients::relay_options_problem(o); !why.empty()) {
+    std::fprintf(stderr, "conav-relay: error: %s\n", why.c_str());
     return 2;
   }
-  if ((m.cut_at_s >= 0.0) != (m.cut_for_s > 0.0)) {
-    std::fprintf(stderr, "conav-relay: error: --cut-at-s and --cut-for-s go together\n");
-    return 2;
-  }
+  const conav::clients::Impairment& m = o.impairment;
+  const std::string& target = o.target;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    conav::clients::LinkRelay relay(listen, target, m);
+    conav::clients::LinkRelay relay(o.listen, target, m);
     // The last word is the address, as conav-server prints it, for scripts.
     std::printf("conav-relay: listening on %s\n", relay.address().c_str());
     std::printf("conav-relay: to %s, delay %.1f ms +- %.1f ms each way, %s\n", target.c_str(),

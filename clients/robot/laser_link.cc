@@ -50,4 +50,31 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
   return counts;
 }
 
+LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry::Pose2& laser_pose,
+                            devices::RobotBase& base, const BaseHold& hold,
+                            const geometry::Pose2& origin,
+                            const std::shared_ptr<grpc::Channel>& channel,
+                            const std::string& session, const std::string& token,
+                            const std::atomic<bool>& stop) {
+  SensedObstacles sensed(laser_pose);
+  auto stub = v1::CoNav::NewStub(channel);
+  return relay_scans(
+      laser, sensed,
+      [&]() -> std::optional<geometry::Pose2> {
+        const auto odom = base.latest_odometry();
+        if (!odom || !hold.fresh(Clock::now(), odom->stamp)) return std::nullopt;
+        return odom_to_map(origin, odom->pose);
+      },
+      *stub, session, token, stop);
+}
+
+void print_laser_counts(const LaserLinkCounts& c, devices::dds::DdsLaserScanner& laser) {
+  std::printf(
+      "conav-robot: laser: %llu scans sent as sensed obstacles (%llu accepted, %llu "
+      "failed), %llu skipped for stale odometry, %llu refused as malformed\n",
+      static_cast<unsigned long long>(c.scans), static_cast<unsigned long long>(c.sent),
+      static_cast<unsigned long long>(c.failed), static_cast<unsigned long long>(c.skipped),
+      static_cast<unsigned long long>(laser.rejected()));
+}
+
 }  // namespace conav::clients

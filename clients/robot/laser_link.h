@@ -3,11 +3,14 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "clients/common/sensed_obstacles.h"
+#include "clients/robot/base_hold.h"
 #include "conav/v1/conav.grpc.pb.h"
+#include "devices/api/robot_base.h"
 #include "devices/dds/dds_laser_scanner.h"
 
 namespace conav::clients {
@@ -29,5 +32,17 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
                             const std::function<std::optional<geometry::Pose2>()>& robot_in_map,
                             v1::CoNav::Stub& stub, const std::string& session,
                             const std::string& token, const std::atomic<bool>& stop);
+
+/// relay_scans() as conav-robot runs it: the laser mounted at `laser_pose` on the base, the
+/// robot placed by the base's odometry from `origin` while `hold` finds it fresh.
+LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry::Pose2& laser_pose,
+                            devices::RobotBase& base, const BaseHold& hold,
+                            const geometry::Pose2& origin,
+                            const std::shared_ptr<grpc::Channel>& channel,
+                            const std::string& session, const std::string& token,
+                            const std::atomic<bool>& stop);
+
+/// conav-robot's closing line about the laser.
+void print_laser_counts(const LaserLinkCounts& counts, devices::dds::DdsLaserScanner& laser);
 
 }  // namespace conav::clients

@@ -122,27 +122,21 @@ int main(int argc, char** argv) {
   while (!g_stop) {
     next += period;
     std::this_thread::sleep_until(next);
-    void* samples[16] = {nullptr};
-    dds_sample_info_t infos[16];
-    const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* t = static_cast<const geometry_msgs_msg_dds__Twist_*>(samples[i]);
-      if (!std::isfinite(t->linear.x) || !std::isfinite(t->angular.z)) {
+    conav::devices::dds::take_each<geometry_msgs_msg_dds__Twist_>(reader, [&](const auto& t) {
+      if (!std::isfinite(t.linear.x) || !std::isfinite(t.angular.z)) {
         ++rejected;
-        continue;
+        return;
       }
       ++accepted;
-      base.command_twist(t->linear.x, t->angular.z);
-      if (world && !world_start && (t->linear.x != 0.0 || t->angular.z != 0.0)) {
+      base.command_twist(t.linear.x, t.angular.z);
+      if (world && !world_start && (t.linear.x != 0.0 || t.angular.z != 0.0)) {
         world_start = std::chrono::steady_clock::now();
         // The steady clock (CLOCK_MONOTONIC), for whoever wants to know where things were.
         std::printf("conav-sim-robot: world clock started at t=%.6f\n",
                     std::chrono::duration<double>(world_start->time_since_epoch()).count());
         std::fflush(stdout);
       }
-    }
-    if (n > 0) dds_return_loan(reader, samples, n);
+    });
     base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
     const auto o = base.latest_odometry();
     out.pose.pose.position.x = o->pose.x;

@@ -37,21 +37,15 @@ void DdsHapticDevice::poll() {
   while (!stop_) {
     // Wakes on data; the timeout only bounds how late stop_ is seen.
     dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(50));
-    void* samples[8] = {nullptr};
-    dds_sample_info_t infos[8];
-    const dds_return_t n = dds_take(pose_reader_, samples, infos, 8, 8);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* m = static_cast<const geometry_msgs_msg_dds__PoseStamped_*>(samples[i]);
-      const Eigen::Vector3d p(m->pose.position.x, m->pose.position.y, m->pose.position.z);
+    take_each<geometry_msgs_msg_dds__PoseStamped_>(pose_reader_, [&](const auto& m) {
+      const Eigen::Vector3d p(m.pose.position.x, m.pose.position.y, m.pose.position.z);
       if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1.0) {
         ++rejected_;
-        continue;
+        return;
       }
       ++accepted_;
       signal_.publish(StylusSample{p, false, std::chrono::steady_clock::now()});
-    }
-    if (n > 0) dds_return_loan(pose_reader_, samples, n);
+    });
   }
 }
 

@@ -22,21 +22,16 @@ DdsLaserScanner::~DdsLaserScanner() {
 
 void DdsLaserScanner::poll() {
   while (!stop_) {
-    void* samples[4] = {nullptr};
-    dds_sample_info_t infos[4];
-    const dds_return_t n = dds_take(reader_, samples, infos, 4, 4);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      auto scan = from_ros(*static_cast<const sensor_msgs_msg_dds__LaserScan_*>(samples[i]));
+    take_each<sensor_msgs_msg_dds__LaserScan_>(reader_, [&](const auto& m) {
+      auto scan = from_ros(m);
       if (!scan) {
         ++rejected_;
-        continue;
+        return;
       }
       const std::lock_guard lock(mutex_);
       latest_ = ReceivedScan{std::move(*scan), std::chrono::steady_clock::now(), ++accepted_};
       changed_.notify_all();
-    }
-    if (n > 0) dds_return_loan(reader_, samples, n);
+    });
     // A 10-40 Hz laser: 5 ms adds at most that to a scan's age.
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -30,22 +30,16 @@ DdsRobotBase::~DdsRobotBase() {
 
 void DdsRobotBase::poll() {
   while (!stop_) {
-    void* samples[8] = {nullptr};
-    dds_sample_info_t infos[8];
-    const dds_return_t n = dds_take(odom_reader_, samples, infos, 8, 8);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* m = static_cast<const nav_msgs_msg_dds__Odometry_*>(samples[i]);
-      const std::optional<Odometry> o = from_ros(*m, std::chrono::steady_clock::now());
+    take_each<nav_msgs_msg_dds__Odometry_>(odom_reader_, [&](const auto& m) {
+      const std::optional<Odometry> o = from_ros(m, std::chrono::steady_clock::now());
       if (!o) {
         ++rejected_;
-        continue;
+        return;
       }
       ++accepted_;
       const std::lock_guard lock(mutex_);
       latest_ = o;
-    }
-    if (n > 0) dds_return_loan(odom_reader_, samples, n);
+    });
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }

@@ -1,4 +1,4 @@
-conav_add_test(conav_devices_test
-  SOURCES dds_robot_base_test.cc udp_datagram_test.cc udp_link_test.cc
-  LIBS conav::devices_udp conav::devices_dds)
-target_compile_definitions(conav_devices_test PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Mirrors devices/: one test target per folder.
+add_subdirectory(dds)
+add_subdirectory(sim)
+add_subdirectory(udp)

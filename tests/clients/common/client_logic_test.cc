@@ -35,20 +35,22 @@ TEST(StylusMappingTest, ForwardIsSpeedLeftIsYawRateWithADeadband) {
 
 TEST(StylusMappingTest, ForceGoesBackOntoTheSameAxesClamped) {
   const StylusMapping m;
-  const Eigen::Vector3d f = m.to_stylus_force(1.0, -0.5);
+  const Eigen::Vector3d f = m.to_stylus_force(1.0, -0.5, 25.0);
   EXPECT_DOUBLE_EQ(f.x(), 1.0);
   EXPECT_DOUBLE_EQ(f.y(), -0.5);
-  EXPECT_NEAR(m.to_stylus_force(30.0, 40.0).norm(), m.max_device_force_n, 1e-12);
-  EXPECT_EQ(m.to_stylus_force(INFINITY, 0.0), Eigen::Vector3d::Zero());
-  EXPECT_EQ(m.to_stylus_force(0.0, NAN), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(m.to_stylus_force(30.0, 40.0, 25.0).norm(), m.max_device_force_n, 1e-12);
+  EXPECT_EQ(m.to_stylus_force(INFINITY, 0.0, 25.0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(m.to_stylus_force(0.0, NAN, 25.0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(m.to_stylus_force(1.0, 1.0, NAN), Eigen::Vector3d::Zero());
   // The server's bound first, then the gain, then the device's: a big gain cannot carry an
   // out-of-range force through, and a huge one that overflows renders nothing.
   StylusMapping strong;
   strong.force_gain = 0.1;
   strong.max_device_force_n = 100.0;
-  EXPECT_NEAR(strong.to_stylus_force(1e6, 0.0).x(), 0.1 * strong.guidance_max_force_n, 1e-12);
+  EXPECT_NEAR(strong.to_stylus_force(1e6, 0.0, 25.0).x(), 0.1 * 25.0, 1e-12);
+  EXPECT_NEAR(strong.to_stylus_force(0.0, -1e6, 2.0).y(), -0.1 * 2.0, 1e-12);
   strong.force_gain = 1e308;
-  EXPECT_EQ(strong.to_stylus_force(1e6, 1e6), Eigen::Vector3d::Zero());
+  EXPECT_EQ(strong.to_stylus_force(1e6, 1e6, 25.0), Eigen::Vector3d::Zero());
 }
 
 TEST(ForceScaleTest, FullWhileFreshThenARampToZero) {

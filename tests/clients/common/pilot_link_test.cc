@@ -13,6 +13,7 @@ v1::GuidanceReply reply(std::uint64_t seq, double server_s, double robot_age_s =
   r.set_k_f(10.0);
   r.set_k_v(1.0);
   r.set_k_omega(1.0);
+  r.set_max_force_n(25.0);
   r.mutable_u_cbf_mps()->set_x(0.5);
   return r;
 }
@@ -82,6 +83,9 @@ TEST(PilotLinkTest, RepliesThatCannotBeRenderedRenderNothing) {
   EXPECT_TRUE(after(r));
   r = reply(0, 1.05);
   r.set_planning(true);
+  EXPECT_TRUE(after(r));
+  r = reply(0, 1.05);
+  r.set_max_force_n(0.0);  // A server that sends no bound: no force past an unknown bound.
   EXPECT_TRUE(after(r));
 }
 

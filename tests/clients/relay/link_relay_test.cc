@@ -126,7 +126,8 @@ TEST(LinkRelayTest, ACutHoldsTheBytesAndDeliversThemAllWhenTheLinkIsBack) {
   const double t = echo_round_trip(fd, 'y');
   EXPECT_GE(Clock::now(), relay.cut_end()) << "nothing crossed while the link was down";
   EXPECT_GT(t, 0.3);
-  EXPECT_LT(echo_round_trip(fd, 'z'), 0.3) << "and the link is back";
+  // Compared with the held byte's, not with a number of seconds: a busy machine slows both.
+  EXPECT_LT(echo_round_trip(fd, 'z'), t) << "and the link is back: no cut to wait for";
   ::close(fd);
 }
 

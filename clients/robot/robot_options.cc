@@ -1,0 +1,42 @@
+#include "clients/robot/robot_options.h"
+
+namespace conav::clients {
+
+void add_robot_flags(CLI::App& app, RobotOptions& o) {
+  add_connection_flags(app, o.connection);
+  app.add_option("--session", o.session, "Session id")->required();
+  app.add_option("--token", o.token, "Session token")->required();
+  app.add_option("--base", o.base_kind, "Base: sim (in-process) or dds (ROS 2 topics)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sim", "dds"}));
+  app.add_option("--odom-topic", o.odom_topic, "With --base dds: nav_msgs/Odometry topic")
+      ->capture_default_str();
+  app.add_option("--cmd-vel-topic", o.cmd_vel_topic, "With --base dds: geometry_msgs/Twist topic")
+      ->capture_default_str();
+  app.add_option(
+      "--odom-origin", o.origin_text,
+      "Pose x,y,theta of the base's odom frame in the map; default: the session's start");
+  app.add_option("--deadman-ms", o.deadman_ms, "Zero twist when no fresh command for this long")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
+  app.add_option("--odom-timeout-ms", o.odom_timeout_ms,
+                 "Odometry older than this is not forwarded, and the base is stopped")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
+  app.add_option("--rate-hz", o.rate_hz, "Odometry rate")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--scan-topic", o.scan_topic,
+                 "With --base dds: sensor_msgs/LaserScan topic whose obstacles go to the session "
+                 "as sensed ones; empty: no laser")
+      ->capture_default_str();
+  app.add_option("--laser-pose", o.laser_pose_text,
+                 "The laser's mounting pose x,y,theta on the base (m, m, rad)")
+      ->capture_default_str();
+  app.add_option("--drive-log", o.drive_log_path,
+                 "Write every drive command received here, a JSON object a line (t_s on the "
+                 "steady clock, the twist, pilot_stale, and the pilot command's seq and stamp, "
+                 "the replica that sent it)");
+}
+
+}  // namespace conav::clients

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/common/command_line.h"
+#include "clients/common/connection.h"
+
+namespace conav::clients {
+
+/// conav-robot's command line.
+struct RobotOptions {
+  ConnectionOptions connection;
+  std::string session, token;
+  std::string base_kind = "sim";  ///< sim (in-process) or dds (ROS 2 topics).
+  std::string odom_topic = "/odom", cmd_vel_topic = "/cmd_vel", scan_topic = "/scan";
+  std::string origin_text;  ///< The odom frame's pose in the map; "": the start.
+  std::string laser_pose_text = "0,0,0";
+  int deadman_ms = 200, odom_timeout_ms = 200, rate_hz = 50;
+  std::string drive_log_path;
+};
+
+/// Adds conav-robot's flags (the connection's included) to `app`, bound to `o`.
+void add_robot_flags(CLI::App& app, RobotOptions& o);
+
+}  // namespace conav::clients
