@@ -25,7 +25,9 @@ LeaseKeeper::LeaseKeeper(SessionStore& store, std::string replica, double lease_
       clock_(clock),
       on_lost_(std::move(on_lost)) {}
 
-LeaseKeeper::~LeaseKeeper() {
+LeaseKeeper::~LeaseKeeper() { stop(); }
+
+void LeaseKeeper::stop() {
   {
     const std::lock_guard lock(mutex_);
     stop_ = true;

@@ -33,7 +33,7 @@ class LeaseKeeper {
   /// called from turn() with no lock of the keeper's held. The store must outlive the keeper.
   LeaseKeeper(SessionStore& store, std::string replica, double lease_s, const Clock& clock,
               std::function<void(const std::string&)> on_lost);
-  /// Stops the thread.
+  /// Stops the thread (stop()).
   ~LeaseKeeper();
   LeaseKeeper(const LeaseKeeper&) = delete;
   LeaseKeeper& operator=(const LeaseKeeper&) = delete;
@@ -56,8 +56,10 @@ class LeaseKeeper {
   /// One turn at `now`: renews what is served, gives up what was released a turn ago, and
   /// gives up (on_lost) what can no longer be renewed in time.
   void turn(TimePoint now);
-  /// Turns every lease_s / 3 on a thread of its own until the keeper is destroyed.
+  /// Turns every lease_s / 3 on a thread of its own until stop() or the keeper is destroyed.
   void start();
+  /// Ends the turns' thread (the leases stay known, for holds()); idempotent.
+  void stop();
   /// Turns taken so far (for tests that wait for one).
   std::uint64_t turns() const;
   /// How often the turns come.

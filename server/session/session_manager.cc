@@ -64,8 +64,11 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
-  leases_.reset();  // Its turns hand sessions over: before the sessions go.
-  writer_.reset();  // Its last flush reads the sessions: before anything else goes.
+  // No more turns (they hand sessions over), but the leases stay known: the writer's last
+  // flush writes only what this replica leases.
+  if (leases_) leases_->stop();
+  writer_.reset();
+  leases_.reset();  // Its last flush reads the sessions: before anything else goes.
   // A plan still running would finish into cache_, which is destroyed before pool_: stop it
   // (and drop queued ones) while everything is alive.
   cache_.cancel();
@@ -257,13 +260,14 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
   }
   if (!expired.empty()) store.apply(expired);
   out.expired = expired.removed_sessions.size();
-  writer_ = std::make_unique<StoreWriter>(
-      store, clock_, [this] { return writable(); }, std::move(report), period, params_.replica_name);
+  // The leases before the writer: its thread asks them what it may write from its first turn.
   if (store.shared()) {
     leases_ = std::make_unique<LeaseKeeper>(store, params_.replica_name, params_.lease_s, clock_,
                                             [this](const std::string& id) { hand_over(id); });
     leases_->start();
   }
+  writer_ = std::make_unique<StoreWriter>(
+      store, clock_, [this] { return writable(); }, std::move(report), period, params_.replica_name);
   maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
                       [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
   return out;

@@ -172,14 +172,9 @@ long rss_kb() {
   return -1;
 }
 
+// Not run under AddressSanitizer (tests/sanitize.sh leaves it out): its quarantine keeps freed
+// memory, so RSS says nothing there.
 TEST(SessionManagerLimitsTest, ChurnWithADistinctTreePerSessionStaysUnderTheCacheBudget) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine: RSS says nothing here";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine: RSS says nothing here";
-#endif
-#endif
   planning::silence_planner_info_logs();
   ServerParams p;
   p.planner = small_tree(1);

@@ -288,6 +288,19 @@ TEST(SessionLeaseTest, AReplicaThatCannotRenewHandsItsSessionOverAndTheStoreKeep
   EXPECT_TRUE(r.store.load_session(made.id)) << "and the store keeps it for the next replica";
 }
 
+// Breaking it looks like: b's last flush writing its unleased copy over a's record
+// (written_by "b"). ThreadSanitizer found the order that allowed it: the manager dropped its
+// leases before its writer's last flush, which then took every session as its own.
+TEST(SessionLeaseTest, AReplicaGoingAwayWritesNothingItDoesNotLease) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  ASSERT_TRUE(r.a->flush_store());
+  ASSERT_EQ(r.store.load_session(made.id)->written_by, "a");
+  r.b->find(made.id);  // b's copy, from the store; b holds no lease on it.
+  r.b.reset();         // b's destructor: its writer's last flush.
+  EXPECT_EQ(r.store.load_session(made.id)->written_by, "a");
+}
+
 TEST(SessionLeaseTest, ASessionClosedByAnotherReplicaIsNotFoundAtClaim) {
   Replicas r(0.3);
   const SessionManager::Created made = r.a->create(request(small()));
