@@ -12,8 +12,11 @@ packages=(
   libboost-dev cyclonedds-dev cyclonedds-tools
   libssl-dev openssl
   clang-14 libfuzzer-14-dev
-  libsqlite3-dev libpqxx-dev postgresql-15 nginx-light
+  libsqlite3-dev libpqxx-dev postgresql nginx-light
   chromium
+  # systemd-analyze verifies the unit files; stress-ng loads the machine for
+  # tests/ci_under_load.sh; curl reads /metrics in tests/benchmarks/store_bench.sh.
+  systemd stress-ng curl
 )
 # Node.js and npm for the browser and MCAP-reader tests (tests/browser): Debian's, unless a
 # Node.js is installed already (NodeSource's bundles its own npm and conflicts with Debian's).

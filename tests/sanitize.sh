@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing part of the test command: builds conav with clang-14 under
 # AddressSanitizer and UndefinedBehaviorSanitizer (one build for both), runs the unit and
-# service tests there (ctest label "unit"), then runs every libFuzzer target for a bounded
+# service tests there (ctest label "unit"); builds the threaded layers' tests under
+# ThreadSanitizer and runs them; then runs every libFuzzer target for a bounded
 # time (CONAV_FUZZ_SECONDS each, default 10) from its seed corpus in tests/fuzz/corpus, and
 # prints how many inputs each one ran. A crash stops it with the input that caused it.
 set -euo pipefail
@@ -30,8 +31,33 @@ cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 # drive (planner, guidance, CBF, shield, pilots, trials) has its unit tests here, and the
 # shorter studies (disagreeing pilots, the trap) still run under the sanitizers.
 long_studies='^StudyTest\.(ClfCollidesSometimesClfCbfNever|TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot|TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles|SameSeedSameResultsWhateverTheThreads)$'
+# RSS under churn means nothing under ASan (its quarantine keeps freed memory): gcc and TSan run it.
+not_under_asan="$long_studies|^SessionManagerLimitsTest\.ChurnWithADistinctTreePerSessionStaysUnderTheCacheBudget$"
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$build" -L unit -E "$long_studies" -j2 --output-on-failure
+  ctest --test-dir "$build" -L unit -E "$not_under_asan" -j2 --output-on-failure
+
+# ThreadSanitizer, a third build (clang-14), on the tests whose code runs threads of its own
+# beside its callers': sessions, the planner pool, the leases, the store writer and the store
+# back ends (SQLite, and PostgreSQL started by the test). gRPC is not built with TSan, so the
+# service's tests stay with ASan: TSan cannot see the ordering gRPC's own threads give.
+tsan_build=${CONAV_TSAN_BUILD:-build-tsan}
+tsan_tests=(conav_session_test conav_store_test)
+mkdir -p "$tsan_build"
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$tsan_build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DCONAV_SANITIZE=thread -DCONAV_WERROR=OFF -DCONAV_BUILD_BENCHMARKS=OFF > "$tsan_build/configure.log"
+cmake --build "$tsan_build" --target "${tsan_tests[@]}"
+for t in "${tsan_tests[@]}"; do
+  # The allocation count needs an operator new of its own, which TSan's runtime takes: it runs
+  # in the gcc and ASan suites.
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan_build/bin/$t" --gtest_brief=1 \
+    --gtest_filter='-SessionTest.GuidanceAllocatesNothing*' || {
+    echo "sanitize: ThreadSanitizer failed $t (its report is above)"
+    exit 1
+  }
+  echo "tsan $t: no race"
+done
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

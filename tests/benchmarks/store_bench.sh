@@ -10,7 +10,9 @@ cd "$(dirname "$0")/../.."
 bin=build/bin
 rounds=${ROUNDS:-3}
 sessions=${SESSIONS:-8}
-pg=/usr/lib/postgresql/15/bin
+# The newest PostgreSQL server Debian installed (/usr/lib/postgresql/N/bin).
+pg=$(ls -d /usr/lib/postgresql/*/bin 2>/dev/null | sort -V | tail -n 1)
+[ -x "$pg/pg_ctl" ] || { echo "store_bench: no PostgreSQL server (deploy/install-deps.sh)" >&2; exit 2; }
 tmp=$(mktemp -d /tmp/conav-store-bench-XXXXXX)
 as_pg() { if [ "$(id -u)" = 0 ]; then runuser -u postgres -- "$@"; else "$@"; fi; }
 [ "$(id -u)" = 0 ] && chown postgres: "$tmp"

@@ -21,10 +21,22 @@ const browser = await puppeteer.launch({
     "--disable-sync"],
 });
 const out = { console_errors: [] };
+// Every page fails the run on an uncaught exception, on an unhandled promise rejection and on
+// anything written to console.error (a failed fetch, a refused resource included).
+const watchErrors = async (page, name) => {
+  page.on("pageerror", (e) => out.console_errors.push(`${name}: uncaught: ${e}`));
+  page.on("console", (m) => {
+    if (m.type() === "error") out.console_errors.push(`${name}: console.error: ${m.text()}`);
+  });
+  await page.evaluateOnNewDocument(() => {
+    window.addEventListener("unhandledrejection", (e) =>
+      console.error(`unhandled rejection: ${(e.reason && e.reason.stack) || e.reason}`));
+  });
+};
 try {
   // 1. The session list.
   const list = await browser.newPage();
-  list.on("pageerror", (e) => out.console_errors.push(String(e)));
+  await watchErrors(list, "list");
   await list.goto(url, { waitUntil: "load" });
   const row = `tr.session[data-session-id="${session}"]`;
   await list.waitForSelector(row, { timeout: 15000 });
@@ -34,7 +46,7 @@ try {
 
   // 2. The session, live, opened with its watch token in the fragment.
   const live = await browser.newPage();
-  live.on("pageerror", (e) => out.console_errors.push(String(e)));
+  await watchErrors(live, "live");
   await live.setViewport({ width: 1180, height: 800 });
   await live.goto(`${url}#session=${session}&token=${token}`, { waitUntil: "load" });
   await live.waitForSelector("#robot", { timeout: 30000 });
@@ -81,7 +93,7 @@ try {
 
   // 3. A wrong token: an error, and nothing of the session drawn.
   const bad = await browser.newPage();
-  bad.on("pageerror", (e) => out.console_errors.push(String(e)));
+  await watchErrors(bad, "bad token");
   await bad.goto(`${url}#session=${session}&token=not-the-token`, { waitUntil: "load" });
   await bad.waitForFunction(() => !document.getElementById("error").hidden, { timeout: 10000 });
   out.bad_token = await bad.evaluate(() => ({

@@ -38,14 +38,12 @@ const out = {
   schemas,
   channels: [...reader.channelsById.values()].map((c) => ({ topic: c.topic, encoding: c.messageEncoding, schema: reader.schemasById.get(c.schemaId).name })),
   counts,
-  in_time_order: true,
   robot_x_min: Infinity, robot_x_max: -Infinity,
   replies_at_goal: 0, new_path_replies: 0, tree_nodes: 0, snapshot_events: [],
   pilot_seq_increasing: true,
 };
 // Field names as the schema has them (protobufjs keeps a descriptor's snake_case).
 const field = (m, name) => m[name];
-let lastTime = -1n;
 let lastSeq = -1;
 for await (const m of reader.readMessages()) {
   const channel = reader.channelsById.get(m.channelId);
@@ -53,8 +51,6 @@ for await (const m of reader.readMessages()) {
   const msg = type.toObject(type.decode(m.data), { defaults: true, longs: Number });
   out.messages += 1;
   counts[channel.topic] = (counts[channel.topic] || 0) + 1;
-  if (m.logTime < lastTime) out.in_time_order = false;
-  lastTime = m.logTime;
   switch (channel.topic) {
     case "/robot/state":
       out.robot_x_min = Math.min(out.robot_x_min, field(msg.pose, "x_m"));

@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "server/app/server_config.h"
+#include "tests/support/dependency.h"
 
 namespace conav {
 namespace {
@@ -75,9 +76,8 @@ TEST(SystemdUnitsTest, EachRunsAConavProgramAsConavHardenedAndRestarted) {
 }
 
 TEST(SystemdUnitsTest, SystemdAnalyzeVerifiesThem) {
-  if (::system("command -v systemd-analyze > /dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "no systemd-analyze here";
-  }
+  CONAV_REQUIRE(::system("command -v systemd-analyze > /dev/null 2>&1") == 0,
+                "systemd-analyze (package systemd)");
   // The binaries from this build stand in for /usr/local/bin's: verify checks they exist.
   const fs::path dir = fs::temp_directory_path() / ("conav-units-" + std::to_string(::getpid()));
   fs::create_directories(dir);

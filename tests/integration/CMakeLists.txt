@@ -4,10 +4,11 @@ conav_add_test(conav_integration_test
           conav_failover_test.cc conav_laser_test.cc conav_operator_page_test.cc conav_restart_test.cc
           conav_slow_link_test.cc
           conav_stale_state_test.cc
+          conav_station_force_test.cc
           conav_tls_test.cc
           process.cc
           whole_system.cc
-  LIBS conav::test_support conav::config conav::devices_dds nlohmann_json::nlohmann_json
+  LIBS conav::test_support conav::config conav::devices_dds conav::devices_udp conav::store nlohmann_json::nlohmann_json
   LOCK conav_processes
   LABEL integration)
 add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot

@@ -131,10 +131,11 @@ TEST(DevicesProcessTest, KillingTheServerStopsTheRobotWithin300MsAndItReconnects
   std::fprintf(stderr, "server killed -> zero twist: %.0f ms\n", (*stopped - killed) * 1e3);
   // The server comes back on the same port and store: the robot's retries reach it and find
   // the session again (conav_restart_test.cc follows such a drive to the goal).
+  // Breaking it looks like: the base never moving again (the robot or the station given up,
+  // or retrying without finding the session the store kept).
   ChildProcess again({kServer, "--listen", address, "--metrics-listen", "off", "--store", store});
   ASSERT_EQ(start_server(again), address);
-  const Session fresh = create_session(address);
-  EXPECT_FALSE(fresh.id.empty());
+  EXPECT_TRUE(wait_moving(robot)) << "the robot reconnected to its session and is driven again";
   robot.signal(SIGTERM);
   EXPECT_EQ(robot.wait(5000), 0) << "it exits cleanly while retrying";
   station.signal(SIGTERM);
@@ -207,6 +208,33 @@ TEST(DevicesProcessTest, BadArgumentsAreOneLineErrors) {
       run_process(kStation + " --server 127.0.0.1:1 --session x --token y");
   EXPECT_EQ(station.exit_code, 2);
   EXPECT_THAT(station.err, HasSubstr("no conav-server answers"));
+}
+
+// Breaking it looks like: the station looping for ever on "stream ended (CANCELLED ...);
+// reconnecting", the server's NOT_FOUND or UNAUTHENTICATED lost to its own cancel (the
+// `timeout` then ends it with 124).
+TEST(DevicesProcessTest, ClientsGivenAWrongSessionOrTokenSayTheServersAnswerAndStop) {
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+  const std::string address = start_server(server);
+  const Session s = create_session(address);
+  const auto run = [&](const std::string& program, const std::string& session,
+                       const std::string& token) {
+    return run_process("timeout 60 " + program + " --server " + address + " --session " + session +
+                       " --token " + token);
+  };
+  for (const std::string& program : {kStation, kRobot}) {
+    const ProcessResult unknown = run(program, "s-no-such-session", s.token);
+    EXPECT_EQ(unknown.exit_code, 2) << program << ": " << unknown.err;
+    EXPECT_THAT(unknown.err, HasSubstr("NOT_FOUND")) << program;
+    EXPECT_THAT(unknown.err, ::testing::Not(HasSubstr("reconnecting"))) << program;
+    const ProcessResult wrong = run(program, s.id, "not-the-token");
+    EXPECT_EQ(wrong.exit_code, 2) << program << ": " << wrong.err;
+    EXPECT_THAT(wrong.err, HasSubstr("UNAUTHENTICATED")) << program;
+    EXPECT_THAT(wrong.err, ::testing::Not(HasSubstr("reconnecting"))) << program;
+  }
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
 }
 
 }  // namespace

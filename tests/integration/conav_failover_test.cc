@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
+#include "tests/support/dependency.h"
 #include "tests/support/free_port.h"
 #include "tests/support/postgres_server.h"
 
@@ -80,9 +81,8 @@ json get_session(const std::string& proxy, const std::string& id, const std::str
 }
 
 TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheGoal) {
-  if (!have_postgres_server() || !std::filesystem::exists(kNginx)) {
-    GTEST_SKIP() << "needs postgresql-15 and nginx (deploy/install-deps.sh)";
-  }
+  CONAV_REQUIRE(have_postgres_server(), "a PostgreSQL server (postgresql-15)");
+  CONAV_REQUIRE(std::filesystem::exists(kNginx), "nginx (nginx-light)");
   PostgresServer pg;
   const std::string dir = temp_path("failover");
   std::filesystem::create_directories(dir);
@@ -179,14 +179,21 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   EXPECT_EQ(robot.wait(5000), 0);
 
   // The failover gap: zero twist at the robot from its last moving command before the kill to
-  // its first after; and never a moving command from two replicas at once.
+  // its first after; and never a moving command from two replicas at once: the replicas that
+  // sent moving commands (the drive log names each command's) come one after the other, each
+  // in one run. Breaking it looks like: r1, r2, r1 (the killed replica's lease not waited
+  // for, two replicas driving), or a gap past 2 s (the lease or the reconnect too slow).
   std::ifstream in(drive_log);
   double last_before = 0.0, first_after = 0.0;
+  std::vector<std::string> drivers;  // Replicas of the moving commands, runs collapsed.
   for (std::string line; std::getline(in, line);) {
     const json d = json::parse(line);
     const bool moving = std::abs(d["speed_mps"].get<double>()) > 1e-9 ||
                         std::abs(d["yaw_rate_radps"].get<double>()) > 1e-9;
     if (!moving) continue;
+    const std::string by = d.value("replica", std::string());
+    EXPECT_FALSE(by.empty()) << "every drive command names its replica: " << line;
+    if (drivers.empty() || drivers.back() != by) drivers.push_back(by);
     if (d["t_s"].get<double>() < killed_at) {
       last_before = d["t_s"];
     } else if (first_after == 0.0) {
@@ -194,13 +201,21 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
     }
   }
   ASSERT_GT(first_after, 0.0);
+  const std::set<std::string> distinct(drivers.begin(), drivers.end());
+  EXPECT_EQ(distinct.size(), drivers.size())
+      << "a replica drove again after another had taken over: "
+      << json(drivers).dump();
+  EXPECT_EQ(drivers.front(), serving);
+  EXPECT_EQ(drivers.back(), now_serving);
   const double gap = first_after - last_before;
   std::fprintf(stderr,
                "failover %s -> %s (%s nodes, made at r1): zero twist at the robot %.3f s (kill "
                "to moving %.3f s)\n",
                serving.c_str(), now_serving.c_str(), nodes ? nodes : "2000", gap,
                first_after - killed_at);
-  EXPECT_LT(gap, 4.0) << "goal 2 s with a 1 s lease; bounded loosely for a loaded CI machine";
+  if (!nodes) {
+    EXPECT_LE(gap, 2.0) << "the README's 2 s at 2,000 nodes with a 1 s lease";
+  }
 
   nginx.signal(SIGQUIT);
   EXPECT_EQ(nginx.wait(10'000), 0);

@@ -145,7 +145,7 @@ TEST(OperatorPageTest, TheLivePageFollowsADisagreementRunAndItsRecordingReadsBac
   ASSERT_TRUE(read.contains("counts")) << read.dump();
   EXPECT_EQ(read["messages"], read["statistics_messages"]);
   EXPECT_GT(read["chunks"].get<int>(), 1);
-  EXPECT_TRUE(read["in_time_order"].get<bool>());
+  // No time-order check here: an indexed reader sorts by log time, so it could never fail.
   EXPECT_TRUE(read["pilot_seq_increasing"].get<bool>());
   for (const char* topic :
        {"/pilot/command", "/pilot/guidance", "/robot/state", "/robot/drive", "/session/snapshot",

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "server/store/open_store.h"
 #include "tests/integration/process.h"
 
 namespace conav::testing {
@@ -34,6 +35,29 @@ json list_sessions(const std::string& address) {
   const ProcessResult r = run_process(kCtl + " --server " + address + " --json list");
   if (r.exit_code != 0) return json::object({{"sessions", json::array()}});
   return json::parse(r.out);
+}
+
+/// conav-robot's lines "t=T twist V W (WHY)": what its base was told (the deadman's and the
+/// stale odometry's zeros included), at each change.
+struct BaseTwist {
+  double t = 0.0;
+  bool moving = false;
+  std::string why;
+};
+std::vector<BaseTwist> base_twists(const std::vector<std::string>& lines) {
+  std::vector<BaseTwist> out;
+  for (const std::string& l : lines) {
+    BaseTwist b;
+    double v = 0.0, w = 0.0;
+    char why[32] = {0};
+    if (std::sscanf(l.c_str(), "conav-robot: t=%lf twist %lf %lf (%31[^)])", &b.t, &v, &w, why) ==
+        4) {
+      b.moving = v != 0.0 || w != 0.0;
+      b.why = why;
+      out.push_back(b);
+    }
+  }
+  return out;
 }
 
 /// Tree size for the run: 2,000 in the suite; CONAV_RESTART_NODES=20000 for the measurement
@@ -82,8 +106,17 @@ TEST(RestartTest, ASigkilledServerComesBackOnItsStoreAndTheRobotDrivesOnToTheGoa
   const json was = before["sessions"][0];
   ASSERT_EQ(was["state"], "SESSION_STATE_READY");
   ASSERT_GT(was["robot_pose"]["x_m"].get<double>(), 3.5) << "the robot drove before the kill";
-  // Let the store catch up with the pose listed (its writer runs every 100 ms).
-  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  // Wait for the store to hold the pose listed (its writer runs every 100 ms): read it.
+  {
+    const auto reader = store::open_store(store);
+    const double listed_x = was["robot_pose"]["x_m"].get<double>();
+    double stored_x = 0.0;
+    for (int i = 0; i < 500 && stored_x < listed_x; ++i) {
+      if (const auto r = reader->load_session(id)) stored_x = r->robot_pose.x;
+      if (stored_x < listed_x) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_GE(stored_x, listed_x) << "the store caught up with the listed pose";
+  }
 
   const double killed_at = now_s();
   first->signal(SIGKILL);
@@ -108,6 +141,10 @@ TEST(RestartTest, ASigkilledServerComesBackOnItsStoreAndTheRobotDrivesOnToTheGoa
   ASSERT_GT(ready_at, 0.0) << after.dump();
   ASSERT_EQ(after["sessions"].size(), 1u);
   const json is = after["sessions"][0];
+  // When the restarted server's guidance went live, on its clock (the steady clock all the
+  // processes here share): exact, where the poll above only knows "by then".
+  const double live_at = is.value("ready_stamp_s", 0.0);
+  ASSERT_GT(live_at, restarted_at);
   EXPECT_EQ(is["session_id"], was["session_id"]);
   EXPECT_EQ(is["tree_nodes"], was["tree_nodes"]) << "the same tree, regrown";
   EXPECT_EQ(is["path_id"], was["path_id"]) << "the same path";
@@ -124,37 +161,44 @@ TEST(RestartTest, ASigkilledServerComesBackOnItsStoreAndTheRobotDrivesOnToTheGoa
   ASSERT_EQ(done["sessions"].size(), 1u);
   EXPECT_EQ(done["sessions"][0]["state"], "SESSION_STATE_AT_GOAL");
   robot.signal(SIGTERM);
+  std::vector<std::string> robot_lines;
+  for (std::string line; !(line = robot.read_line(5000)).empty();) robot_lines.push_back(line);
   EXPECT_EQ(robot.wait(5000), 0);
 
-  // From the robot's drive log: no motion from the kill until the guidance was live again.
+  // From the robot's drive log: a held robot is told zero twist.
   std::ifstream in(drive_log);
-  double last_moving_before = 0.0, first_moving_after = 0.0;
-  int held = 0, after_restart = 0;
+  int held = 0;
   for (std::string line; std::getline(in, line);) {
     const json d = json::parse(line);
-    const double t = d["t_s"];
     const bool moving = std::abs(d["speed_mps"].get<double>()) > 1e-9 ||
                         std::abs(d["yaw_rate_radps"].get<double>()) > 1e-9;
-    if (t < killed_at) {
-      if (moving) last_moving_before = t;
-      continue;
-    }
-    ++after_restart;
-    if (d["held"].get<bool>()) {
+    if (d["t_s"].get<double>() >= killed_at && d["held"].get<bool>()) {
       ++held;
-      EXPECT_FALSE(moving) << "a held robot is told zero twist";
+      EXPECT_FALSE(moving) << "a held robot is told zero twist: " << line;
     }
-    if (moving && first_moving_after == 0.0) first_moving_after = t;
   }
-  ASSERT_GT(last_moving_before, 0.0);
-  ASSERT_GT(first_moving_after, 0.0) << after_restart << " commands after the restart";
-  EXPECT_GT(first_moving_after, restarted_at) << "nothing drove it while the server was down";
-  EXPECT_GE(first_moving_after, ready_at - 0.05) << "nor before the regrown guidance was live";
+  // At the base: what it was told, the deadman included. Breaking it looks like: the base
+  // still moving 0.3 s after the kill (no deadman), moving while the server was down (a stale
+  // command acted on), or moving before the restarted server's guidance was live (the regrow
+  // not waited for).
+  std::optional<double> stopped_at, moving_again_at;
+  for (const BaseTwist& b : base_twists(robot_lines)) {
+    if (b.t < killed_at) continue;
+    if (!stopped_at && !b.moving) stopped_at = b.t;
+    if (stopped_at && b.moving && !moving_again_at) moving_again_at = b.t;
+  }
+  ASSERT_TRUE(stopped_at) << "the base was told zero twist after the kill";
+  // A safety bound, so real time: the deadman's 200 ms and a 5 ms base period (the lines
+  // carry milliseconds).
+  EXPECT_LE(*stopped_at - killed_at, 0.3);
+  ASSERT_TRUE(moving_again_at) << "driven again after the restart";
+  EXPECT_GT(*moving_again_at, restarted_at) << "nothing drove it while the server was down";
+  EXPECT_GE(*moving_again_at, live_at - 0.001) << "nor before the regrown guidance was live";
   std::fprintf(stderr,
-               "restart (%d nodes): down %.3f s; server start to ready %.3f s; zero twist at "
-               "the robot %.3f s (kill to the first moving command: %.3f s); %d held commands\n",
-               nodes, restarted_at - killed_at, ready_at - restarted_at,
-               first_moving_after - last_moving_before, first_moving_after - killed_at, held);
+               "restart (%d nodes): down %.3f s; server start to live %.3f s; the base at zero "
+               "twist %.3f s (from %.3f s after the kill); %d held commands\n",
+               nodes, restarted_at - killed_at, live_at - restarted_at,
+               *moving_again_at - *stopped_at, *stopped_at - killed_at, held);
 }
 
 TEST(RestartTest, AStoreThatCannotBeOpenedIsAOneLineErrorAtStart) {

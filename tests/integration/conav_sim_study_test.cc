@@ -141,6 +141,26 @@ TEST(ConavSimStudyTest, BadInputGetsOneLineAndExitTwo) {
 namespace conav::testing {
 namespace {
 
+// The shielded adversarial claim ("0 collisions in 1,000", docs/unicycle-and-shield.md) at CI
+// size: 200 trials of the pilot who drives at the nearest obstacle, on a seed the shield was
+// never tuned on (its tuning used 424242). tests/benchmarks/shield_study.sh runs the 1,000 on
+// both seeds. Breaking it looks like: any collision.
+TEST(ConavSimStudyTest, TheShieldKeepsTwoHundredAdversarialTrialsOnAnUntunedSeedClear) {
+  const ProcessResult r =
+      run_process(kSim +
+                  " study --robot unicycle --pilot adversarial --shield --trials 200 --seed "
+                  "20261217 --threads 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s["trials"], 200);
+  EXPECT_EQ(s["collisions"], 0) << s.dump();
+  EXPECT_GT(s["min_clearance_m"].get<double>(), 0.0);
+  std::fprintf(stderr,
+               "shielded adversarial, 200 trials, seed 20261217: %d collisions, min "
+               "clearance %.3f m\n",
+               s["collisions"].get<int>(), s["min_clearance_m"].get<double>());
+}
+
 // The study's per-trial results are pinned: speed-ups of the planner or the guidance must not
 // change one bit (trees regrown from stored parameters must come out the same). The golden
 // file was written by conav-sim at 1415de3 (before any speed-up); a change that means to alter
@@ -153,6 +173,27 @@ TEST(ConavSimStudyTest, TrialResultsAreBitForBitThoseOfTheGoldenRun) {
   EXPECT_EQ(
       read_text(out),
       read_text(CONAV_SOURCE_DIR "/tests/integration/golden/study-clf-cbf-seed424242-6.jsonl"));
+}
+
+// The same for the unicycle (look-ahead CBF, stylus pilot) and for the shield against the
+// adversarial pilot: a change to the unicycle's guidance, its stylus or the shield that alters
+// a trial shows here. The golden files were written by conav-sim at 44657a9 (before issue
+// 26's changes, which leave them byte for byte); a change that means to alter results
+// replaces them and says why.
+TEST(ConavSimStudyTest, UnicycleAndShieldTrialsAreBitForBitThoseOfTheGoldenRuns) {
+  for (const auto& [flags, golden] : std::vector<std::pair<std::string, std::string>>{
+           {"--robot unicycle", "study-unicycle-seed424242-6.jsonl"},
+           {"--robot unicycle --pilot adversarial --shield",
+            "study-unicycle-adversarial-shield-seed424242-6.jsonl"}}) {
+    const std::string out = temp_path("golden-check.jsonl");
+    ASSERT_EQ(
+        run_process(kSim + " study " + flags + " --trials 6 --seed 424242 --trials-out " + out)
+            .exit_code,
+        0)
+        << flags;
+    EXPECT_EQ(read_text(out), read_text(CONAV_SOURCE_DIR "/tests/integration/golden/" + golden))
+        << flags;
+  }
 }
 
 }  // namespace

@@ -69,9 +69,15 @@ TEST(SlowLinkTest, BehindUpTo300MsEachWayTheRobotReachesTheGoalAndTheForceStaysL
     const StationSummary s = summary_of(run.station_lines);
     if (d == 0) undelayed_s = run.seconds_to_goal;
     EXPECT_LE(run.seconds_to_goal, 1.5 * undelayed_s) << d << " ms";
-    // The stiffness is rendered here, on each sample: no network in that chain.
+    // The stiffness is rendered here, on each sample: no network in that chain. A bound on
+    // speed compares with this run's own link, not a number of microseconds (a busy machine
+    // slows both): a chain that waited on the network would take at least the round trip.
+    // Breaking it looks like: the stylus -> force p99 near the round trip (rendering on
+    // replies, lock-step, as before issue 5).
     EXPECT_GE(s.chain_p99_us, 0.0);
-    EXPECT_LE(s.chain_p99_us, 1500.0) << d << " ms";
+    if (d > 0) {
+      EXPECT_LT(s.chain_p99_us, 0.1 * s.round_trip_p50_us) << d << " ms";
+    }
     // Pipelined: about one reply per command, whatever the round trip.
     EXPECT_GE(s.sent_per_s, 0.9 * 100) << d << " ms";
     EXPECT_GE(s.replies_per_s, 0.9 * 100) << d << " ms";

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -52,33 +53,55 @@ class FakeDriver {
     m.pose.pose.orientation = dds::quaternion_of(0.0);
     dds_write(odom_, &m);
   }
-  /// The latest twist received, if any came.
-  std::optional<double> take_speed() {
-    std::optional<double> v;
+  struct Twist {
+    dds_time_t sent_ns = 0;  ///< Its source timestamp: when conav-robot wrote it.
+    double speed_mps = 0.0;
+  };
+  /// Every twist received since the last call, oldest first.
+  std::vector<Twist> take_all() {
+    std::vector<Twist> out;
     void* samples[16] = {nullptr};
     dds_sample_info_t info[16];
-    const dds_return_t n = dds_take(cmd_, samples, info, 16, 16);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (info[i].valid_data) v = static_cast<geometry_msgs_msg_dds__Twist_*>(samples[i])->linear.x;
+    for (dds_return_t n; (n = dds_take(cmd_, samples, info, 16, 16)) > 0;) {
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!info[i].valid_data) continue;
+        out.push_back({info[i].source_timestamp,
+                       static_cast<geometry_msgs_msg_dds__Twist_*>(samples[i])->linear.x});
+      }
+      dds_return_loan(cmd_, samples, n);
     }
-    if (n > 0) dds_return_loan(cmd_, samples, n);
-    return v;
+    return out;
   }
-  /// Publishes (valid or NaN) odometry at 50 Hz until `until` holds for the speed commanded,
-  /// or `limit` passes; returns the time it took, or nothing.
+  /// Publishes (valid or NaN) odometry at 50 Hz until a twist for which `until` holds, or
+  /// `limit` passes; returns how long after the start (s) that twist was written, judged by
+  /// its own timestamp (not by when this loop looked), or nothing.
   template <class Until>
   std::optional<double> drive_until(bool publish_at_all, bool valid, Until until,
                                     std::chrono::milliseconds limit) {
     const auto t0 = Clock::now();
+    const dds_time_t t0_ns = dds_time();
     double x = 0.0;
     while (Clock::now() - t0 < limit) {
       if (publish_at_all) publish(x += 0.002, valid);
-      if (const auto v = take_speed(); v && until(*v)) {
-        return std::chrono::duration<double>(Clock::now() - t0).count();
+      for (const Twist& t : take_all()) {
+        if (until(t.speed_mps)) return 1e-9 * static_cast<double>(t.sent_ns - t0_ns);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return std::nullopt;
+  }
+  /// Publishes as drive_until does for `span`; every twist written meanwhile.
+  std::vector<Twist> twists_during(bool publish_at_all, bool valid,
+                                   std::chrono::milliseconds span) {
+    std::vector<Twist> all;
+    const auto t0 = Clock::now();
+    double x = 0.0;
+    while (Clock::now() - t0 < span) {
+      if (publish_at_all) publish(x += 0.002, valid);
+      for (const Twist& t : take_all()) all.push_back(t);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return all;
   }
 
  private:
@@ -105,16 +128,30 @@ TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
   ASSERT_TRUE(driver.drive_until(true, true, moving, milliseconds(15000)))
       << "with fresh odometry the station's commands drive the base";
 
+  // Breaking it looks like: a twist that moves after the first zero while nothing fresh came
+  // (the deadman's zero, then the server's next command driving on a stale pose), or the
+  // first zero later than the 200 ms odometry timeout and a 20 ms cmd_vel period allow.
+  const auto stays_stopped = [&](bool publish_at_all, bool valid, const char* what) {
+    int moving_twists = 0;
+    const auto during = driver.twists_during(publish_at_all, valid, milliseconds(1000));
+    for (const auto& t : during) moving_twists += moving(t.speed_mps) ? 1 : 0;
+    EXPECT_GT(during.size(), 20u) << what << ": the base is still told a twist at 50 Hz";
+    EXPECT_EQ(moving_twists, 0) << what << ": the base stays at zero until fresh odometry";
+  };
   // Odometry stops altogether.
   const auto silent = driver.drive_until(false, true, stopped, milliseconds(2000));
   ASSERT_TRUE(silent) << "still driving on stale odometry";
   EXPECT_LE(*silent, 0.3);
+  stays_stopped(false, true, "no odometry");
 
   ASSERT_TRUE(driver.drive_until(true, true, moving, milliseconds(5000))) << "and it resumes";
   // Only NaN odometry: every sample refused, so nothing fresh.
   const auto nan = driver.drive_until(true, false, stopped, milliseconds(2000));
   ASSERT_TRUE(nan) << "still driving on refused odometry";
   EXPECT_LE(*nan, 0.3);
+  stays_stopped(true, false, "NaN odometry");
+  ASSERT_TRUE(driver.drive_until(true, true, moving, milliseconds(5000)))
+      << "and it resumes once fresh odometry returns";
   std::printf("zero twist after the odometry stopped: %.0f ms; after NaN only: %.0f ms\n",
               1e3 * *silent, 1e3 * *nan);
 

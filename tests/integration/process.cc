@@ -2,13 +2,19 @@
 
 #include <filesystem>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -21,10 +27,44 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+namespace {
+
+/// The test process's own temporary folder: every temp_path() and test_store() is inside it,
+/// and it goes, with everything in it, when the process exits.
+class TempRoot {
+ public:
+  TempRoot() : path_(::testing::TempDir() + "conav_" + std::to_string(::getpid())) {
+    std::filesystem::create_directories(path_);
+  }
+  ~TempRoot() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+const std::string& temp_root() {
+  static const TempRoot root;
+  return root.path();
+}
+
+/// In a forked child, before exec: a process group of its own (a timeout or the destructor
+/// kills the whole group) and death with the test process (PR_SET_PDEATHSIG), so nothing a
+/// test starts outlives it, however it ends. Only async-signal-safe calls.
+void become_a_child_of(pid_t parent) {
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(125);  // The parent went before the prctl.
+}
+
+}  // namespace
+
 std::string temp_path(const std::string& name) {
   static std::atomic<int> counter{0};
-  return ::testing::TempDir() + "conav_" + std::to_string(::getpid()) + "_" +
-         std::to_string(counter++) + "_" + name;
+  return temp_root() + "/" + std::to_string(counter++) + "_" + name;
 }
 
 std::string test_store() {
@@ -33,14 +73,44 @@ std::string test_store() {
   return "sqlite://" + dir + "/sessions.db";
 }
 
-ProcessResult run_process(const std::string& command) {
+ProcessResult run_process(const std::string& command, std::chrono::seconds timeout) {
   const std::string out = temp_path("stdout");
   const std::string err = temp_path("stderr");
-  const int status = std::system((command + " >" + out + " 2>" + err + " </dev/null").c_str());
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    become_a_child_of(parent);
+    const int in_fd = ::open("/dev/null", O_RDONLY);
+    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in_fd < 0 || out_fd < 0 || err_fd < 0 || ::dup2(in_fd, 0) < 0 || ::dup2(out_fd, 1) < 0 ||
+        ::dup2(err_fd, 2) < 0) {
+      ::_exit(126);
+    }
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  bool timed_out = false;
+  while (::waitpid(pid, &status, WNOHANG) != pid) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      timed_out = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
   ProcessResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.exit_code = !timed_out && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_text(out);
   r.err = read_text(err);
+  if (timed_out) {
+    r.err += "\n[run_process: '" + command + "' killed after " + std::to_string(timeout.count()) +
+             " s]\n";
+  }
   std::remove(out.c_str());
   std::remove(err.c_str());
   return r;
@@ -61,9 +131,11 @@ namespace conav::testing {
 ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    become_a_child_of(parent);
     ::dup2(fds[1], 1);
     ::close(fds[0]);
     ::close(fds[1]);
@@ -79,7 +151,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
 
 ChildProcess::~ChildProcess() {
   if (!exited_) {
-    signal(SIGKILL);
+    if (pid_ > 0) ::kill(-pid_, SIGKILL);  // It and whatever it started.
     wait(5000);
   }
   if (out_fd_ >= 0) ::close(out_fd_);

@@ -16,10 +16,14 @@ struct ProcessResult {
   std::string err;
 };
 
-/// Runs `command` through /bin/sh and waits for it, capturing stdout and stderr.
-ProcessResult run_process(const std::string& command);
+/// Runs `command` through /bin/sh and waits for it, capturing stdout and stderr; after
+/// `timeout` its whole process group is killed (exit_code -1, and a line saying so in err).
+/// It dies with the test process too (PR_SET_PDEATHSIG).
+ProcessResult run_process(const std::string& command,
+                          std::chrono::seconds timeout = std::chrono::seconds(120));
 
-/// A fresh file path under the test's temporary directory.
+/// A fresh file path in the test process's temporary folder, which is removed (with all in
+/// it) when the process exits.
 std::string temp_path(const std::string& name);
 
 /// A session store of the test's own for a conav-server (`--store`): a SQLite file in a new
@@ -34,7 +38,8 @@ std::string read_text(const std::string& path);
 namespace conav::testing {
 
 /// A process running beside the test (a server): started with its stdout on a pipe, ended
-/// with a signal. The destructor kills it if it is still running.
+/// with a signal. In a process group of its own, and killed with the test process
+/// (PR_SET_PDEATHSIG) however that ends; the destructor kills its group if it still runs.
 class ChildProcess {
  public:
   /// Starts `argv[0]` with `argv`.

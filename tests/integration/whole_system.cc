@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -30,16 +32,24 @@ const std::string kStation = CONAV_STATION_PATH;
 const std::string kSimHaptic = CONAV_SIM_HAPTIC_PATH;
 const std::string kSimRobot = CONAV_SIM_ROBOT_PATH;
 const std::string kRelay = CONAV_RELAY_PATH;
+constexpr double kRobotRadiusM = 0.2;  ///< The default session's robot (conav-robot's base).
 
 }  // namespace
 
 WholeSystemRun run_whole_system(const Wiring& w) {
   WholeSystemRun run;
-  ChildProcess server(
-      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+  // The server records the session: every robot state it was sent, with the map it used,
+  // for the collision check at the end.
+  const std::string recordings = temp_path("recordings");
+  std::filesystem::create_directories(recordings);
+  const std::string config = temp_path("server.yaml");
+  std::ofstream(config) << "recording:\n  dir: " << recordings << "\n";
+  ChildProcess server({kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen",
+                       "off", "--store", test_store()});
   const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address +
-                                         " --json create-session --turn-toward-safe-velocity");
+  const ProcessResult made =
+      run_process(kCtl + " --server " + address +
+                  " --json create-session --turn-toward-safe-velocity --record");
   EXPECT_EQ(made.exit_code, 0) << made.err;
   const json j = json::parse(made.out);
   const std::string id = j["session_id"], token = j["token"], watch_token = j["watch_token"];
@@ -95,34 +105,20 @@ WholeSystemRun run_whole_system(const Wiring& w) {
     haptic = std::make_unique<ChildProcess>(
         std::vector<std::string>{kSimHaptic, "--station", "127.0.0.1:" + std::to_string(port)});
   }
-  // The default map's obstacles: the robot (radius 0.2 m) must keep clear of them.
-  const std::vector<std::array<double, 3>> obstacles{
-      {3.0, 5.2, 0.7}, {5.0, 4.5, 0.6}, {7.0, 5.4, 0.7}, {2.5, 2.5, 0.6}, {5.0, 2.2, 0.7},
-      {7.5, 2.8, 0.6}, {2.8, 7.6, 0.6}, {5.2, 7.2, 0.7}, {7.4, 7.8, 0.6}};
-  double& min_clearance = run.min_clearance_m;
   bool& at_goal = run.at_goal;
   for (int i = 0; i < 10 * w.timeout_s && !at_goal; ++i) {  // 10 Hz snapshots.
     const std::string line = watch.read_line(2000);
     if (line.empty()) break;
-    const json snap = json::parse(line);
-    const json& pose = snap["info"]["robot_pose"];
-    for (const auto& o : obstacles) {
-      min_clearance = std::min(min_clearance, std::hypot(pose["x_m"].get<double>() - o[0],
-                                                         pose["y_m"].get<double>() - o[1]) -
-                                                  o[2] - 0.2);
-    }
-    at_goal = snap["info"]["state"] == "SESSION_STATE_AT_GOAL";
+    at_goal = json::parse(line)["info"]["state"] == "SESSION_STATE_AT_GOAL";
   }
   run.seconds_to_goal =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_TRUE(at_goal) << "the session reached its goal";
-  EXPECT_GT(min_clearance, 0.0) << "no collision on the way";
   for (std::string line; !(line = station.read_line(10000)).empty();) {
     run.station_lines.push_back(line);
   }
   EXPECT_EQ(station.wait(5000), 0) << "the station saw the goal";
-  std::fprintf(stderr, "whole system (dds robot %d, udp stylus %d): min clearance %.3f m\n",
-               w.dds_robot, w.udp_stylus, min_clearance);
+
   if (haptic) {
     haptic->signal(SIGTERM);
     EXPECT_EQ(haptic->wait(5000), 0);
@@ -143,6 +139,25 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   watch.wait(2000);
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(5000), 0);
+  // No collision on the way: every robot state the server was sent (the recording has each
+  // one, where the snapshots have a tenth), against the map the server used (the recording's,
+  // not a copy here). Breaking it looks like: a graze between two 10 Hz snapshots passing.
+  const ProcessResult replayed =
+      run_process(kCtl + " --json replay " + recordings + "/" + id + ".mcap");
+  EXPECT_EQ(replayed.exit_code, 0) << replayed.err;
+  if (replayed.exit_code == 0) {
+    const json summary = json::parse(replayed.out);
+    EXPECT_TRUE(summary.value("complete", false)) << "the recording was closed";
+    EXPECT_GT(summary["messages"].value("/robot/state", 0), 100) << summary.dump();
+    if (summary["min_clearance_m"].is_number()) {
+      run.min_clearance_m = summary["min_clearance_m"].get<double>() - kRobotRadiusM;
+    } else {
+      run.min_clearance_m = -1.0;  // No robot state recorded: nothing shows it clear.
+    }
+  }
+  EXPECT_GT(run.min_clearance_m, 0.0) << "no collision on the way";
+  std::fprintf(stderr, "whole system (dds robot %d, udp stylus %d): min clearance %.3f m\n",
+               w.dds_robot, w.udp_stylus, run.min_clearance_m);
   return run;
 }
 

@@ -22,7 +22,9 @@ struct Wiring {
 /// What a whole-system run saw.
 struct WholeSystemRun {
   bool at_goal = false;
-  double min_clearance_m = 1e9;  ///< From the Watch snapshots: robot (0.2 m) to the obstacles.
+  /// The robot's edge (0.2 m) to the nearest obstacle's, over every robot state the session's
+  /// recording holds, against the recorded map.
+  double min_clearance_m = 1e9;
   double seconds_to_goal = 0.0;  ///< From the station's start to the at-goal snapshot.
   std::vector<std::string> station_lines;  ///< Its stdout, after the goal.
   std::vector<std::string> relay_lines;    ///< conav-relay's stdout.

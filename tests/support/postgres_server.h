@@ -4,10 +4,11 @@
 
 namespace conav::testing {
 
-/// A PostgreSQL server of the test's own: Debian's postgresql-15 binaries, a fresh data
-/// directory in a temporary folder, on a free loopback port, with trust authentication for
-/// the user "conav" and a database "conav"; run as the unprivileged user postgres when the
-/// test runs as root (PostgreSQL refuses root). Stopped and deleted by the destructor.
+/// A PostgreSQL server of the test's own: the newest of Debian's postgresql-N binaries, a fresh
+/// data directory in a temporary folder, on a free loopback port, with trust authentication for the
+/// user "conav" and a database "conav"; run as the unprivileged user postgres when the test runs as
+/// root (PostgreSQL refuses root). The postmaster is the test's own child and dies with it
+/// (PR_SET_PDEATHSIG) however the test ends; stopped and deleted by the destructor.
 class PostgresServer {
  public:
   /// Starts it (about 3 s). @throws std::runtime_error with the tools' output.
@@ -29,6 +30,7 @@ class PostgresServer {
   std::string as_owner(const std::string& command) const;
   std::string dir_;
   int port_ = 0;
+  int pid_ = -1;  ///< The postmaster, this process's child.
   bool running_ = false;
 };
 
