@@ -1,5 +1,10 @@
 #include "clients/load/echo_server.h"
 
+#include <csignal>
+#include <cstdio>
+
+#include "clients/load/echo_process.h"
+
 namespace conav::load {
 
 namespace {
@@ -65,5 +70,21 @@ EchoServer::EchoServer(const std::string& listen) : service_(std::make_unique<Se
 void EchoServer::shutdown() { server_->Shutdown(std::chrono::system_clock::now()); }
 
 EchoServer::~EchoServer() { shutdown(); }
+
+int serve_echo(const std::string& listen) {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // The parent may close our stdout once it has the address.
+  EchoServer echo(listen);
+  std::printf("%s%s\n", kEchoListeningLine, echo.address().c_str());
+  std::fflush(stdout);
+  int sig = 0;
+  sigwait(&signals, &sig);
+  echo.shutdown();
+  return 0;
+}
 
 }  // namespace conav::load

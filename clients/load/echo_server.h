@@ -30,4 +30,8 @@ class EchoServer {
   std::string address_;
 };
 
+/// conav-load serve-echo: the echo service on `listen` until SIGINT or SIGTERM; says its
+/// address on stdout (kEchoListeningLine). Returns the exit code.
+int serve_echo(const std::string& listen);
+
 }  // namespace conav::load

@@ -1,38 +1,13 @@
 // conav-mock: N virtual pilots with simulated robots, driving sessions to the goal through a
 // real conav-server.
-#include <atomic>
 #include <cstdio>
-#include <iostream>
-#include <mutex>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 
-#include <nlohmann/json.hpp>
 #include "clients/common/command_line.h"
-
 #include "clients/common/connection.h"
+#include "clients/mock/mock_report.h"
 #include "clients/mock/mock_session.h"
-#include "proto/convert/geometry_wire.h"
-#include "server/report/scene_svg.h"
-#include "server/report/svg_canvas.h"
-
-namespace {
-
-using conav::mock::MockResult;
-
-std::string figure(const conav::geometry::Scenario& s, const MockResult& r) {
-  conav::report::Scene scene{s.map, 0.0, {}, {}, {}, s.start.position(), s.goal.position()};
-  for (const auto& n : r.tree.nodes()) {
-    auto& edge = scene.tree_edges.emplace_back();
-    for (const auto& p : n.edge()) edge.push_back(conav::convert::from_proto(p));
-  }
-  for (const auto& p : r.tree.path()) scene.path.push_back(conav::convert::from_proto(p));
-  for (const auto& p : r.trajectory) scene.track.push_back({p.x(), p.y(), 0.0});
-  return conav::report::scene_svg(scene);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"conav-mock: virtual pilots and simulated robots on a conav-server"};
@@ -66,81 +41,12 @@ int main(int argc, char** argv) {
   }
   auto stub = conav::v1::CoNav::NewStub(channel);
 
-  std::vector<MockResult> results(sessions);
-  std::atomic<std::size_t> done{0};
-  std::mutex print;
-  std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < sessions; ++i) {
-    threads.emplace_back([&, i] {
-      results[i] = conav::mock::run_mock_session(*stub, scenario, options, i == 0 && !svg.empty());
-      const std::lock_guard lock(print);
-      if (!json) {
-        std::fprintf(stderr, "\r%zu/%zu sessions done", ++done, sessions);
-        if (done == sessions) std::fputc('\n', stderr);
-      }
-    });
+  try {
+    const auto results =
+        conav::mock::run_mock_sessions(*stub, scenario, options, sessions, !svg.empty(), json);
+    return conav::mock::report_mock(results, scenario, svg, json);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "conav-mock: error: %s\n", e.what());
+    return 2;
   }
-  for (auto& t : threads) t.join();
-
-  std::size_t reached = 0, collisions = 0, failed = 0;
-  double time_sum = 0.0, min_clearance = 1e300, rtt_sum = 0.0;
-  nlohmann::json per = nlohmann::json::array();
-  for (const MockResult& r : results) {
-    reached += r.reached_goal;
-    collisions += r.collided;
-    failed += r.failed;
-    if (r.reached_goal) time_sum += r.time_s;
-    min_clearance = std::min(min_clearance, r.min_clearance_m);
-    rtt_sum += r.mean_round_trip_us;
-    per.push_back({{"session_id", r.session_id},
-                   {"reached_goal", r.reached_goal},
-                   {"collided", r.collided},
-                   {"failed", r.failed},
-                   {"error", r.error},
-                   {"time_to_goal_s", r.time_s},
-                   {"min_clearance_m", r.min_clearance_m},
-                   {"path_switches", r.path_switches},
-                   {"commands", r.commands},
-                   {"mean_round_trip_us", r.mean_round_trip_us}});
-  }
-  const double mean_time = reached ? time_sum / static_cast<double>(reached) : 0.0;
-  if (!svg.empty()) {
-    try {
-      conav::report::write_file(svg, figure(scenario, results[0]));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "conav-mock: error: %s\n", e.what());
-      return 2;
-    }
-  }
-  if (json) {
-    std::cout << nlohmann::json{{"sessions", sessions},
-                                {"reached_goal", reached},
-                                {"collisions", collisions},
-                                {"failed", failed},
-                                {"mean_time_to_goal_s", mean_time},
-                                {"min_clearance_m", min_clearance},
-                                {"mean_round_trip_us", rtt_sum / static_cast<double>(sessions)},
-                                {"per_session", per}}
-                     .dump()
-              << '\n';
-  } else {
-    for (const MockResult& r : results) {
-      std::printf(
-          "%-14s %-9s t %6.2f s  min clearance %.3f m  %zu commands, %.0f us a round "
-          "trip%s%s\n",
-          r.session_id.c_str(),
-          r.reached_goal ? "reached"
-          : r.collided   ? "COLLIDED"
-          : r.failed     ? "FAILED"
-                         : "timeout",
-          r.time_s, r.min_clearance_m, r.commands, r.mean_round_trip_us,
-          r.error.empty() ? "" : "  ", r.error.c_str());
-    }
-    std::printf(
-        "total: %zu/%zu reached the goal, %zu collisions, %zu failed; mean time to goal "
-        "%.2f s; min clearance %.3f m\n",
-        reached, sessions, collisions, failed, mean_time, min_clearance);
-    if (!svg.empty()) std::printf("wrote %s\n", svg.c_str());
-  }
-  return reached == sessions && collisions == 0 ? 0 : 1;
 }

@@ -12,6 +12,7 @@ add_library(conav_session
   session.cc
   session_manager.cc
   session_record.cc
+  store_take_up.cc
   store_writer.cc
   tree_cache.cc
 )

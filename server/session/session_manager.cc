@@ -8,6 +8,7 @@
 
 #include "server/core/common/check.h"
 #include "server/session/service_error.h"
+#include "server/session/store_take_up.h"
 
 namespace conav::session {
 namespace {
@@ -232,34 +233,23 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
                                                    std::chrono::milliseconds period) {
   Restored out;
   store_ = &store;
-  for (const MapRecord& m : store.load_maps()) {
+  const StoreTakeUp take_up = StoreTakeUp::read(store, params_.session_idle_ttl_s, unix_now_s());
+  for (const MapRecord& m : take_up.maps) {
     maps_.restore(m);
     ++out.maps;
   }
-  std::vector<std::string> unreadable;
-  // A shared store's sessions are loaded when asked for (find()), by the replica asked.
-  const std::vector<SessionRecord> records =
-      store.shared() ? std::vector<SessionRecord>() : store.load_sessions(&unreadable);
-  for (const std::string& id : unreadable) out.skipped.push_back(id + ": unreadable record");
-  StoreBatch expired;
-  const double now = unix_now_s();
-  for (const SessionRecord& r : records) {
-    // A session streaming when the server stopped has been idle since its last record.
-    const double idle_since = r.idle_since_unix_s > 0.0 ? r.idle_since_unix_s : r.written_unix_s;
-    const double idle_s = std::max(0.0, now - idle_since);
-    if (idle_s > params_.session_idle_ttl_s) {
-      expired.removed_sessions.push_back(r.id);
-      continue;
-    }
+  for (const std::string& id : take_up.unreadable)
+    out.skipped.push_back(id + ": unreadable record");
+  for (const auto& [record, idle_s] : take_up.sessions) {
     try {
-      restore(r, idle_s);
+      restore(record, idle_s);
       ++out.sessions;
     } catch (const std::exception& e) {
-      out.skipped.push_back(r.id + ": " + e.what());
+      out.skipped.push_back(record.id + ": " + e.what());
     }
   }
-  if (!expired.empty()) store.apply(expired);
-  out.expired = expired.removed_sessions.size();
+  if (!take_up.expired.empty()) store.apply({{}, take_up.expired, {}, {}});
+  out.expired = take_up.expired.size();
   // The leases before the writer: its thread asks them what it may write from its first turn.
   if (store.shared()) {
     leases_ = std::make_unique<LeaseKeeper>(store, params_.replica_name, params_.lease_s, clock_,
@@ -267,7 +257,8 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
     leases_->start();
   }
   writer_ = std::make_unique<StoreWriter>(
-      store, clock_, [this] { return writable(); }, std::move(report), period, params_.replica_name);
+      store, clock_, [this] { return writable(); }, std::move(report), period,
+      params_.replica_name);
   maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
                       [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
   return out;
@@ -541,8 +532,7 @@ void SessionManager::sweep_store() {
   try {
     const double wall = unix_now_s();
     for (const SessionRecord& r : store_->load_sessions(nullptr)) {
-      const double since = r.idle_since_unix_s > 0.0 ? r.idle_since_unix_s : r.written_unix_s;
-      if (wall - since <= params_.session_idle_ttl_s) continue;
+      if (idle_seconds(r, wall) <= params_.session_idle_ttl_s) continue;
       if (store_->acquire_lease(r.id, params_.replica_name, params_.lease_s)) {
         writer_->removed(r.id);
       }

@@ -87,6 +87,17 @@ class ServiceTest : public ::testing::Test {
     return {};
   }
 
+  /// GetSession on `session_id` with a wrong token: UNAUTHENTICATED, and how long it took.
+  std::chrono::steady_clock::duration wrong_token_call(const std::string& session_id) {
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-conav-session", session_id);
+    ctx.AddMetadata("x-conav-token", "a-guess");
+    v1::SessionInfo info;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(stub_->GetSession(&ctx, {}, &info).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+    return std::chrono::steady_clock::now() - t0;
+  }
+
   static void authorize(grpc::ClientContext* ctx, const v1::CreateSessionResponse& s) {
     ctx->AddMetadata("x-conav-session", s.session_id());
     ctx->AddMetadata("x-conav-token", s.token());
@@ -686,15 +697,7 @@ TEST_F(ServiceTest, ApiKeysDecideServerWideCallsAndWhoSeesWhat) {
 
 TEST_F(ServiceTest, AClientThatKeepsFailingIsAnsweredEverMoreSlowly) {
   const auto s = create();
-  const auto fail_once = [&] {
-    grpc::ClientContext ctx;
-    ctx.AddMetadata("x-conav-session", s.session_id());
-    ctx.AddMetadata("x-conav-token", "a-guess");
-    v1::SessionInfo info;
-    const auto t0 = std::chrono::steady_clock::now();
-    EXPECT_EQ(stub_->GetSession(&ctx, {}, &info).error_code(), grpc::StatusCode::UNAUTHENTICATED);
-    return std::chrono::steady_clock::now() - t0;
-  };
+  const auto fail_once = [&] { return wrong_token_call(s.session_id()); };
   for (int i = 0; i < AuthThrottle::kFreeFailures; ++i) fail_once();
   // Lower bounds only: the answer is held back at least this long.
   EXPECT_GE(fail_once(), AuthThrottle::kFirstDelay);
@@ -709,15 +712,7 @@ TEST_F(ServiceTest, AClientThatKeepsFailingIsAnsweredEverMoreSlowly) {
 TEST_F(ServiceTest, AValidCredentialBetweenGuessesDoesNotLiftTheThrottle) {
   start(session::ApiKeys::parse("ann operator aaaaaaaaaaaaaaaaaaaa\n", "keys"));
   const auto s = create(5.0, 800, nullptr, "aaaaaaaaaaaaaaaaaaaa");
-  const auto guess = [&] {
-    grpc::ClientContext ctx;
-    ctx.AddMetadata("x-conav-session", s.session_id());
-    ctx.AddMetadata("x-conav-token", "a-guess");
-    v1::SessionInfo info;
-    const auto t0 = std::chrono::steady_clock::now();
-    EXPECT_EQ(stub_->GetSession(&ctx, {}, &info).error_code(), grpc::StatusCode::UNAUTHENTICATED);
-    return std::chrono::steady_clock::now() - t0;
-  };
+  const auto guess = [&] { return wrong_token_call(s.session_id()); };
   const auto valid_call = [&] {
     grpc::ClientContext ctx;
     ctx.AddMetadata("x-conav-api-key", "aaaaaaaaaaaaaaaaaaaa");

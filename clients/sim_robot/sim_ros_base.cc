@@ -1,0 +1,148 @@
+#include "clients/sim_robot/sim_ros_base.h"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "devices/dds/ros2_conversions.h"
+#include "devices/dds/ros2_entities.h"
+#include "devices/sim/sim_robot_base.h"
+#include "ros2_messages.h"
+#include "server/config/map_yaml.h"
+#include "server/config/pose_text.h"
+#include "server/core/sensing/scan_simulator.h"
+
+namespace conav::clients {
+
+void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
+  app.add_option("--odom-topic", o.odom_topic, "Odometry topic")->capture_default_str();
+  app.add_option("--cmd-vel-topic", o.cmd_topic, "Twist topic")->capture_default_str();
+  app.add_option("--rate-hz", o.rate_hz, "Odometry rate")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--world", o.world_file,
+                 "A map file (the --map format, plus moving_obstacles) whose obstacles the laser "
+                 "sees; without it there is no laser");
+  app.add_option("--scan-topic", o.scan_topic, "With --world: sensor_msgs/LaserScan topic")
+      ->capture_default_str();
+  app.add_option("--scan-hz", o.scan_hz, "With --world: scans per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
+  app.add_option("--laser-pose", o.laser_pose_text, "The laser's pose x,y,theta on the base")
+      ->capture_default_str();
+  app.add_option("--odom-origin", o.origin_text,
+                 "Pose x,y,theta of the odom frame in the world; default: the world's start");
+}
+
+int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
+  std::optional<conav::config::MapDocument> world;
+  conav::geometry::Pose2 laser_pose, origin;
+  laser_pose = conav::config::parse_pose_text(o.laser_pose_text);
+  if (!o.world_file.empty()) {
+    world = conav::config::load_world_file(o.world_file);
+    if (world->start) origin = *world->start;
+  }
+  if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);
+  namespace dds = conav::devices::dds;
+  dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0;
+  try {
+    p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
+    // As a ROS 2 driver: reliable both ways.
+    writer = dds::make_ros_writer(
+        p, dds::make_ros_topic(p, &nav_msgs_msg_dds__Odometry__desc, o.odom_topic));
+    reader = dds::make_ros_reader(
+        p, dds::make_ros_topic(p, &geometry_msgs_msg_dds__Twist__desc, o.cmd_topic), true);
+    if (world) {
+      // A lidar driver's sensor-data QoS: best effort, keep the latest.
+      dds_qos_t* q = dds_create_qos();
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      scan_writer = dds::checked(
+          dds_create_writer(
+              p, dds::make_ros_topic(p, &sensor_msgs_msg_dds__LaserScan__desc, o.scan_topic), q,
+              nullptr),
+          "writer");
+      dds_delete_qos(q);
+    }
+  } catch (...) {
+    if (p != 0) dds_delete(p);
+    throw;
+  }
+  using dds::dds_topic_name;
+  std::printf("conav-sim-robot: %s -> %s\n", dds_topic_name(o.cmd_topic).c_str(),
+              dds_topic_name(o.odom_topic).c_str());
+  if (world) {
+    std::printf("conav-sim-robot: world %s: %zu obstacles, %zu moving; laser on %s at %d Hz\n",
+                o.world_file.c_str(), world->map.obstacles.size(), world->moving_obstacles.size(),
+                dds_topic_name(o.scan_topic).c_str(), o.scan_hz);
+  }
+  std::fflush(stdout);
+
+  conav::devices::SimRobotBase base({0, 0, 0}, {1.0, 2.5});
+  // The world's clock starts with the base's first motion, so a moving obstacle meets the
+  // robot at the same point of its drive in every run, however long the set-up took.
+  std::optional<std::chrono::steady_clock::time_point> world_start;
+  std::mt19937_64 rng(1);
+  std::vector<conav::geometry::Circle> seen;
+  const int ticks_per_scan = std::max(1, o.rate_hz / o.scan_hz);
+  std::uint64_t tick = 0;
+  std::uint64_t accepted = 0, rejected = 0;
+  const auto period = std::chrono::microseconds(1'000'000 / o.rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  nav_msgs_msg_dds__Odometry_ out{};
+  out.header.frame_id = const_cast<char*>("odom");
+  out.child_frame_id = const_cast<char*>("base_link");
+  while (!stop) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    conav::devices::dds::take_each<geometry_msgs_msg_dds__Twist_>(reader, [&](const auto& t) {
+      if (!std::isfinite(t.linear.x) || !std::isfinite(t.angular.z)) {
+        ++rejected;
+        return;
+      }
+      ++accepted;
+      base.command_twist(t.linear.x, t.angular.z);
+      if (world && !world_start && (t.linear.x != 0.0 || t.angular.z != 0.0)) {
+        world_start = std::chrono::steady_clock::now();
+        // The steady clock (CLOCK_MONOTONIC), for whoever wants to know where things were.
+        std::printf("conav-sim-robot: world clock started at t=%.6f\n",
+                    std::chrono::duration<double>(world_start->time_since_epoch()).count());
+        std::fflush(stdout);
+      }
+    });
+    base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
+    const auto odom = base.latest_odometry();
+    out.pose.pose.position.x = odom->pose.x;
+    out.pose.pose.position.y = odom->pose.y;
+    out.pose.pose.orientation = conav::devices::dds::quaternion_of(odom->pose.theta);
+    out.twist.twist.linear.x = odom->speed_mps;
+    out.twist.twist.angular.z = odom->yaw_rate_radps;
+    out.header.stamp = conav::devices::dds::ros_now();
+    dds_write(writer, &out);
+    if (world && ++tick % static_cast<std::uint64_t>(ticks_per_scan) == 0) {
+      const double t_s =
+          world_start
+              ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *world_start)
+                    .count()
+              : 0.0;
+      seen = world->map.obstacles;
+      for (const auto& m : world->moving_obstacles) seen.push_back(m.at(t_s));
+      const auto laser =
+          conav::geometry::compose(conav::geometry::compose(origin, odom->pose), laser_pose);
+      const conav::sensing::LaserScan scan =
+          conav::sensing::simulate_scan(seen, world->map.bounds, laser, {}, rng);
+      const sensor_msgs_msg_dds__LaserScan_ msg =
+          conav::devices::dds::to_ros(scan, 1.0 / o.scan_hz);
+      dds_write(scan_writer, &msg);
+    }
+  }
+  std::printf("conav-sim-robot: twists accepted %llu, rejected %llu\n",
+              static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected));
+  dds_delete(p);
+  return 0;
+}
+
+}  // namespace conav::clients

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace conav::clients {
+
+/// conav-sim-robot's command line.
+struct SimRobotOptions {
+  std::string odom_topic = "/odom", cmd_topic = "/cmd_vel";
+  int rate_hz = 50;
+  std::string world_file, scan_topic = "/scan", laser_pose_text = "0,0,0", origin_text;
+  int scan_hz = 10;
+};
+
+void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o);
+
+/// The simulated base on ROS 2 topics until `stop`: Twist on cmd_topic in (non-finite ones
+/// refused and counted), Odometry on odom_topic out at rate_hz, and with a world file a
+/// LaserScan of it on scan_topic at scan_hz. Returns the exit code.
+/// @throws std::runtime_error for a world file, a pose or a DDS entity that cannot be had.
+int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop);
+
+}  // namespace conav::clients
