@@ -306,7 +306,13 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
   if (!leases_) return s;
   // One claim at a time: a second stream must not get the copy the first is replacing.
   const std::lock_guard claim_lock(claim_mutex_);
-  if (leases_->claim(s->id()) == LeaseKeeper::Claim::kAlreadyHeld) return s;
+  if (leases_->claim(s->id()) == LeaseKeeper::Claim::kAlreadyHeld) {
+    // The copy to drive is the one held now: a stream that found the session before another
+    // stream's claim took up a newer record must not attach to the old, closed copy.
+    const std::lock_guard lock(mutex_);
+    const auto it = sessions_.find(s->id());
+    return it != sessions_.end() ? it->second : s;
+  }
   std::optional<SessionRecord> newest;
   try {
     newest = store_->load_session(s->id());

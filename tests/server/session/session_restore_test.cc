@@ -288,6 +288,32 @@ TEST(SessionLeaseTest, AReplicaThatCannotRenewHandsItsSessionOverAndTheStoreKeep
   EXPECT_TRUE(r.store.load_session(made.id)) << "and the store keeps it for the next replica";
 }
 
+// Breaking it looks like: the second stream attached to the old copy, refused with
+// FAILED_PRECONDITION ("closed"), so a station reconnecting beside its robot after a failover
+// waited out another backoff (the failover test's 3.2 s gap).
+TEST(SessionLeaseTest, ASecondStreamOfATakenOverSessionGetsTheNewCopy) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  const std::shared_ptr<Session> at_b = r.b->find(made.id);  // b's copy, made now.
+  const std::shared_ptr<Session> driving = r.a->claim(made.session);
+  ASSERT_TRUE(wait_for([&] { return driving->info().state == SessionState::kReady; }));
+  driving->drive({{2.5, 4.5, 0.2}, 0.0, 0.0});
+  ASSERT_TRUE(r.a->flush_store());  // a wrote it after b's copy was made.
+  r.a->release(*driving);
+  r.clock.advance(200ms);
+  std::shared_ptr<Session> first;  // The robot's stream at b, say.
+  ASSERT_TRUE(wait_for([&] {
+    try {
+      first = r.b->claim(at_b);
+      return true;
+    } catch (const ServiceError&) {
+      return false;
+    }
+  }));
+  EXPECT_NE(first, at_b) << "b took up a's newer record";
+  EXPECT_EQ(r.b->claim(at_b), first) << "the station's stream, which found the old copy";
+}
+
 // Breaking it looks like: b's last flush writing its unleased copy over a's record
 // (written_by "b"). ThreadSanitizer found the order that allowed it: the manager dropped its
 // leases before its writer's last flush, which then took every session as its own.
