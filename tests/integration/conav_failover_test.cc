@@ -58,8 +58,12 @@ void write_nginx_config(const std::string& dir, const std::vector<std::string>& 
   ASSERT_NE(site.find("127.0.0.1:" + std::to_string(port)), std::string::npos);
   std::ofstream(dir + "/conav.conf") << site;
   std::ofstream(dir + "/nginx.conf") << "pid " << dir << "/nginx.pid;\n"
-                                     << "error_log " << dir << "/error.log info;\n"
-                                     << "worker_processes 1;\n"
+                                     << "error_log " << dir
+                                     << "/error.log info;\n"
+                                     // One process, the test's child: a worker of
+                                     // its own would outlive a killed test (it has no
+                                     // parent-death signal). The site file is the same.
+                                     << "master_process off;\n"
                                      << "events { worker_connections 1024; }\n"
                                      << "http {\n"
                                      << "  access_log " << dir << "/access.log;\n"
@@ -203,8 +207,7 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   ASSERT_GT(first_after, 0.0);
   const std::set<std::string> distinct(drivers.begin(), drivers.end());
   EXPECT_EQ(distinct.size(), drivers.size())
-      << "a replica drove again after another had taken over: "
-      << json(drivers).dump();
+      << "a replica drove again after another had taken over: " << json(drivers).dump();
   EXPECT_EQ(drivers.front(), serving);
   EXPECT_EQ(drivers.back(), now_serving);
   const double gap = first_after - last_before;

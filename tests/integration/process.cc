@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -34,6 +35,7 @@ namespace {
 class TempRoot {
  public:
   TempRoot() : path_(::testing::TempDir() + "conav_" + std::to_string(::getpid())) {
+    remove_stale();
     std::filesystem::create_directories(path_);
   }
   ~TempRoot() {
@@ -43,6 +45,22 @@ class TempRoot {
   const std::string& path() const { return path_; }
 
  private:
+  /// The folders of test processes that were killed (no exit ran their destructor): those
+  /// whose process is gone.
+  static void remove_stale() {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(::testing::TempDir(), ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("conav_", 0) != 0) continue;
+      char* end = nullptr;
+      const long pid = std::strtol(name.c_str() + 6, &end, 10);
+      if (end == name.c_str() + 6 || *end != '\0' || pid <= 0) continue;
+      if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+        std::filesystem::remove_all(e.path(), ec);
+      }
+    }
+  }
+
   std::string path_;
 };
 

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -58,6 +59,21 @@ std::string run(const std::string& command) {
   return out;
 }
 
+/// The data folders of test processes that were killed (their destructor never ran): those
+/// whose process is gone. Their postmasters died with them (PR_SET_PDEATHSIG).
+void remove_stale_data() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/tmp", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("conav-pg-", 0) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + 9, &end, 10);
+    if (end == name.c_str() + 9 || *end != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+  }
+}
+
 }  // namespace
 
 bool have_postgres_server() { return !kBin.empty(); }
@@ -69,8 +85,9 @@ std::string PostgresServer::as_owner(const std::string& command) const {
 
 PostgresServer::PostgresServer() {
   if (kBin.empty()) throw std::runtime_error("no PostgreSQL server under /usr/lib/postgresql");
-  char tmpl[] = "/tmp/conav-pg-XXXXXX";
-  if (!::mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+  remove_stale_data();
+  std::string tmpl = "/tmp/conav-pg-" + std::to_string(::getpid()) + "-XXXXXX";
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
   dir_ = tmpl;
   if (::geteuid() == 0) run("chown postgres: " + dir_);
   run(as_owner(kBin + "initdb -D " + dir_ + "/data -A trust -U conav -E UTF8 --no-sync"));
