@@ -15,8 +15,8 @@ constexpr std::chrono::milliseconds kMaxRetryWait{5000};
 
 }  // namespace
 
-StoreWriter::StoreWriter(SessionStore& store, const Clock& clock, Source sessions,
-                         Reporter report, std::chrono::milliseconds period, std::string replica)
+StoreWriter::StoreWriter(SessionStore& store, const Clock& clock, Source sessions, Reporter report,
+                         std::chrono::milliseconds period, std::string replica)
     : store_(store),
       clock_(clock),
       sessions_(std::move(sessions)),
@@ -62,11 +62,9 @@ bool StoreWriter::flush() {
 StoreWriter::Stats StoreWriter::stats() const {
   const std::lock_guard lock(mutex_);
   Stats s = stats_;
-  s.lag_s =
-      unwritten_since_
-          ? std::chrono::duration<double>(clock_.now() - *unwritten_since_)
-                .count()
-          : 0.0;
+  s.lag_s = unwritten_since_
+                ? std::chrono::duration<double>(clock_.now() - *unwritten_since_).count()
+                : 0.0;
   return s;
 }
 

@@ -25,7 +25,7 @@ struct WholeSystemRun {
   /// The robot's edge (0.2 m) to the nearest obstacle's, over every robot state the session's
   /// recording holds, against the recorded map.
   double min_clearance_m = 1e9;
-  double seconds_to_goal = 0.0;  ///< From the station's start to the at-goal snapshot.
+  double seconds_to_goal = 0.0;            ///< From the station's start to the at-goal snapshot.
   std::vector<std::string> station_lines;  ///< Its stdout, after the goal.
   std::vector<std::string> relay_lines;    ///< conav-relay's stdout.
 };

@@ -28,8 +28,8 @@ TEST(ServerRuntimeTest, ItListensServesTheApiAndNamesItsReplica) {
   ServerRuntime server(c);
   ASSERT_GT(server.port(), 0);
   EXPECT_GT(server.page_port(), 0) << "the operator page is up with http_listen";
-  auto stub = v1::CoNav::NewStub(grpc::CreateChannel(
-      "127.0.0.1:" + std::to_string(server.port()), grpc::InsecureChannelCredentials()));
+  auto stub = v1::CoNav::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(server.port()),
+                                                     grpc::InsecureChannelCredentials()));
   grpc::ClientContext ctx;
   v1::CreateSessionRequest req;
   req.mutable_start()->set_x_m(1.0);
