@@ -62,7 +62,8 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.all_sessions = config_.recording.all_sessions;
     o.snapshot_hz = config_.recording.snapshot_hz;
     o.max_file_bytes = static_cast<std::uint64_t>(config_.recording.max_file_mb * 1e6);
-    recorder_ = std::make_unique<recording::Recorder>(o, *manager_, log_as("recording"));
+    recorder_ = std::make_unique<recording::Recorder>(o, *manager_, clock_, log_as("recording"));
+    recorder_->start();
     recording::Recorder* r = recorder_.get();
     hooks.on_pilot_exchange = [r](const auto& s, const auto& c, const auto& g) {
       r->on_pilot(s, c, g);

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <set>
@@ -25,10 +26,18 @@ using mcap::kDriveTopic, mcap::kGuidanceTopic, mcap::kMapTopic, mcap::kObstacles
     mcap::kTreeTopic;
 using mcap::McapWriter;
 
-std::uint64_t unix_ns() {
+std::uint64_t unix_ns_now() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
                                         std::chrono::system_clock::now().time_since_epoch())
                                         .count());
+}
+
+std::chrono::nanoseconds period_of(double hz) {
+  if (!(hz > 0.0 && hz <= 1000.0)) {
+    throw std::runtime_error("recording snapshot rate must be in (0, 1000] Hz");
+  }
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(1.0 / hz));
 }
 
 /// A google.protobuf.FileDescriptorSet with the message's file and every file it imports,
@@ -64,17 +73,20 @@ struct Recorder::File {
   std::string obstacles, sensed;  ///< The last written, serialized (written again on change).
 };
 
-Recorder::Recorder(Options options, session::SessionManager& manager, Log log)
-    : options_(std::move(options)), manager_(manager), log_(std::move(log)) {
+Recorder::Recorder(Options options, session::SessionManager& manager, const session::Clock& clock,
+                   Log log)
+    : options_(std::move(options)),
+      manager_(manager),
+      clock_(clock),
+      log_(std::move(log)),
+      clock_at_start_(clock.now()),
+      unix_ns_at_start_(unix_ns_now()),
+      snapshot_period_(period_of(options_.snapshot_hz)) {
   struct stat st {};
   if (::stat(options_.dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       ::access(options_.dir.c_str(), W_OK) != 0) {
     throw std::runtime_error("recording.dir " + options_.dir + " is not a writable directory");
   }
-  if (!(options_.snapshot_hz > 0.0 && options_.snapshot_hz <= 1000.0)) {
-    throw std::runtime_error("recording snapshot rate must be in (0, 1000] Hz");
-  }
-  thread_ = std::thread([this] { run(); });
 }
 
 Recorder::~Recorder() {
@@ -83,7 +95,7 @@ Recorder::~Recorder() {
     stop_ = true;
   }
   stop_cv_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
   tick(false);  // What came last.
   for (auto& [id, f] : files_) close_file(*f, "");
 }
@@ -92,9 +104,15 @@ bool Recorder::wants(const session::Session& s) const {
   return options_.all_sessions || s.settings().record;
 }
 
+std::uint64_t Recorder::log_ns() const {
+  const auto since =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(clock_.now() - clock_at_start_);
+  return unix_ns_at_start_ + static_cast<std::uint64_t>(std::max<std::int64_t>(0, since.count()));
+}
+
 void Recorder::queue(const session::Session& s, Channel channel,
                      const google::protobuf::Message& m) {
-  const std::uint64_t now = unix_ns();
+  const std::uint64_t now = log_ns();
   std::string data = m.SerializeAsString();
   const std::lock_guard lock(queue_mutex_);
   if (queue_.size() >= options_.max_queued) {
@@ -130,18 +148,34 @@ std::map<std::string, std::string> Recorder::files() const {
   return paths_;
 }
 
+void Recorder::turn() {
+  const session::TimePoint now = clock_.now();
+  const bool snapshots = first_turn_ || now >= next_snapshot_;
+  if (snapshots) {
+    // A late pass takes one snapshot, not the ones it missed, and the next is a period after
+    // it (not due at once).
+    next_snapshot_ += snapshot_period_;
+    if (first_turn_ || next_snapshot_ <= now) next_snapshot_ = now + snapshot_period_;
+    first_turn_ = false;
+  }
+  tick(snapshots);
+}
+
+void Recorder::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+}
+
 void Recorder::run() {
-  const auto snapshot_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(1.0 / options_.snapshot_hz));
-  auto next_snapshot = std::chrono::steady_clock::now();
   for (;;) {
-    const auto now = std::chrono::steady_clock::now();
-    const bool snapshots = now >= next_snapshot;
-    if (snapshots) next_snapshot = std::max(next_snapshot + snapshot_period, now);
-    tick(snapshots);
-    const auto wake = std::min(next_snapshot, std::chrono::steady_clock::now() + options_.period);
+    turn();
+    // Waits are measured on the clock (the snapshot due) but slept on the steady clock: the
+    // condition variable's own.
+    const auto until_snapshot = next_snapshot_ - clock_.now();
+    const auto wait = std::clamp<std::chrono::nanoseconds>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(until_snapshot),
+        std::chrono::nanoseconds::zero(), options_.period);
     std::unique_lock lock(stop_mutex_);
-    if (stop_cv_.wait_until(lock, wake, [this] { return stop_; })) return;
+    if (stop_cv_.wait_for(lock, wait, [this] { return stop_; })) return;
   }
 }
 
@@ -183,7 +217,7 @@ Recorder::File* Recorder::file_for(const std::shared_ptr<session::Session>& s) {
                                        " " + std::to_string(sc.goal.theta)},
                           {"d_safe_m2", std::to_string(s->settings().guidance.cbf.d_safe_m2)},
                           {"replica", manager_.replica_name()}});
-    write(*f, kMap, unix_ns(), convert::to_proto(sc.map, s->map_id()).SerializeAsString());
+    write(*f, kMap, log_ns(), convert::to_proto(sc.map, s->map_id()).SerializeAsString());
   } catch (const std::exception& e) {
     log_("recording of session " + s->id() + " stopped: " + e.what(), true);
     const std::lock_guard lock(stats_mutex_);
@@ -266,7 +300,7 @@ void Recorder::tick(bool snapshots) {
     for (const auto& [id, s] : live) {
       File& f = *file_for(s);
       if (!f.writer) continue;
-      const std::uint64_t now = unix_ns();
+      const std::uint64_t now = log_ns();
       const session::Snapshot snap = s->snapshot(&f.event_cursor);
       const bool new_path = snap.info.path_id != f.path_id;
       const std::vector<geometry::Pose2> path =

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "conav/v1/conav.pb.h"
+#include "server/session/clock.h"
 #include "server/session/session_manager.h"
 
 namespace conav::recording {
@@ -23,6 +24,11 @@ namespace conav::recording {
 /// at `snapshot_hz`, the tree once it is there, and closes a session's file when the session
 /// ends. A file that cannot be written (a full disk) stops that session's recording with one
 /// log line; the session goes on.
+///
+/// Time is the Clock's: messages' log times are the Unix time at construction plus the
+/// Clock's time since (so they never step back when the wall clock is set), and snapshots
+/// come every 1 / snapshot_hz of it. The passes run on a thread of their own (start()), or
+/// are called by tests with a ManualClock (turn()); not both.
 class Recorder {
  public:
   struct Options {
@@ -42,9 +48,10 @@ class Recorder {
   };
   using Log = std::function<void(const std::string& line, bool error)>;
 
-  /// @throws std::runtime_error when `options.dir` is not a writable directory.
-  Recorder(Options options, session::SessionManager& manager, Log log);
-  /// Writes what is queued and closes every file.
+  /// @throws std::runtime_error when `options.dir` is not a writable directory. The manager
+  /// and the clock must outlive the recorder.
+  Recorder(Options options, session::SessionManager& manager, const session::Clock& clock, Log log);
+  /// Ends the thread, writes what is queued and closes every file.
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -56,6 +63,12 @@ class Recorder {
   void on_robot(const session::Session& s, const v1::RobotState& state,
                 const v1::DriveCommand& drive);
   Stats stats() const;
+  /// One pass at the clock's now: the queue written, the snapshots taken when one is due
+  /// (the first pass takes them), ended sessions' files closed.
+  void turn();
+  /// Passes every `period` (and at each snapshot) on a thread of their own until the
+  /// recorder is destroyed.
+  void start();
   /// The files written so far, by session id (the newest for each).
   std::map<std::string, std::string> files() const;
 
@@ -82,15 +95,21 @@ class Recorder {
 
   void queue(const session::Session& s, Channel channel, const google::protobuf::Message& m);
   void run();
-  /// One pass: the queue written, snapshots taken, ended sessions' files closed.
   void tick(bool snapshots);
+  std::uint64_t log_ns() const;
   File* file_for(const std::shared_ptr<session::Session>& s);
   void write(File& f, Channel channel, std::uint64_t log_ns, const std::string& data);
   void close_file(File& f, const std::string& why);
 
   const Options options_;
   session::SessionManager& manager_;
+  const session::Clock& clock_;
   const Log log_;
+  const session::TimePoint clock_at_start_;
+  const std::uint64_t unix_ns_at_start_;
+  const std::chrono::nanoseconds snapshot_period_;
+  session::TimePoint next_snapshot_{};  // turn()'s own.
+  bool first_turn_ = true;
 
   mutable std::mutex queue_mutex_;
   std::vector<Queued> queue_;
