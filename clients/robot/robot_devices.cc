@@ -30,7 +30,13 @@ void RobotDevices::tick() {
 RobotDevices open_robot_devices(const RobotOptions& o, const geometry::Pose2& laser_pose) {
   RobotDevices d;
   if (o.base_kind == "dds") {
-    auto base = std::make_unique<devices::dds::DdsRobotBase>(o.odom_topic, o.cmd_vel_topic);
+    devices::dds::DdsRobotBase::Options bo;
+    bo.odom_topic = o.odom_topic;
+    bo.cmd_vel_topic = o.cmd_vel_topic;
+    bo.cmd_vel_type = o.cmd_vel_type == "twist-stamped" ? devices::dds::CmdVelType::kTwistStamped
+                                                        : devices::dds::CmdVelType::kTwist;
+    bo.base_frame = o.base_frame;
+    auto base = std::make_unique<devices::dds::DdsRobotBase>(bo);
     d.dds = base.get();
     d.base = std::move(base);
     if (!o.scan_topic.empty()) {

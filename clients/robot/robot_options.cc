@@ -11,8 +11,16 @@ void add_robot_flags(CLI::App& app, RobotOptions& o) {
       ->check(CLI::IsMember({"sim", "dds"}));
   app.add_option("--odom-topic", o.odom_topic, "With --base dds: nav_msgs/Odometry topic")
       ->capture_default_str();
-  app.add_option("--cmd-vel-topic", o.cmd_vel_topic, "With --base dds: geometry_msgs/Twist topic")
+  app.add_option("--cmd-vel-topic", o.cmd_vel_topic,
+                 "With --base dds: geometry_msgs/Twist (or TwistStamped) topic")
       ->capture_default_str();
+  app.add_option("--cmd-vel-type", o.cmd_vel_type,
+                 "With --base dds: twist, or twist-stamped (geometry_msgs/TwistStamped stamped "
+                 "now on the robot's clock in --base-frame, as Jazzy's diff_drive_controller "
+                 "wants)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"twist", "twist-stamped"}));
+  app.add_option("--base-frame", o.base_frame, "The robot's body frame")->capture_default_str();
   app.add_option(
       "--odom-origin", o.origin_text,
       "Pose x,y,theta of the base's odom frame in the map; default: the session's start");

@@ -1,6 +1,7 @@
 // conav-sim-robot: a simulated base that behaves, on the wire, like a LIMO's ROS 2 driver:
-// subscribes geometry_msgs/Twist on /cmd_vel, publishes nav_msgs/Odometry on /odom (its odom
-// frame starts at 0, 0, 0). Twists with non-finite values are refused and counted. With
+// subscribes geometry_msgs/Twist (or, --cmd-vel-type twist-stamped, TwistStamped judged by its
+// stamp as Jazzy's diff_drive_controller does) on /cmd_vel, publishes nav_msgs/Odometry on /odom
+// (its odom frame starts at 0, 0, 0). Twists with non-finite values are refused and counted. With
 // --world FILE it also publishes sensor_msgs/LaserScan on /scan (best effort, as lidar drivers
 // do) of that world: its static obstacles, its moving ones and its walls, as a LIMO's 2-D
 // lidar sees them (server/core/sensing/scan_simulator.h). The base does not collide: the

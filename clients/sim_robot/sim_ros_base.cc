@@ -20,6 +20,15 @@ namespace conav::clients {
 void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
   app.add_option("--odom-topic", o.odom_topic, "Odometry topic")->capture_default_str();
   app.add_option("--cmd-vel-topic", o.cmd_topic, "Twist topic")->capture_default_str();
+  app.add_option("--cmd-vel-type", o.cmd_vel_type,
+                 "twist, or twist-stamped (geometry_msgs/TwistStamped, judged by its stamp)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"twist", "twist-stamped"}));
+  app.add_option("--cmd-vel-timeout-ms", o.cmd_vel_timeout_ms,
+                 "With twist-stamped: a command stamped longer ago than this is refused, as "
+                 "diff_drive_controller's cmd_vel_timeout")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   app.add_option("--rate-hz", o.rate_hz, "Odometry rate")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
@@ -47,6 +56,7 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   }
   if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);
   namespace dds = conav::devices::dds;
+  const bool stamped = o.cmd_vel_type == "twist-stamped";
   dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0;
   try {
     p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
@@ -54,7 +64,12 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
     writer = dds::make_ros_writer(
         p, dds::make_ros_topic(p, &nav_msgs_msg_dds__Odometry__desc, o.odom_topic));
     reader = dds::make_ros_reader(
-        p, dds::make_ros_topic(p, &geometry_msgs_msg_dds__Twist__desc, o.cmd_topic), true);
+        p,
+        dds::make_ros_topic(p,
+                            stamped ? &geometry_msgs_msg_dds__TwistStamped__desc
+                                    : &geometry_msgs_msg_dds__Twist__desc,
+                            o.cmd_topic),
+        true);
     if (world) {
       // A lidar driver's sensor-data QoS: best effort, keep the latest.
       dds_qos_t* q = dds_create_qos();
@@ -72,8 +87,8 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
     throw;
   }
   using dds::dds_topic_name;
-  std::printf("conav-sim-robot: %s -> %s\n", dds_topic_name(o.cmd_topic).c_str(),
-              dds_topic_name(o.odom_topic).c_str());
+  std::printf("conav-sim-robot: %s (%s) -> %s\n", dds_topic_name(o.cmd_topic).c_str(),
+              stamped ? "TwistStamped" : "Twist", dds_topic_name(o.odom_topic).c_str());
   if (world) {
     std::printf("conav-sim-robot: world %s: %zu obstacles, %zu moving; laser on %s at %d Hz\n",
                 o.world_file.c_str(), world->map.obstacles.size(), world->moving_obstacles.size(),
@@ -89,7 +104,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   std::vector<conav::geometry::Circle> seen;
   const int ticks_per_scan = std::max(1, o.rate_hz / o.scan_hz);
   std::uint64_t tick = 0;
-  std::uint64_t accepted = 0, rejected = 0;
+  std::uint64_t accepted = 0, rejected = 0, stale = 0;
+  auto last_command = std::chrono::steady_clock::now();
+  const auto cmd_vel_timeout = std::chrono::milliseconds(o.cmd_vel_timeout_ms);
   const auto period = std::chrono::microseconds(1'000'000 / o.rate_hz);
   auto next = std::chrono::steady_clock::now();
   nav_msgs_msg_dds__Odometry_ out{};
@@ -98,12 +115,13 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   while (!stop) {
     next += period;
     std::this_thread::sleep_until(next);
-    conav::devices::dds::take_each<geometry_msgs_msg_dds__Twist_>(reader, [&](const auto& t) {
+    const auto on_twist = [&](const geometry_msgs_msg_dds__Twist_& t) {
       if (!std::isfinite(t.linear.x) || !std::isfinite(t.angular.z)) {
         ++rejected;
         return;
       }
       ++accepted;
+      last_command = std::chrono::steady_clock::now();
       base.command_twist(t.linear.x, t.angular.z);
       if (world && !world_start && (t.linear.x != 0.0 || t.angular.z != 0.0)) {
         world_start = std::chrono::steady_clock::now();
@@ -112,7 +130,23 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
                     std::chrono::duration<double>(world_start->time_since_epoch()).count());
         std::fflush(stdout);
       }
-    });
+    };
+    if (stamped) {
+      dds::take_each<geometry_msgs_msg_dds__TwistStamped_>(reader, [&](const auto& t) {
+        // A stamp 0 (never set) or older than the timeout: a command not to act on.
+        if (!(dds::stamp_age_s(t.header.stamp) <= o.cmd_vel_timeout_ms / 1000.0)) {
+          ++stale;
+          return;
+        }
+        on_twist(t.twist);
+      });
+      // As the controller: no command fresh enough for the timeout, and the wheels stop.
+      if (std::chrono::steady_clock::now() - last_command > cmd_vel_timeout) {
+        base.command_twist(0.0, 0.0);
+      }
+    } else {
+      dds::take_each<geometry_msgs_msg_dds__Twist_>(reader, on_twist);
+    }
     base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
     const auto odom = base.latest_odometry();
     out.pose.pose.position.x = odom->pose.x;
@@ -139,8 +173,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
       dds_write(scan_writer, &msg);
     }
   }
-  std::printf("conav-sim-robot: twists accepted %llu, rejected %llu\n",
-              static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected));
+  std::printf("conav-sim-robot: twists accepted %llu, rejected %llu, stale %llu\n",
+              static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected),
+              static_cast<unsigned long long>(stale));
   dds_delete(p);
   return 0;
 }

@@ -10,6 +10,8 @@ namespace conav::clients {
 /// conav-sim-robot's command line.
 struct SimRobotOptions {
   std::string odom_topic = "/odom", cmd_topic = "/cmd_vel";
+  std::string cmd_vel_type = "twist";  ///< twist or twist-stamped.
+  int cmd_vel_timeout_ms = 500;        ///< With twist-stamped: older commands are refused.
   int rate_hz = 50;
   std::string world_file, scan_topic = "/scan", laser_pose_text = "0,0,0", origin_text;
   int scan_hz = 10;
@@ -17,9 +19,10 @@ struct SimRobotOptions {
 
 void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o);
 
-/// The simulated base on ROS 2 topics until `stop`: Twist on cmd_topic in (non-finite ones
-/// refused and counted), Odometry on odom_topic out at rate_hz, and with a world file a
-/// LaserScan of it on scan_topic at scan_hz. Returns the exit code.
+/// The simulated base on ROS 2 topics until `stop`: Twist (or TwistStamped, as Jazzy's
+/// diff_drive_controller: a command stamped longer than cmd_vel_timeout_ms ago is refused) on
+/// cmd_topic in (non-finite ones refused and counted), Odometry on odom_topic out at rate_hz, and
+/// with a world file a LaserScan of it on scan_topic at scan_hz. Returns the exit code.
 /// @throws std::runtime_error for a world file, a pose or a DDS entity that cannot be had.
 int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop);
 

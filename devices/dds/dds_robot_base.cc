@@ -9,15 +9,22 @@
 
 namespace conav::devices::dds {
 
-DdsRobotBase::DdsRobotBase(const std::string& odom_topic, const std::string& cmd_vel_topic,
-                           dds_domainid_t domain) {
-  participant_ = checked(dds_create_participant(domain, nullptr, nullptr), "participant");
-  odom_reader_ = make_ros_reader(
-      participant_, make_ros_topic(participant_, &nav_msgs_msg_dds__Odometry__desc, odom_topic),
-      false);
-  cmd_writer_ = make_ros_writer(
-      participant_,
-      make_ros_topic(participant_, &geometry_msgs_msg_dds__Twist__desc, cmd_vel_topic));
+DdsRobotBase::DdsRobotBase(Options options) : options_(std::move(options)) {
+  participant_ = checked(dds_create_participant(options_.domain, nullptr, nullptr), "participant");
+  try {
+    odom_reader_ = make_ros_reader(
+        participant_,
+        make_ros_topic(participant_, &nav_msgs_msg_dds__Odometry__desc, options_.odom_topic),
+        false);
+    const dds_topic_descriptor_t* cmd_type = options_.cmd_vel_type == CmdVelType::kTwistStamped
+                                                 ? &geometry_msgs_msg_dds__TwistStamped__desc
+                                                 : &geometry_msgs_msg_dds__Twist__desc;
+    cmd_writer_ = make_ros_writer(participant_,
+                                  make_ros_topic(participant_, cmd_type, options_.cmd_vel_topic));
+  } catch (...) {
+    dds_delete(participant_);
+    throw;
+  }
   thread_ = std::thread([this] { poll(); });
 }
 
@@ -50,10 +57,15 @@ std::optional<Odometry> DdsRobotBase::latest_odometry() {
 }
 
 void DdsRobotBase::command_twist(double speed_mps, double yaw_rate_radps) {
-  const geometry_msgs_msg_dds__Twist_ t =
-      twist_of(std::isfinite(speed_mps) ? speed_mps : 0.0,
-               std::isfinite(yaw_rate_radps) ? yaw_rate_radps : 0.0);
-  dds_write(cmd_writer_, &t);
+  const double v = std::isfinite(speed_mps) ? speed_mps : 0.0;
+  const double w = std::isfinite(yaw_rate_radps) ? yaw_rate_radps : 0.0;
+  if (options_.cmd_vel_type == CmdVelType::kTwistStamped) {
+    const geometry_msgs_msg_dds__TwistStamped_ t = twist_stamped_of(v, w, options_.base_frame);
+    dds_write(cmd_writer_, &t);
+  } else {
+    const geometry_msgs_msg_dds__Twist_ t = twist_of(v, w);
+    dds_write(cmd_writer_, &t);
+  }
 }
 
 }  // namespace conav::devices::dds

@@ -72,6 +72,21 @@ geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps) 
   return t;
 }
 
+geometry_msgs_msg_dds__TwistStamped_ twist_stamped_of(double speed_mps, double yaw_rate_radps,
+                                                      const std::string& frame_id) {
+  geometry_msgs_msg_dds__TwistStamped_ t{};
+  t.header.stamp = ros_now();
+  t.header.frame_id = const_cast<char*>(frame_id.c_str());  // Cyclone only reads it.
+  t.twist = twist_of(speed_mps, yaw_rate_radps);
+  return t;
+}
+
+double stamp_age_s(const builtin_interfaces_msg_dds__Time_& stamp) {
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return now_s - (static_cast<double>(stamp.sec) + 1e-9 * static_cast<double>(stamp.nanosec));
+}
+
 builtin_interfaces_msg_dds__Time_ ros_now() {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                       std::chrono::system_clock::now().time_since_epoch())

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "devices/api/robot_base.h"
 #include "ros2_messages.h"
@@ -36,5 +37,14 @@ builtin_interfaces_msg_dds__Time_ ros_now();
 
 /// A Twist with the planar command (v along x, omega about z).
 geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps);
+
+/// The same as a TwistStamped, stamped now (ros_now()) in `frame_id` (the base's frame, as
+/// Jazzy's diff_drive_controller wants it). The message borrows `frame_id`: write it while the
+/// string lives.
+geometry_msgs_msg_dds__TwistStamped_ twist_stamped_of(double speed_mps, double yaw_rate_radps,
+                                                      const std::string& frame_id);
+
+/// A header stamp's age against now on the system clock (s; negative for one from the future).
+double stamp_age_s(const builtin_interfaces_msg_dds__Time_& stamp);
 
 }  // namespace conav::devices::dds

@@ -168,11 +168,15 @@ TEST(DevicesProcessTest, ThroughDdsAndUdpTooAndMalformedDatagramsAreCountedNotAc
   EXPECT_GT(accepted, 1000u);
 }
 
-TEST(DevicesProcessTest, WithBothDevicesOnDds) {
+// With TwistStamped on /cmd_vel: the simulated base acts only on commands stamped within its
+// 500 ms timeout (as Jazzy's diff_drive_controller), so an unstamped or badly stamped command
+// never moves it and the run times out.
+TEST(DevicesProcessTest, WithBothDevicesOnDdsAndStampedTwists) {
   ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
   Wiring w;
   w.dds_robot = true;
   w.dds_stylus = true;
+  w.twist_stamped = true;
   EXPECT_TRUE(run_whole_system(w).at_goal);
 }
 

@@ -56,8 +56,13 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   std::vector<std::string> robot_args{kRobot, "--server", address, "--session",
                                       id,     "--token",  token};
   if (w.dds_robot) {
-    sim_robot = std::make_unique<ChildProcess>(std::vector<std::string>{kSimRobot});
+    std::vector<std::string> sim_args{kSimRobot};
     robot_args.insert(robot_args.end(), {"--base", "dds"});
+    if (w.twist_stamped) {
+      sim_args.insert(sim_args.end(), {"--cmd-vel-type", "twist-stamped"});
+      robot_args.insert(robot_args.end(), {"--cmd-vel-type", "twist-stamped"});
+    }
+    sim_robot = std::make_unique<ChildProcess>(sim_args);
   }
   if (!w.robot_drive_log.empty()) {
     robot_args.insert(robot_args.end(), {"--drive-log", w.robot_drive_log});

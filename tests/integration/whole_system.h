@@ -7,10 +7,11 @@ namespace conav::testing {
 
 /// How the robot and the stylus are attached in a whole-system run.
 struct Wiring {
-  bool dds_robot = false;   ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
-  bool udp_stylus = false;  ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
-  bool dds_stylus = false;  ///< conav-sim-haptic <-DDS-> conav-station.
-  int junk_datagrams = 0;   ///< Sent to the station's UDP port before the device starts.
+  bool dds_robot = false;      ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
+  bool twist_stamped = false;  ///< With dds_robot: TwistStamped on /cmd_vel, both sides.
+  bool udp_stylus = false;     ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
+  bool dds_stylus = false;     ///< conav-sim-haptic <-DDS-> conav-station.
+  int junk_datagrams = 0;      ///< Sent to the station's UDP port before the device starts.
   /// When set, the station reaches the server through conav-relay with these arguments
   /// (besides --listen and --target).
   std::vector<std::string> relay_args;

@@ -44,7 +44,7 @@ TEST_F(DdsTest, ConversionsRoundTripYaw) {
 }
 
 TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
-  DdsRobotBase base("/conav_test/odom", "/conav_test/cmd_vel");
+  DdsRobotBase base({.odom_topic = "/conav_test/odom", .cmd_vel_topic = "/conav_test/cmd_vel"});
   // A ROS-style publisher of Odometry and subscriber of Twist, on their own participant.
   const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
   ASSERT_GT(p, 0);
@@ -118,6 +118,45 @@ TEST_F(DdsTest, ReadsOdometryRefusesNaNAndWritesTwists) {
     return received;
   }));
   EXPECT_EQ(got.linear.x, 0.0);
+  dds_delete(p);
+}
+
+// Breaking it looks like: an unstamped Twist on a stamped base (a Jazzy controller never
+// matches it, the robot never moves), a stamp of 0 (the controller judges it timed out), or a
+// frame other than the base's.
+TEST_F(DdsTest, AStampedBaseWritesTwistStampedStampedNowInTheBaseFrame) {
+  // rmw_cyclonedds matches ROS 2 types by this name.
+  EXPECT_STREQ(geometry_msgs_msg_dds__TwistStamped__desc.m_typename,
+               "geometry_msgs::msg::dds_::TwistStamped_");
+  DdsRobotBase base({.odom_topic = "/conav_test/stamped/odom",
+                     .cmd_vel_topic = "/conav_test/stamped/cmd_vel",
+                     .cmd_vel_type = CmdVelType::kTwistStamped,
+                     .base_frame = "limo/base_link"});
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  ASSERT_GT(p, 0);
+  const dds_entity_t topic = dds_create_topic(p, &geometry_msgs_msg_dds__TwistStamped__desc,
+                                              "rt/conav_test/stamped/cmd_vel", nullptr, nullptr);
+  dds_qos_t* reliable = dds_create_qos();
+  dds_qset_reliability(reliable, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  const dds_entity_t reader = dds_create_reader(p, topic, reliable, nullptr);
+  dds_delete_qos(reliable);
+  ASSERT_GT(reader, 0);
+  double v = 0.0, w = 0.0, age_s = 1e9;
+  std::string frame;
+  ASSERT_TRUE(eventually([&] {
+    base.command_twist(0.25, 0.5);
+    return take_each<geometry_msgs_msg_dds__TwistStamped_>(reader, [&](const auto& t) {
+             v = t.twist.linear.x;
+             w = t.twist.angular.z;
+             frame = t.header.frame_id;
+             age_s = stamp_age_s(t.header.stamp);
+           }) > 0;
+  }));
+  EXPECT_DOUBLE_EQ(v, 0.25);
+  EXPECT_DOUBLE_EQ(w, 0.5);
+  EXPECT_EQ(frame, "limo/base_link");
+  EXPECT_GE(age_s, -0.1);  // Stamped on the system clock, as the robot's ROS 2 nodes are.
+  EXPECT_LT(age_s, 5.0);
   dds_delete(p);
 }
 
