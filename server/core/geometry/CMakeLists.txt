@@ -1,6 +1,9 @@
-# Poses, circles, bounds, maps and the built-in scenarios. Eigen only.
+# Poses, circles, bounds, maps (circles and occupancy grids with their distance fields) and the
+# built-in scenarios. Eigen only.
 add_library(conav_geometry
+  distance_field.cc
   map.cc
+  occupancy_grid.cc
   scenario.cc
 )
 add_library(conav::geometry ALIAS conav_geometry)

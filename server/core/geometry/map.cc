@@ -1,5 +1,7 @@
 #include "server/core/geometry/map.h"
 
+#include "server/core/geometry/distance_field.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,6 +52,7 @@ void validate_map(const Map& map) {
 double obstacle_clearance_m(const Map& map, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Circle& c : map.obstacles) best = std::min(best, (p - c.center).norm() - c.radius_m);
+  if (map.grid) best = std::min(best, map.grid->clearance_m(p));
   return best;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,10 +29,15 @@ struct Bounds {
   }
 };
 
-/// What the planner knows of the world: bounds and circular obstacles.
+class DistanceField;  // distance_field.h
+
+/// What the planner knows of the world: bounds, circular obstacles and, from a SLAM map, an
+/// occupancy grid with its distance field (shared: every copy of a map, and every session and
+/// tree on it, uses the one field built when the map was made).
 struct Map {
   Bounds bounds;
   std::vector<Circle> obstacles;
+  std::shared_ptr<const DistanceField> grid = nullptr;  ///< Null: circles only.
 };
 
 /// Checks that a map can be used: finite numbers, a non-empty, non-inverted rectangle,
@@ -39,8 +45,9 @@ struct Map {
 /// @throws std::invalid_argument naming the problem and the offending values.
 void validate_map(const Map& map);
 
-/// Distance in metres from `p` to the nearest obstacle's boundary (negative inside one);
-/// +infinity when the map has no obstacles. The bounds are not obstacles here.
+/// Distance in metres from `p` to the nearest obstacle's boundary (negative inside one), the
+/// grid's blocking cells counted (DistanceField::clearance_m, a lower bound); +infinity when
+/// the map has no obstacles. The bounds are not obstacles here.
 double obstacle_clearance_m(const Map& map, const Eigen::Vector2d& p);
 
 /// Distance in metres from `p` to the nearest side of the bounds (negative outside).

@@ -1,5 +1,7 @@
 #include "server/core/geometry/scenario.h"
 
+#include "server/core/geometry/distance_field.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +30,14 @@ void validate_pose(const Map& map, const Pose2& pose, const char* which, double 
       s << "is " << gap << " m from obstacle " << i << " at (" << c.center.x() << ", "
         << c.center.y() << ") r=" << c.radius_m << "; it needs at least the clearance "
         << clearance_m << " m";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  if (map.grid) {
+    const double gap = map.grid->clearance_m(p);
+    if (gap < clearance_m) {
+      s << "is " << gap << " m from the grid's nearest blocking (occupied or unknown) cell; it "
+        << "needs at least the clearance " << clearance_m << " m";
       throw std::invalid_argument(s.str());
     }
   }

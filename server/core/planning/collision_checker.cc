@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "server/core/common/check.h"
+#include "server/core/geometry/distance_field.h"
 
 namespace conav::planning {
 
@@ -23,7 +24,8 @@ bool CollisionChecker::is_free(const Eigen::Vector2d& p) const {
   for (std::size_t i = 0; i < map_.obstacles.size(); ++i) {
     if ((p - map_.obstacles[i].center).squaredNorm() < inflated_radius_sq_[i]) return false;
   }
-  return true;
+  // The grid's clearance is a lower bound: a point judged free is free.
+  return !map_.grid || map_.grid->clearance_m(p) >= clearance_m_;
 }
 
 bool CollisionChecker::is_free(std::span<const geometry::Pose2> trajectory) const {

@@ -11,7 +11,8 @@ namespace conav::planning {
 
 /// Clearance tests of points and trajectories against a static map. A point is free when it
 /// is at least `clearance_m` inside the bounds and at least `clearance_m` from every
-/// obstacle's boundary (the clearance stands for the robot's radius plus a margin).
+/// obstacle's boundary and from the grid's blocking cells (by the map's distance field), the
+/// clearance standing for the robot's radius plus a margin.
 ///
 /// Trajectories are tested at their points. Points are at most a step apart (a few cm, well
 /// below any sensible clearance), so between two points the robot can come closer than the

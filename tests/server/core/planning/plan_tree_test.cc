@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include "server/core/geometry/distance_field.h"
 #include "tests/support/tree_invariants.h"
 
 namespace conav::planning {
@@ -164,6 +165,61 @@ TEST_F(PlanTreeTest, InvariantCheckerCatchesBrokenTrees) {
   EXPECT_TRUE(broken([](Nodes& n, Path&) { n[0].pose.x += 1.0; }));
   EXPECT_TRUE(broken([](Nodes&, Path& pth) { pth.erase(pth.begin() + 3, pth.begin() + 6); }));
   EXPECT_TRUE(broken([](Nodes&, Path& pth) { pth.pop_back(); }));
+}
+
+}  // namespace
+}  // namespace conav::planning
+
+namespace conav::planning {
+namespace {
+
+/// The distance from p to an axis-aligned rectangle (0 inside).
+double to_rect(const Eigen::Vector2d& p, double x0, double y0, double x1, double y1) {
+  return std::hypot(std::max({x0 - p.x(), 0.0, p.x() - x1}),
+                    std::max({y0 - p.y(), 0.0, p.y() - y1}));
+}
+
+// A 10 m room drawn as a grid (0.05 m) with a wall across it at x = 4.9-5.1 m and a 0.9 m door
+// at y = 6.0-6.9 m. Breaking it looks like: an edge through the wall (the grid not checked), or
+// no path (the door judged shut by a clearance bound far too low).
+TEST_F(PlanTreeTest, OnAGridMapEveryEdgeKeepsItsClearanceToTheWallAndThePathTakesTheDoor) {
+  geometry::OccupancyGrid g;
+  g.width = g.height = 200;
+  g.resolution_m = 0.05;
+  g.cells.assign(std::size_t{200} * 200, 0);
+  for (std::uint32_t y = 0; y < 200; ++y) {
+    if (y >= 120 && y < 138) continue;  // The door: cells 6.0-6.9 m.
+    for (std::uint32_t x = 98; x < 102; ++x)
+      g.cells[g.index(x, y)] = geometry::OccupancyGrid::kOccupied;
+  }
+  geometry::Scenario s;
+  s.name = "grid-wall";
+  s.map.bounds = {0.0, 0.0, 10.0, 10.0};
+  s.map.grid = std::make_shared<geometry::DistanceField>(g);
+  s.start = {1.0, 3.0, 0.0};
+  s.goal = {9.0, 3.0, 0.0};
+  PlannerParams p = params_with(3000, 3);
+  p.max_time_s = 60.0;
+  const PlanResult r = plan_tree(s, p);
+  ASSERT_EQ(r.status, PlanStatus::kSolved);
+  const Tree& t = r.tree->tree();
+  const auto wall_gap = [](const Eigen::Vector2d& q) {
+    return std::min(to_rect(q, 4.9, 0.0, 5.1, 6.0), to_rect(q, 4.9, 6.9, 5.1, 10.0));
+  };
+  for (NodeId id = 0; id < t.size(); ++id) {
+    for (const geometry::Pose2& q : t.node(id).edge) {
+      ASSERT_GE(wall_gap(q.position()), p.clearance_m) << "node " << id;
+    }
+  }
+  bool through_door = false;
+  for (const geometry::Pose2& q : r.tree->path()) {
+    through_door |= std::abs(q.x - 5.0) < 0.1 && q.y > 6.0 && q.y < 6.9;
+  }
+  EXPECT_TRUE(through_door);
+  // A start inside the wall is refused, naming the grid.
+  s.start = {5.0, 3.0, 0.0};
+  EXPECT_THAT([&] { plan_tree(s, p); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                            HasSubstr("grid's nearest blocking")));
 }
 
 }  // namespace

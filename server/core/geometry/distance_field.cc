@@ -1,0 +1,159 @@
+#include "server/core/geometry/distance_field.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace conav::geometry {
+namespace {
+
+constexpr double kFar = 1e20;  // "No blocking cell on this line": finite, so no inf - inf.
+
+/// The 1-D squared distance transform of f over n samples (Felzenszwalb-Huttenlocher): for
+/// each q, d[q] = min_p (q - p)^2 + f[p], and arg[q] that p. v and z are scratch of n and
+/// n + 1.
+void transform_1d(const double* f, std::size_t n, double* d, std::uint32_t* arg, int* v,
+                  double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kFar;
+  z[1] = kFar;
+  const auto meet = [&](int q, int r) {  // Where the parabolas from q and r cross.
+    return ((f[q] + double(q) * q) - (f[r] + double(r) * r)) / (2.0 * q - 2.0 * r);
+  };
+  for (int q = 1; q < static_cast<int>(n); ++q) {
+    double s = meet(q, v[k]);
+    while (s <= z[k]) {  // Never past k = 0: s > -kFar for every finite f.
+      --k;
+      s = meet(q, v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kFar;
+  }
+  k = 0;
+  for (int q = 0; q < static_cast<int>(n); ++q) {
+    while (z[k + 1] < q) ++k;
+    const int r = v[k];
+    d[q] = double(q - r) * (q - r) + f[r];
+    arg[q] = static_cast<std::uint32_t>(r);
+  }
+}
+
+}  // namespace
+
+DistanceField::DistanceField(OccupancyGrid grid) : grid_(std::move(grid)) {
+  validate_grid(grid_);
+  const std::uint32_t w = grid_.width, h = grid_.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  const std::size_t line = std::max(w, h);
+  std::vector<double> f(line), d(line), z(line + 1);
+  std::vector<int> v(line);
+  std::vector<std::uint32_t> arg(line);
+  // Along the rows: squared distance (cells^2) to the nearest blocking cell of the same row,
+  // and its column. Floats hold these integers exactly up to 4096^2.
+  std::vector<float> row_d(n);
+  std::vector<std::uint16_t> row_x(n);
+  for (std::uint32_t y = 0; y < h; ++y) {
+    for (std::uint32_t x = 0; x < w; ++x)
+      f[x] = grid_.blocks(grid_.cells[grid_.index(x, y)]) ? 0.0 : kFar;
+    transform_1d(f.data(), w, d.data(), arg.data(), v.data(), z.data());
+    for (std::uint32_t x = 0; x < w; ++x) {
+      row_d[grid_.index(x, y)] = static_cast<float>(std::min(d[x], kFar));
+      row_x[grid_.index(x, y)] = static_cast<std::uint16_t>(arg[x]);
+    }
+  }
+  // Along the columns over those: the nearest blocking cell of the whole grid.
+  nearest_.assign(n, kNone);
+  for (std::uint32_t x = 0; x < w; ++x) {
+    for (std::uint32_t y = 0; y < h; ++y) f[y] = row_d[grid_.index(x, y)];
+    transform_1d(f.data(), h, d.data(), arg.data(), v.data(), z.data());
+    for (std::uint32_t y = 0; y < h; ++y) {
+      if (d[y] >= kFar * 0.5) continue;  // No blocking cell anywhere.
+      const std::uint32_t ny = arg[y];
+      nearest_[grid_.index(x, y)] =
+          static_cast<std::uint32_t>(grid_.index(row_x[grid_.index(x, ny)], ny));
+    }
+  }
+}
+
+bool DistanceField::cell_of(const Eigen::Vector2d& p, std::uint32_t* x, std::uint32_t* y) const {
+  const Eigen::Vector2d q = grid_.to_grid(p) / grid_.resolution_m;
+  const bool inside = q.x() >= 0.0 && q.y() >= 0.0 && q.x() < grid_.width && q.y() < grid_.height;
+  *x = static_cast<std::uint32_t>(std::clamp(std::floor(q.x()), 0.0, grid_.width - 1.0));
+  *y = static_cast<std::uint32_t>(std::clamp(std::floor(q.y()), 0.0, grid_.height - 1.0));
+  return inside;
+}
+
+double DistanceField::clearance_m(const Eigen::Vector2d& p) const {
+  std::uint32_t x = 0, y = 0;
+  const bool inside = cell_of(p, &x, &y);
+  double best = std::numeric_limits<double>::infinity();
+  if (const std::uint32_t f = nearest(x, y); f != kNone) {
+    const Eigen::Vector2d c = grid_.centre(x, y);
+    const Eigen::Vector2d o = grid_.centre(f % grid_.width, f / grid_.width);
+    // Triangle inequality twice: |p - wall| >= |c - o| - |p - c| - half the cell diagonal.
+    best = (c - o).norm() - (p - c).norm() - cell_radius_m();
+  }
+  if (!grid_.unknown_free) {  // Beyond the edge is unknown: the edge is a wall.
+    const Eigen::Vector2d q = grid_.to_grid(p);
+    const double edge = std::min({q.x(), q.y(), grid_.width * grid_.resolution_m - q.x(),
+                                  grid_.height * grid_.resolution_m - q.y()});
+    best = std::min(best, inside ? edge : std::min(edge, 0.0));
+  }
+  return best;
+}
+
+std::size_t DistanceField::nearby_cells(const Eigen::Vector2d& p, double range_m,
+                                        std::span<Eigen::Vector2d> out) const {
+  const std::size_t sectors = out.size();
+  if (sectors == 0) return 0;
+  // Per sector: the nearest cell found so far (squared distance; +inf: none yet).
+  constexpr std::size_t kMaxSectors = 64;
+  double best[kMaxSectors];
+  const std::size_t k_sectors = std::min(sectors, kMaxSectors);
+  std::fill(best, best + k_sectors, std::numeric_limits<double>::infinity());
+  const double sector_rad = 2.0 * M_PI / static_cast<double>(k_sectors);
+  const double step_min = grid_.resolution_m;
+  // Two rays a sector, sphere-traced: at each point the nearest blocking cell is a candidate
+  // (for the sector it lies in), and no blocking cell is nearer than it, so the ray may jump
+  // that far.
+  const std::size_t rays = 2 * k_sectors;
+  for (std::size_t i = 0; i < rays; ++i) {
+    const double a = (static_cast<double>(i) + 0.5) * M_PI / static_cast<double>(k_sectors);
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    for (double t = 0.0; t <= range_m;) {
+      const Eigen::Vector2d q = p + t * dir;
+      std::uint32_t x = 0, y = 0;
+      if (!cell_of(q, &x, &y)) break;
+      const std::uint32_t f = nearest(x, y);
+      if (f == kNone) break;  // Nothing blocks anywhere.
+      const Eigen::Vector2d o = grid_.centre(f % grid_.width, f / grid_.width);
+      const Eigen::Vector2d rel = o - p;
+      const double d2 = rel.squaredNorm();
+      if (d2 <= range_m * range_m) {
+        double ang = std::atan2(rel.y(), rel.x());
+        if (ang < 0.0) ang += 2.0 * M_PI;
+        const auto s = std::min(k_sectors - 1, static_cast<std::size_t>(ang / sector_rad));
+        if (d2 < best[s]) {
+          best[s] = d2;
+          out[s] = o;
+        }
+      }
+      const double gap = (q - o).norm();
+      if (gap < step_min) break;  // At the wall.
+      t += gap;
+    }
+  }
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < k_sectors; ++s) {
+    if (std::isfinite(best[s])) out[n++] = out[s];
+  }
+  return n;
+}
+
+std::size_t DistanceField::bytes() const {
+  return nearest_.size() * sizeof(std::uint32_t) + grid_.cells.size() + sizeof(*this);
+}
+
+}  // namespace conav::geometry
