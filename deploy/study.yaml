@@ -74,6 +74,8 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   shield_braking_decel_mps2: 0.15  # The look-ahead shield's margin; it counts obstacle velocities.
   shield_accel_mps2: 1.0    # The base's accelerations, as the shield's way-out check assumes.
   shield_yaw_accel_radps2: 4
+  grid_range_m: 2.0         # Grid maps: the CBF sees the blocking cells this near the robot,
+  grid_max_constraints: 16  # at most this many (the nearest in as many sectors around it).
 
 robot:                      # The unicycle of --robot unicycle (the point robot has no limits).
   max_speed_mps: 1.0        # An AgileX LIMO's top speed.

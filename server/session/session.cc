@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "server/core/geometry/angle.h"
+#include "server/core/geometry/distance_field.h"
 #include "server/core/guidance/tree_path.h"
 #include "server/core/planning/entry_node.h"
 
@@ -24,9 +25,9 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       tree_start_(scenario_.start),
       robot_pose_(scenario_.start),
       idle_since_(clock.now()) {
-  if (settings_.guidance.shield)
-    shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
+  if (scenario_.map.grid) grid_cells_.resize(settings_.guidance.grid_max_constraints);
   rebuild_obstacles();
+  if (settings_.guidance.shield) shield_.emplace(settings_.guidance, cbf_slots());
   event(SessionEvent::Kind::kPlanning);
 }
 
@@ -63,9 +64,9 @@ Session::Session(const SessionRecord& r, Settings settings, const Clock& clock, 
       idle_since_(clock.now() - std::chrono::duration_cast<std::chrono::nanoseconds>(
                                     std::chrono::duration<double>(idle_s))),
       restored_from_unix_s_(r.written_unix_s) {
-  if (settings_.guidance.shield)
-    shield_.emplace(settings_.guidance, scenario_.map.obstacles.size());
+  if (scenario_.map.grid) grid_cells_.resize(settings_.guidance.grid_max_constraints);
   rebuild_obstacles();
+  if (settings_.guidance.shield) shield_.emplace(settings_.guidance, cbf_slots());
   event(SessionEvent::Kind::kPlanning);
 }
 
@@ -152,7 +153,7 @@ void Session::on_tree(const std::shared_ptr<const TreeOutcome>& outcome, bool sh
   changed();
   if (g) {
     guidance_ = std::move(g);
-    guidance_->reserve_obstacles(cbf_obstacles_.size());  // Dynamic ones may be here already.
+    guidance_->reserve_obstacles(cbf_slots());  // Dynamic ones may be here already.
     // A session restored at its goal is there again; any other is ready.
     state_ = held_ && restored_state_ == SessionState::kAtGoal ? SessionState::kAtGoal
                                                                : SessionState::kReady;
@@ -234,6 +235,7 @@ PilotResult Session::guide(const PilotInput& in) {
   }
   std::optional<geometry::Pose2> measured;  // Line 2 is the robot's, not the prediction's.
   if (r.predicted_s > 0.0) measured = robot_pose_;
+  add_grid_obstacles(pose.position());
   r.out =
       guidance_->step({pose.position(), pose.theta, u_ref, robot_speed_mps_, robot_yaw_rate_radps_},
                       cbf_obstacles_, measured);
@@ -304,6 +306,7 @@ DriveResult Session::drive(const RobotInput& in) {
   }
   if (shield_) {
     // The same CBF, at the pose just received: what the robot will act on.
+    add_grid_obstacles(in.pose.position());
     const guidance::ShieldResult s = shield_->filter(
         in.pose, d.speed_mps, d.yaw_rate_radps, cbf_obstacles_, {in.speed_mps, in.yaw_rate_radps});
     d.shielded = s.shielded;
@@ -323,6 +326,18 @@ void Session::rebuild_obstacles() {
   }
   for (const auto& [id, o] : dynamic_) cbf_obstacles_.push_back(o);
   for (const auto& [id, o] : sensed_) cbf_obstacles_.push_back(o);
+  grid_first_ = cbf_obstacles_.size();
+  cbf_obstacles_.reserve(cbf_slots());
+}
+
+void Session::add_grid_obstacles(const Eigen::Vector2d& at) {
+  if (grid_cells_.empty()) return;
+  const geometry::DistanceField& field = *scenario_.map.grid;
+  cbf_obstacles_.resize(grid_first_);  // Within the capacity rebuild_obstacles reserved.
+  const std::size_t n = field.nearby_cells(at, settings_.guidance.grid_range_m, grid_cells_);
+  for (std::size_t i = 0; i < n; ++i) {
+    cbf_obstacles_.push_back({grid_cells_[i], field.cell_radius_m(), Eigen::Vector2d::Zero()});
+  }
 }
 
 void Session::expire_sensed(TimePoint now) {
@@ -351,18 +366,19 @@ std::size_t Session::set_sensed_obstacles(
   sensed_ = std::move(obs);
   sensed_at_ = now;
   rebuild_obstacles();
-  if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
-  if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
+  if (guidance_) guidance_->reserve_obstacles(cbf_slots());
+  if (shield_) shield_->reserve_obstacles(cbf_slots());
   reroute_around_unknown();
   return before - sensed_.size();
 }
 
 void Session::reroute_around_unknown() {
   if (!guidance_ || state_ != SessionState::kReady) return;
-  // cbf_obstacles_ holds the map's first; the planned paths keep clear of those already.
+  // cbf_obstacles_ holds the map's first (and its grid's last); the planned paths keep clear
+  // of those already.
   const std::span<const guidance::MovingCircle> unknown =
       std::span<const guidance::MovingCircle>(cbf_obstacles_)
-          .subspan(scenario_.map.obstacles.size());
+          .subspan(scenario_.map.obstacles.size(), grid_first_ - scenario_.map.obstacles.size());
   const planning::NodeId path = guidance_->reroute(robot_pose_, unknown);
   if (path != planning::kNoNode) {
     event(SessionEvent::Kind::kNewPath, path);
@@ -375,8 +391,8 @@ void Session::set_obstacles(std::vector<std::pair<std::uint32_t, guidance::Movin
   dynamic_ = std::move(obs);
   changed();
   rebuild_obstacles();
-  if (guidance_) guidance_->reserve_obstacles(cbf_obstacles_.size());
-  if (shield_) shield_->reserve_obstacles(cbf_obstacles_.size());
+  if (guidance_) guidance_->reserve_obstacles(cbf_slots());
+  if (shield_) shield_->reserve_obstacles(cbf_slots());
   reroute_around_unknown();
 }
 
@@ -407,8 +423,12 @@ Snapshot Session::snapshot(std::uint64_t* event_cursor) {
   expire_sensed(now);
   s.sensed = sensed_;
   double clearance = std::numeric_limits<double>::infinity();
-  for (const guidance::MovingCircle& o : cbf_obstacles_) {
+  for (std::size_t i = 0; i < grid_first_; ++i) {
+    const guidance::MovingCircle& o = cbf_obstacles_[i];
     clearance = std::min(clearance, (robot_pose_.position() - o.center).norm() - o.radius_m);
+  }
+  if (scenario_.map.grid) {
+    clearance = std::min(clearance, scenario_.map.grid->clearance_m(robot_pose_.position()));
   }
   s.clearance_m = std::isfinite(clearance) ? clearance : 0.0;
   if (event_cursor) s.events = events_.since(event_cursor);

@@ -110,7 +110,8 @@ struct Snapshot {
   Eigen::Vector2d u_cbf_mps = Eigen::Vector2d::Zero();
   Eigen::Vector2d temp_goal_m = Eigen::Vector2d::Zero();
   double speed_mps = 0.0;  ///< As the robot last reported it.
-  /// From the robot's centre to the nearest obstacle's edge (map, dynamic and sensed), m.
+  /// From the robot's centre to the nearest obstacle's edge (map, its grid, dynamic and
+  /// sensed), m.
   double clearance_m = 0.0;
   /// The station's own measure of its round trip, as its last command carried it (predict_s);
   /// 0 for a station that does not send it.
@@ -231,6 +232,11 @@ class Session {
 
  private:
   void rebuild_obstacles();  // Requires mutex_.
+  /// The grid's blocking cells within guidance.grid_range_m of `at`, at most
+  /// guidance.grid_max_constraints, as circles after grid_first_ (no allocation). Requires mutex_.
+  void add_grid_obstacles(const Eigen::Vector2d& at);
+  /// What the CBF's buffers must hold: every obstacle and the grid's cells.
+  std::size_t cbf_slots() const { return grid_first_ + grid_cells_.size(); }
   /// A path around the obstacles the planner did not know (dynamic and sensed), when they block
   /// the suggested one ahead of the robot (Guidance::reroute); a new-path event when it
   /// changes. Requires mutex_.
@@ -267,7 +273,11 @@ class Session {
   std::optional<TimePoint> ready_at_;  ///< When the guidance went live in this process.
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;
-  std::vector<guidance::MovingCircle> cbf_obstacles_;  ///< The map's, then the dynamic ones.
+  /// The map's circles, the dynamic ones, the sensed ones, then (from grid_first_) the grid's
+  /// cells near the robot, chosen again at each step (add_grid_obstacles).
+  std::vector<guidance::MovingCircle> cbf_obstacles_;
+  std::size_t grid_first_ = 0;
+  std::vector<Eigen::Vector2d> grid_cells_;  ///< Scratch of grid_max_constraints, or empty.
   geometry::Pose2 robot_pose_;
   double robot_speed_mps_ = 0.0, robot_yaw_rate_radps_ = 0.0;  ///< As the robot reported.
   std::optional<TimePoint> last_pilot_;    ///< The last driven command's arrival.

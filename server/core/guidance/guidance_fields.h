@@ -30,6 +30,8 @@ void visit_guidance_params(P& p, F&& f) {
   f("shield_braking_decel_mps2", p.shield_braking_decel_mps2);
   f("shield_accel_mps2", p.shield_accel_mps2);
   f("shield_yaw_accel_radps2", p.shield_yaw_accel_radps2);
+  f("grid_range_m", p.grid_range_m);
+  f("grid_max_constraints", p.grid_max_constraints);
 }
 
 }  // namespace conav::guidance

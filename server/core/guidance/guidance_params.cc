@@ -44,6 +44,12 @@ void validate(const GuidanceParams& p) {
   CONAV_THROW_UNLESS(
       std::isfinite(p.shield_braking_decel_mps2) && p.shield_braking_decel_mps2 >= 0.0,
       "guidance: shield_braking_decel_mps2 must be >= 0, got " << p.shield_braking_decel_mps2);
+  CONAV_THROW_UNLESS(
+      std::isfinite(p.grid_range_m) && p.grid_range_m > 0.0 && p.grid_range_m <= 10.0,
+      "guidance: grid_range_m must be in (0, 10] m, got " << p.grid_range_m);
+  CONAV_THROW_UNLESS(
+      p.grid_max_constraints >= 1 && p.grid_max_constraints <= 64,
+      "guidance: grid_max_constraints must be in [1, 64], got " << p.grid_max_constraints);
   CONAV_THROW_UNLESS(std::isfinite(p.k_f) && p.k_f > 0.0,
                      "guidance: k_f must be > 0, got " << p.k_f);
   CONAV_THROW_UNLESS(std::isfinite(p.p) && p.p > 0.0, "guidance: p must be > 0, got " << p.p);

@@ -76,6 +76,12 @@ struct GuidanceParams {
   /// LIMO's, as the study's robot: ours, the data sheet has none). > 0.
   double shield_accel_mps2 = 1.0;
   double shield_yaw_accel_radps2 = 4.0;
+  /// On a grid map, the CBF (and the shield) sees the blocking cells within this distance of
+  /// the robot (m), the nearest in each of grid_max_constraints equal sectors around it, each
+  /// as a circle covering its cell (docs/maps.md). (0, 10].
+  double grid_range_m = 2.0;
+  /// [1, 64].
+  std::size_t grid_max_constraints = 16;
 };
 
 /// @throws std::invalid_argument naming the first parameter outside its range.
