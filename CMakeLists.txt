@@ -39,6 +39,7 @@ target_compile_options(conav_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Wall 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)  # Map images (map_server PNGs).
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)

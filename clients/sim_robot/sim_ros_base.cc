@@ -52,6 +52,12 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   laser_pose = conav::config::parse_pose_text(o.laser_pose_text);
   if (!o.world_file.empty()) {
     world = conav::config::load_world_file(o.world_file);
+    if (world->map.grid) {
+      // Its laser would see the circles and not the walls.
+      throw std::runtime_error(o.world_file +
+                               ": a grid (map_server) world; the simulated laser sees circle "
+                               "worlds only so far");
+    }
     if (world->start) origin = *world->start;
   }
   if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);

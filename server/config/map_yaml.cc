@@ -1,12 +1,16 @@
 #include "server/config/map_yaml.h"
 
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "server/config/grid_map.h"
 #include "server/config/yaml_fields.h"
+#include "server/core/geometry/distance_field.h"
 
 namespace conav::config {
 namespace {
@@ -81,25 +85,90 @@ sensing::ShuttlingCircle shuttling_circle(const YAML::Node& o, const std::string
   return c;
 }
 
+bool flag(const YAML::Node& node, const std::string& source, const std::string& field) {
+  const std::string v = detail::scalar_string(node, source, field);
+  if (v == "0" || v == "false") return false;
+  if (v == "1" || v == "true") return true;
+  fail(source, field + " must be 0 or 1 (or false, true), got '" + v + "'");
+}
+
+/// The map_server keys of `root`: the image read, thresholded, and its distance field.
+std::shared_ptr<const geometry::DistanceField> grid_of(const YAML::Node& root,
+                                                       const std::string& source,
+                                                       const std::string& base_dir) {
+  MapServerFields f;
+  f.image = detail::scalar_string(root["image"], source, "image");
+  if (!root["resolution"]) fail(source, "a map with an image needs resolution (m a cell)");
+  f.resolution_m = number(root["resolution"], source, "resolution");
+  if (!root["origin"]) fail(source, "a map with an image needs origin: [x, y, yaw]");
+  f.origin = pose(root["origin"], source, "origin");
+  if (root["occupied_thresh"]) {
+    f.occupied_thresh = number(root["occupied_thresh"], source, "occupied_thresh");
+  }
+  if (root["free_thresh"]) f.free_thresh = number(root["free_thresh"], source, "free_thresh");
+  if (root["negate"]) f.negate = flag(root["negate"], source, "negate");
+  if (root["mode"]) {
+    const std::string m = detail::scalar_string(root["mode"], source, "mode");
+    if (m == "trinary") {
+      f.mode = MapServerFields::Mode::kTrinary;
+    } else if (m == "scale") {
+      f.mode = MapServerFields::Mode::kScale;
+    } else if (m == "raw") {
+      f.mode = MapServerFields::Mode::kRaw;
+    } else {
+      fail(source, "mode must be trinary, scale or raw, got '" + m + "'");
+    }
+  }
+  if (root["unknown"]) {
+    const std::string u = detail::scalar_string(root["unknown"], source, "unknown");
+    if (u != "free" && u != "occupied") {
+      fail(source, "unknown must be free or occupied, got '" + u + "'");
+    }
+    f.unknown_free = u == "free";
+  }
+  if (!(std::isfinite(f.resolution_m) && f.resolution_m >= 0.001 && f.resolution_m <= 10.0)) {
+    fail(source, "resolution must be in [0.001, 10] m, got " + std::to_string(f.resolution_m));
+  }
+  const std::filesystem::path image = std::filesystem::path(f.image).is_absolute()
+                                          ? std::filesystem::path(f.image)
+                                          : std::filesystem::path(base_dir) / f.image;
+  const MapImage img = read_map_image(image.string(), geometry::kMaxGridCells);
+  return std::make_shared<geometry::DistanceField>(grid_from_image(img, f, source));
+}
+
 }  // namespace
 
-MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
+MapDocument parse_map_yaml(const std::string& text, const std::string& source,
+                           const std::string& base_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(source, std::string("is not valid YAML: ") + e.what());
   }
-  if (!root.IsMap() || !root["bounds"]) {
-    fail(source, "is not a conav map: expected a mapping with 'bounds' (and 'obstacles')");
+  const bool grid = root.IsMap() && root["image"];
+  if (!root.IsMap() || (!root["bounds"] && !grid)) {
+    fail(source,
+         "is not a conav map: expected a mapping with 'bounds' (and 'obstacles'), or a "
+         "map_server map with 'image'");
   }
-  reject_unknown_keys(root, {"name", "bounds", "obstacles", "start", "goal", "moving_obstacles"},
-                      source, "the map");
+  std::set<std::string> keys{"name", "bounds", "obstacles", "start", "goal", "moving_obstacles"};
+  if (grid) {
+    keys.insert({"image", "resolution", "origin", "occupied_thresh", "free_thresh", "negate",
+                 "mode", "unknown"});
+  }
+  reject_unknown_keys(root, keys, source, "the map");
 
   MapDocument doc;
   if (root["name"]) doc.name = detail::scalar_string(root["name"], source, "name");
-  const auto b = numbers(root["bounds"], 4, source, "bounds", "[x_min, y_min, x_max, y_max]");
-  doc.map.bounds = geometry::Bounds{b[0], b[1], b[2], b[3]};
+  if (grid) {
+    doc.map.grid = grid_of(root, source, base_dir);
+    doc.map.bounds = doc.map.grid->grid().extent();
+  }
+  if (root["bounds"]) {
+    const auto b = numbers(root["bounds"], 4, source, "bounds", "[x_min, y_min, x_max, y_max]");
+    doc.map.bounds = geometry::Bounds{b[0], b[1], b[2], b[3]};
+  }
   if (const YAML::Node obstacles = root["obstacles"]) {
     if (!obstacles.IsSequence()) fail(source, "obstacles must be a list of {x, y, r}");
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
@@ -133,7 +202,8 @@ MapDocument parse_map_yaml(const std::string& text, const std::string& source) {
 }
 
 MapDocument load_map_file(const std::string& path) {
-  MapDocument doc = parse_map_yaml(detail::read_file(path), path);
+  MapDocument doc = parse_map_yaml(detail::read_file(path), path,
+                                   std::filesystem::path(path).parent_path().string());
   if (!doc.moving_obstacles.empty()) {
     fail(path,
          "moving_obstacles belong in a simulated world (conav-sim-robot --world), not in "
@@ -143,7 +213,8 @@ MapDocument load_map_file(const std::string& path) {
 }
 
 MapDocument load_world_file(const std::string& path) {
-  return parse_map_yaml(detail::read_file(path), path);
+  return parse_map_yaml(detail::read_file(path), path,
+                        std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace conav::config

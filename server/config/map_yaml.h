@@ -20,6 +20,18 @@ namespace conav::config {
 ///   goal: [9.0, 5.0, 0.0]         # optional
 ///   moving_obstacles:             # worlds only (conav-sim-robot --world): circles that
 ///     - {x: 5, y: 3, r: 0.3, vx: 0, vy: 0.5, span_m: 2}  # shuttle span_m along v and back
+///
+/// or a map_server map (a SLAM map: docs/maps.md), which may carry the keys above too
+/// (`obstacles` are circles on the grid; `bounds` default to the grid's extent):
+///
+///   image: office.pgm             # relative to the YAML's folder; PGM (P5, P2) or PNG
+///   resolution: 0.05              # m a cell
+///   origin: [-1.0, -2.0, 0.0]     # the image's bottom-left corner: x, y, yaw
+///   occupied_thresh: 0.65         # optional, as map_server
+///   free_thresh: 0.25             # optional
+///   negate: 0                     # optional
+///   mode: trinary                 # optional: trinary, scale or raw
+///   unknown: occupied             # optional, conav's: unknown cells block (or: free)
 struct MapDocument {
   std::string name;
   geometry::Map map;
@@ -28,11 +40,14 @@ struct MapDocument {
   std::vector<sensing::ShuttlingCircle> moving_obstacles;
 };
 
-/// Parses a map document from YAML text. `source` names it in messages (a file name).
-/// Unknown keys are errors (they are usually typos). The map is validated (validate_map).
+/// Parses a map document from YAML text. `source` names it in messages (a file name); an
+/// image is read from `base_dir` (the YAML's folder) unless its path is absolute. Unknown keys
+/// are errors (they are usually typos). The map is validated (validate_map), a grid's
+/// distance field built.
 /// @throws std::invalid_argument "SOURCE: what is wrong" for malformed YAML, a document that is
-///   not a map, missing or mistyped fields, and invalid values.
-MapDocument parse_map_yaml(const std::string& text, const std::string& source);
+///   not a map, missing or mistyped fields, invalid values, and an image that cannot be used.
+MapDocument parse_map_yaml(const std::string& text, const std::string& source,
+                           const std::string& base_dir = "");
 
 /// Reads and parses a planning map file (`--map`): one with moving_obstacles is refused, since
 /// a planner's map is static (the robot's laser reports what moves).

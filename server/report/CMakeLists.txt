@@ -1,5 +1,6 @@
 # What conav shows people and scripts: SVG figures and JSON exports of plans.
 add_library(conav_report
+  grid_image.cc
   plan_svg.cc
   scene_json.cc
   scene_svg.cc
@@ -13,4 +14,4 @@ add_library(conav::report ALIAS conav_report)
 target_include_directories(conav_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_report
   PUBLIC conav::geometry conav::planning conav::sim conav::config nlohmann_json::nlohmann_json
-  PRIVATE conav::warnings)
+  PRIVATE PNG::PNG conav::warnings)

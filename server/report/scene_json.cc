@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "server/core/geometry/distance_field.h"
+#include "server/report/grid_image.h"
 #include "server/report/svg_canvas.h"
 
 namespace conav::report {
@@ -72,6 +74,16 @@ json trail_layer(const std::vector<geometry::Pose2>& track) {
 json scene_drawing(const Scene& s) {
   const geometry::Bounds& b = s.map.bounds;
   json map = json::array();
+  if (s.map.grid) {
+    // The grid under everything: one image, placed by its frame's corner and turn.
+    const geometry::OccupancyGrid& g = s.map.grid->grid();
+    json image = item("image", "grid", "grid", json::object());
+    image["corner"] = json::array({g.origin.x, g.origin.y});
+    image["size"] = json::array({g.width * g.resolution_m, g.height * g.resolution_m});
+    image["yaw"] = g.origin.theta;
+    image["href"] = grid_png_data_uri(g);
+    map.push_back(std::move(image));
+  }
   json bounds =
       item("rect", "bounds", "", {{"fill", "none"}, {"stroke", "black"}, {"stroke-width", 1.5}});
   bounds["b"] = json::array({b.x_min, b.y_min, b.x_max, b.y_max});
@@ -230,6 +242,10 @@ std::string render_svg(const json& d) {
         svg.line(to_xy(i.at("a")), to_xy(i.at("b")), a);
       } else if (shape == "cross") {
         svg.cross_px(to_xy(i.at("c")), i.at("size_px").get<double>(), a);
+      } else if (shape == "image") {
+        const json& size = i.at("size");
+        svg.image(to_xy(i.at("corner")), size.at(0).get<double>(), size.at(1).get<double>(),
+                  i.at("yaw").get<double>(), i.at("href").get<std::string>(), a);
       } else {
         throw std::invalid_argument("drawing: unknown shape '" + shape + "'");
       }

@@ -40,7 +40,9 @@ inline constexpr double kRobotDrawRadiusM = 0.2;
 ///        "id": "...", "class": "...", "attrs": {SVG attribute: value}, "data": {...}} and
 ///   rect: "b": [x_min, y_min, x_max, y_max]; circle: "c": [x, y], "r": metres;
 ///   dot: "c", "r_px": pixels; polyline: "points": [[x, y], ...]; paths: "paths": [polyline,
-///   ...] (drawn as one <path>: the tree); line: "a", "b" ([x, y] each); cross: "c", "size_px".
+///   ...] (drawn as one <path>: the tree); line: "a", "b" ([x, y] each); cross: "c", "size_px";
+///   image: "corner": [x, y], "size": [w, h] (m), "yaw" (rad, about the corner), "href" (a
+///   data: URI; the grid of a grid map, id "grid", first in the "map" layer).
 /// "data" becomes data-* attributes (the robot's carries its pose: data-x, data-y, data-theta).
 /// Layer ids: "map", "tree", "path", "trail", "marks" (scene_drawing); "live" (live_layer).
 /// Item ids and classes are documented in the README ("Operator page").

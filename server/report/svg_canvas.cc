@@ -1,5 +1,6 @@
 #include "server/report/svg_canvas.h"
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -77,6 +78,17 @@ void SvgCanvas::paths(const std::vector<std::vector<geometry::Pose2>>& lines,
 void SvgCanvas::text(const Eigen::Vector2d& p, const std::string& text, const std::string& style) {
   body_ << "<text x=\"" << px(p.x()) << "\" y=\"" << py(p.y()) << "\" " << style << ">" << text
         << "</text>\n";
+}
+
+void SvgCanvas::image(const Eigen::Vector2d& corner, double width_m, double height_m,
+                      double yaw_rad, const std::string& href, const std::string& style) {
+  // SVG's y runs down: a turn counter-clockwise in the map is clockwise on the page.
+  body_
+      << "<image x=\"" << px(corner.x()) << "\" y=\"" << py(corner.y() + height_m) << "\" width=\""
+      << width_m * scale_ << "\" height=\"" << height_m * scale_
+      << "\" preserveAspectRatio=\"none\" style=\"image-rendering: pixelated\" transform=\"rotate("
+      << -yaw_rad * 180.0 / M_PI << " " << px(corner.x()) << " " << py(corner.y()) << ")\" href=\""
+      << href << "\" " << style << "/>\n";
 }
 
 std::string SvgCanvas::str() const {

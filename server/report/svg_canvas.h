@@ -34,6 +34,10 @@ class SvgCanvas {
   /// Several polylines as one <path> (a tree's thousands of edges in one element).
   void paths(const std::vector<std::vector<geometry::Pose2>>& lines, const std::string& style);
   void text(const Eigen::Vector2d& p, const std::string& text, const std::string& style);
+  /// An image (`href`, a URI) filling the rectangle `width_m` x `height_m` whose bottom-left
+  /// corner is `corner`, turned by `yaw_rad` about it (a grid's frame), cells kept sharp.
+  void image(const Eigen::Vector2d& corner, double width_m, double height_m, double yaw_rad,
+             const std::string& href, const std::string& style);
 
   /// The finished document.
   std::string str() const;

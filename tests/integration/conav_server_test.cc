@@ -14,6 +14,7 @@ namespace {
 
 using nlohmann::json;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kServer = CONAV_SERVER_PATH;
 const std::string kCtl = CONAV_CTL_PATH;
@@ -120,6 +121,23 @@ TEST_F(ServerProcessTest, LoadAlternatesServerAndEchoRoundsAndReportsTheirMedian
       run_process(kLoad + " --server " + address_ + " --no-echo --duration-s 0.2 --json");
   ASSERT_EQ(none.exit_code, 0) << none.err;
   EXPECT_FALSE(json::parse(none.out).contains("p99_ratio"));
+}
+
+// The wire carries circle maps only so far: a grid map is refused before it is uploaded (its
+// bounds alone would have the server guide blind to the walls), and so is a grid world for
+// the simulated laser.
+TEST_F(ServerProcessTest, GridMapsAreRefusedWhereTheyCannotBeUsedYet) {
+  const std::string office = CONAV_SOURCE_DIR "/deploy/maps/office.yaml";
+  const ProcessResult created = run_process(ctl("create-session --map " + office));
+  EXPECT_EQ(created.exit_code, 2);
+  EXPECT_THAT(created.err, HasSubstr("is a grid (map_server) map"));
+  const ProcessResult maps = run_process(ctl("maps"));
+  EXPECT_EQ(maps.exit_code, 0) << maps.err;
+  EXPECT_THAT(maps.out, Not(HasSubstr("office"))) << "nothing was stored";
+  const ProcessResult sim =
+      run_process(CONAV_SIM_ROBOT_PATH " --world " + office, std::chrono::seconds(20));
+  EXPECT_NE(sim.exit_code, 0);
+  EXPECT_THAT(sim.err, HasSubstr("a grid (map_server) world"));
 }
 
 TEST(ServerProcessErrorsTest, ClientsExplainAMissingServer) {

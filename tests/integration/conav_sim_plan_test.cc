@@ -1,4 +1,5 @@
 // Runs the real conav-sim binary and checks what it writes.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -124,6 +125,75 @@ TEST(ConavSimPlanTest, MapFilesPlanLikeBuiltins) {
       run_process(kSim + " plan --map " + map + " --nodes 300 --json --start 0.5,0.6,0");
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
   std::remove(map.c_str());
+}
+
+/// The office's image (deploy/maps/office.pgm, P5 with one comment line), read here on its
+/// own: which cells are anything but free (shade 254), row 0 the image's top.
+struct OfficeImage {
+  int width = 0, height = 0;
+  std::vector<unsigned char> px;
+  bool blocked(int x, int y) const {  // x, y in cells from the bottom-left corner.
+    if (x < 0 || y < 0 || x >= width || y >= height) return true;
+    return px[static_cast<std::size_t>(height - 1 - y) * width + x] != 254;
+  }
+};
+
+OfficeImage read_office() {
+  std::ifstream in(CONAV_SOURCE_DIR "/deploy/maps/office.pgm", std::ios::binary);
+  std::string magic, comment;
+  OfficeImage img;
+  int maxval = 0;
+  std::getline(in, magic);
+  std::getline(in, comment);
+  in >> img.width >> img.height >> maxval;
+  in.get();
+  img.px.resize(static_cast<std::size_t>(img.width) * img.height);
+  in.read(reinterpret_cast<char*>(img.px.data()), static_cast<std::streamsize>(img.px.size()));
+  EXPECT_EQ(magic, "P5");
+  EXPECT_TRUE(in.good());
+  return img;
+}
+
+// The office floor (a SLAM-style map_server map): planned on through the doors, every edge
+// point at least the clearance from any cell that is not free (judged from the image itself,
+// origin -0.5, -0.5 at 0.05 m), and the grid drawn under the tree. Breaking it looks like: an
+// edge through a wall or a door jamb, or a picture without the grid.
+TEST(ConavSimPlanTest, TheOfficeGridMapPlansClearOfItsWallsAndDrawsTheGrid) {
+  const std::string svg = temp_path("office.svg"), tree = temp_path("office.json");
+  const ProcessResult r =
+      run_process(kSim + " plan --map " CONAV_SOURCE_DIR "/deploy/maps/office.yaml --nodes 3000 " +
+                  "--json --svg " + svg + " --export-tree " + tree);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["status"], "solved");
+  const std::string picture = read_text(svg);
+  const std::size_t image = picture.find("<image ");
+  ASSERT_NE(image, std::string::npos) << "no grid image";
+  EXPECT_NE(picture.find("id=\"grid\"", image), std::string::npos);
+  const OfficeImage img = read_office();
+  ASSERT_EQ(img.width, 660);
+  const json t = json::parse(read_text(tree));
+  const double clearance = t.at("params").at("clearance_m");
+  const int reach = static_cast<int>(std::ceil(clearance / 0.05)) + 1;
+  std::size_t points = 0;
+  for (const json& n : t.at("nodes")) {
+    for (const json& q : n.at("edge")) {
+      const double gx = (q.at(0).get<double>() + 0.5) / 0.05,
+                   gy = (q.at(1).get<double>() + 0.5) / 0.05;
+      for (int y = static_cast<int>(gy) - reach; y <= static_cast<int>(gy) + reach; ++y) {
+        for (int x = static_cast<int>(gx) - reach; x <= static_cast<int>(gx) + reach; ++x) {
+          if (!img.blocked(x, y)) continue;
+          // The distance from the point to the cell's square.
+          const double dx = std::max({x - gx, 0.0, gx - x - 1.0}),
+                       dy = std::max({y - gy, 0.0, gy - y - 1.0});
+          ASSERT_GE(std::hypot(dx, dy) * 0.05, clearance) << "edge point " << q.dump();
+        }
+      }
+      ++points;
+    }
+  }
+  EXPECT_GT(points, 10000U);
+  std::remove(svg.c_str());
+  std::remove(tree.c_str());
 }
 
 // Bad input: one line on stderr naming the problem, exit code 2, nothing on stdout, no crash.

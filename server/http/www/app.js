@@ -129,6 +129,17 @@ function element(item) {
       e.setAttribute("fill", "none");
       break;
     }
+    case "image": {  // A grid map: its picture in its frame (scene_json.h).
+      const [cx, cy] = item.corner, [w, h] = item.size;
+      e = document.createElementNS(SVG, "image");
+      e.setAttribute("x", px(cx)); e.setAttribute("y", py(cy + h));
+      e.setAttribute("width", w * view.px_per_m); e.setAttribute("height", h * view.px_per_m);
+      e.setAttribute("preserveAspectRatio", "none");
+      e.setAttribute("style", "image-rendering: pixelated");
+      e.setAttribute("transform", `rotate(${-item.yaw * 180 / Math.PI} ${px(cx)} ${py(cy)})`);
+      e.setAttribute("href", item.href);
+      break;
+    }
     default:
       throw new Error("unknown shape " + item.shape);
   }
