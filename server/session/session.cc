@@ -25,7 +25,10 @@ Session::Session(std::string id, std::string_view token, std::string_view watch_
       tree_start_(scenario_.start),
       robot_pose_(scenario_.start),
       idle_since_(clock.now()) {
-  if (scenario_.map.grid) grid_cells_.resize(settings_.guidance.grid_max_constraints);
+  if (scenario_.map.grid) {
+    grid_.emplace(scenario_.map.grid, settings_.guidance.grid_range_m,
+                  settings_.guidance.grid_max_constraints);
+  }
   rebuild_obstacles();
   if (settings_.guidance.shield) shield_.emplace(settings_.guidance, cbf_slots());
   event(SessionEvent::Kind::kPlanning);
@@ -64,7 +67,10 @@ Session::Session(const SessionRecord& r, Settings settings, const Clock& clock, 
       idle_since_(clock.now() - std::chrono::duration_cast<std::chrono::nanoseconds>(
                                     std::chrono::duration<double>(idle_s))),
       restored_from_unix_s_(r.written_unix_s) {
-  if (scenario_.map.grid) grid_cells_.resize(settings_.guidance.grid_max_constraints);
+  if (scenario_.map.grid) {
+    grid_.emplace(scenario_.map.grid, settings_.guidance.grid_range_m,
+                  settings_.guidance.grid_max_constraints);
+  }
   rebuild_obstacles();
   if (settings_.guidance.shield) shield_.emplace(settings_.guidance, cbf_slots());
   event(SessionEvent::Kind::kPlanning);
@@ -331,13 +337,7 @@ void Session::rebuild_obstacles() {
 }
 
 void Session::add_grid_obstacles(const Eigen::Vector2d& at) {
-  if (grid_cells_.empty()) return;
-  const geometry::DistanceField& field = *scenario_.map.grid;
-  cbf_obstacles_.resize(grid_first_);  // Within the capacity rebuild_obstacles reserved.
-  const std::size_t n = field.nearby_cells(at, settings_.guidance.grid_range_m, grid_cells_);
-  for (std::size_t i = 0; i < n; ++i) {
-    cbf_obstacles_.push_back({grid_cells_[i], field.cell_radius_m(), Eigen::Vector2d::Zero()});
-  }
+  if (grid_) grid_->update(at, cbf_obstacles_, grid_first_);
 }
 
 void Session::expire_sensed(TimePoint now) {

@@ -11,6 +11,7 @@
 
 #include "server/core/common/windowed_min.h"
 #include "server/core/geometry/scenario.h"
+#include "server/core/guidance/grid_obstacles.h"
 #include "server/core/guidance/guidance.h"
 #include "server/core/guidance/shield.h"
 #include "server/core/planning/planner_params.h"
@@ -236,7 +237,7 @@ class Session {
   /// guidance.grid_max_constraints, as circles after grid_first_ (no allocation). Requires mutex_.
   void add_grid_obstacles(const Eigen::Vector2d& at);
   /// What the CBF's buffers must hold: every obstacle and the grid's cells.
-  std::size_t cbf_slots() const { return grid_first_ + grid_cells_.size(); }
+  std::size_t cbf_slots() const { return grid_first_ + (grid_ ? grid_->max_cells() : 0); }
   /// A path around the obstacles the planner did not know (dynamic and sensed), when they block
   /// the suggested one ahead of the robot (Guidance::reroute); a new-path event when it
   /// changes. Requires mutex_.
@@ -277,7 +278,7 @@ class Session {
   /// cells near the robot, chosen again at each step (add_grid_obstacles).
   std::vector<guidance::MovingCircle> cbf_obstacles_;
   std::size_t grid_first_ = 0;
-  std::vector<Eigen::Vector2d> grid_cells_;  ///< Scratch of grid_max_constraints, or empty.
+  std::optional<guidance::GridObstacles> grid_;  ///< On a grid map only.
   geometry::Pose2 robot_pose_;
   double robot_speed_mps_ = 0.0, robot_yaw_rate_radps_ = 0.0;  ///< As the robot reported.
   std::optional<TimePoint> last_pilot_;    ///< The last driven command's arrival.

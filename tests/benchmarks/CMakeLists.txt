@@ -7,3 +7,8 @@ target_link_libraries(conav_planning_bench PRIVATE conav::planning conav::ompl
 add_executable(conav_guidance_bench guidance_bench.cc)
 target_link_libraries(conav_guidance_bench PRIVATE conav::guidance benchmark::benchmark
                       benchmark::benchmark_main conav::warnings)
+
+add_executable(conav_grid_map_bench grid_map_bench.cc)
+target_link_libraries(conav_grid_map_bench PRIVATE conav::config conav::guidance conav::planning
+                      conav::ompl benchmark::benchmark benchmark::benchmark_main conav::warnings)
+target_compile_definitions(conav_grid_map_bench PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -106,48 +106,59 @@ double DistanceField::clearance_m(const Eigen::Vector2d& p) const {
 
 std::size_t DistanceField::nearby_cells(const Eigen::Vector2d& p, double range_m,
                                         std::span<Eigen::Vector2d> out) const {
-  const std::size_t sectors = out.size();
-  if (sectors == 0) return 0;
-  // Per sector: the nearest cell found so far (squared distance; +inf: none yet).
   constexpr std::size_t kMaxSectors = 64;
+  const std::size_t sectors = std::min(out.size(), kMaxSectors);
+  if (sectors == 0) return 0;
+  // All in the grid's frame, in cells: one rotation in, one per result out.
+  const double res = grid_.resolution_m;
+  const Eigen::Vector2d g = grid_.to_grid(p) / res;
+  const double range = range_m / res, range2 = range * range;
+  const double w = grid_.width, h = grid_.height;
+  // Per sector (of the map frame's angle): the nearest cell found so far, squared distance.
   double best[kMaxSectors];
-  const std::size_t k_sectors = std::min(sectors, kMaxSectors);
-  std::fill(best, best + k_sectors, std::numeric_limits<double>::infinity());
-  const double sector_rad = 2.0 * M_PI / static_cast<double>(k_sectors);
-  const double step_min = grid_.resolution_m;
+  std::uint32_t best_cell[kMaxSectors];
+  std::fill(best, best + sectors, std::numeric_limits<double>::infinity());
+  const double sector_rad = 2.0 * M_PI / static_cast<double>(sectors);
   // Two rays a sector, sphere-traced: at each point the nearest blocking cell is a candidate
   // (for the sector it lies in), and no blocking cell is nearer than it, so the ray may jump
-  // that far.
-  const std::size_t rays = 2 * k_sectors;
-  for (std::size_t i = 0; i < rays; ++i) {
-    const double a = (static_cast<double>(i) + 0.5) * M_PI / static_cast<double>(k_sectors);
-    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
-    for (double t = 0.0; t <= range_m;) {
-      const Eigen::Vector2d q = p + t * dir;
-      std::uint32_t x = 0, y = 0;
-      if (!cell_of(q, &x, &y)) break;
-      const std::uint32_t f = nearest(x, y);
+  // that far. Directions by turning the first a step at a time (no trigonometry a ray).
+  const std::size_t rays = 2 * sectors;
+  const double step_rad = M_PI / static_cast<double>(sectors);
+  const double cs = std::cos(step_rad), sn = std::sin(step_rad);
+  Eigen::Vector2d dir(std::cos(0.5 * step_rad), std::sin(0.5 * step_rad));
+  for (std::size_t i = 0; i < rays;
+       ++i, dir = {cs * dir.x() - sn * dir.y(), sn * dir.x() + cs * dir.y()}) {
+    std::uint32_t last = kNone;
+    for (double t = 0.0; t <= range;) {
+      const Eigen::Vector2d q = g + t * dir;
+      if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < w && q.y() < h)) break;
+      const std::uint32_t f = nearest_[grid_.index(static_cast<std::uint32_t>(q.x()),
+                                                   static_cast<std::uint32_t>(q.y()))];
       if (f == kNone) break;  // Nothing blocks anywhere.
-      const Eigen::Vector2d o = grid_.centre(f % grid_.width, f / grid_.width);
-      const Eigen::Vector2d rel = o - p;
-      const double d2 = rel.squaredNorm();
-      if (d2 <= range_m * range_m) {
-        double ang = std::atan2(rel.y(), rel.x());
-        if (ang < 0.0) ang += 2.0 * M_PI;
-        const auto s = std::min(k_sectors - 1, static_cast<std::size_t>(ang / sector_rad));
-        if (d2 < best[s]) {
-          best[s] = d2;
-          out[s] = o;
+      const Eigen::Vector2d o((f % grid_.width) + 0.5, (f / grid_.width) + 0.5);
+      if (f != last) {
+        last = f;
+        const Eigen::Vector2d rel = o - g;
+        const double d2 = rel.squaredNorm();
+        if (d2 <= range2) {
+          double ang = std::atan2(rel.y(), rel.x()) + grid_.origin.theta;  // The map's angle.
+          ang -= 2.0 * M_PI * std::floor(ang / (2.0 * M_PI));
+          const auto sec = std::min(sectors - 1, static_cast<std::size_t>(ang / sector_rad));
+          if (d2 < best[sec]) {
+            best[sec] = d2;
+            best_cell[sec] = f;
+          }
         }
       }
       const double gap = (q - o).norm();
-      if (gap < step_min) break;  // At the wall.
+      if (gap < 1.0) break;  // At the wall.
       t += gap;
     }
   }
   std::size_t n = 0;
-  for (std::size_t s = 0; s < k_sectors; ++s) {
-    if (std::isfinite(best[s])) out[n++] = out[s];
+  for (std::size_t sec = 0; sec < sectors; ++sec) {
+    if (!std::isfinite(best[sec])) continue;
+    out[n++] = grid_.centre(best_cell[sec] % grid_.width, best_cell[sec] / grid_.width);
   }
   return n;
 }

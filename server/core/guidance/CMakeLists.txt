@@ -4,6 +4,7 @@ add_library(conav_guidance
   backup_check.cc
   cbf_filter.cc
   clf.cc
+  grid_obstacles.cc
   guidance.cc
   guidance_params.cc
   haptic_split.cc

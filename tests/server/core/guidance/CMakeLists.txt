@@ -2,6 +2,7 @@ conav_add_test(conav_guidance_test
   SOURCES
     cbf_filter_test.cc
     clf_test.cc
+    grid_obstacles_test.cc
     guidance_test.cc
     haptic_split_test.cc
     lookahead_cbf_test.cc
