@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     laser_pose = conav::config::parse_pose_text(o.laser_pose_text);
     channel = connect(o.connection);
     origin = odom_origin(channel, o.session, o.token, o.origin_text);
+    if (o.pose_source == "tf") origin = {};  // TF gives the pose in the map already.
     d = open_robot_devices(o, laser_pose);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-robot: error: %s\n", e.what());

@@ -1,6 +1,7 @@
 #include "clients/robot/robot_devices.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "devices/dds/ros2_entities.h"
 
@@ -29,6 +30,9 @@ void RobotDevices::tick() {
 
 RobotDevices open_robot_devices(const RobotOptions& o, const geometry::Pose2& laser_pose) {
   RobotDevices d;
+  if (o.pose_source == "tf" && o.base_kind != "dds") {
+    throw std::runtime_error("--pose-source tf needs --base dds (TF comes over ROS 2 topics)");
+  }
   if (o.base_kind == "dds") {
     devices::dds::DdsRobotBase::Options bo;
     bo.odom_topic = o.odom_topic;
@@ -39,6 +43,21 @@ RobotDevices open_robot_devices(const RobotOptions& o, const geometry::Pose2& la
     auto base = std::make_unique<devices::dds::DdsRobotBase>(bo);
     d.dds = base.get();
     d.base = std::move(base);
+    if (o.pose_source == "tf") {
+      auto tf = std::make_unique<devices::dds::DdsTfListener>(
+          devices::dds::DdsTfListener::Frames{o.map_frame, o.odom_frame, o.base_frame});
+      auto localized = std::make_unique<devices::dds::TfLocalizedBase>(
+          std::move(d.base), std::move(tf), std::chrono::milliseconds(o.map_tf_timeout_ms),
+          [](double m, double rad) {
+            std::printf("conav-robot: relocalized: %s -> %s moved %.2f m, %.2f rad\n", "map",
+                        "odom", m, rad);
+            std::fflush(stdout);
+          });
+      d.tf = localized.get();
+      d.base = std::move(localized);
+      std::printf("conav-robot: pose from TF: %s -> %s -> %s\n", o.map_frame.c_str(),
+                  o.odom_frame.c_str(), o.base_frame.c_str());
+    }
     if (!o.scan_topic.empty()) {
       d.laser = std::make_unique<devices::dds::DdsLaserScanner>(o.scan_topic);
       std::printf("conav-robot: laser on %s at %.3f,%.3f,%.3f on the base\n",

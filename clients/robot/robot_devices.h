@@ -8,6 +8,7 @@
 #include "devices/api/robot_base.h"
 #include "devices/dds/dds_laser_scanner.h"
 #include "devices/dds/dds_robot_base.h"
+#include "devices/dds/tf_localized_base.h"
 #include "devices/sim/sim_robot_base.h"
 #include "server/core/geometry/pose2.h"
 
@@ -19,6 +20,7 @@ struct RobotDevices {
   std::unique_ptr<devices::RobotBase> base;
   devices::SimRobotBase* sim = nullptr;                  ///< The base, when simulated in-process.
   devices::dds::DdsRobotBase* dds = nullptr;             ///< The base, when on ROS 2 topics.
+  devices::dds::TfLocalizedBase* tf = nullptr;           ///< Its pose from TF (--pose-source tf).
   std::unique_ptr<devices::dds::DdsLaserScanner> laser;  ///< With a dds base and a scan topic.
   /// How often the base is told its twist: cmd_vel's usual 50 Hz on ROS 2, 200 Hz in-process.
   std::chrono::milliseconds period() const { return std::chrono::milliseconds(sim ? 5 : 20); }

@@ -21,6 +21,20 @@ void add_robot_flags(CLI::App& app, RobotOptions& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"twist", "twist-stamped"}));
   app.add_option("--base-frame", o.base_frame, "The robot's body frame")->capture_default_str();
+  app.add_option("--pose-source", o.pose_source,
+                 "With --base dds: odom (the odometry through --odom-origin), or tf (map -> "
+                 "base_link from /tf and /tf_static, as localization publishes it: REP 105)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"odom", "tf"}));
+  app.add_option("--map-frame", o.map_frame, "With --pose-source tf: the map frame")
+      ->capture_default_str();
+  app.add_option("--odom-frame", o.odom_frame, "With --pose-source tf: the odometry frame")
+      ->capture_default_str();
+  app.add_option("--map-tf-timeout-ms", o.map_tf_timeout_ms,
+                 "With --pose-source tf: map -> odom older than this and the pose is stale "
+                 "(odom -> base_link: --odom-timeout-ms)")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 60000));
   app.add_option(
       "--odom-origin", o.origin_text,
       "Pose x,y,theta of the base's odom frame in the map; default: the session's start");

@@ -17,6 +17,9 @@ struct RobotOptions {
   std::string odom_topic = "/odom", cmd_vel_topic = "/cmd_vel", scan_topic = "/scan";
   std::string cmd_vel_type = "twist";  ///< twist or twist-stamped.
   std::string base_frame = "base_link";
+  std::string pose_source = "odom";  ///< odom (through --odom-origin) or tf (localization).
+  std::string map_frame = "map", odom_frame = "odom";
+  int map_tf_timeout_ms = 1000;
   std::string origin_text;  ///< The odom frame's pose in the map; "": the start.
   std::string laser_pose_text = "0,0,0";
   int deadman_ms = 200, odom_timeout_ms = 200, rate_hz = 50;

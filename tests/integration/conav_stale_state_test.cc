@@ -27,7 +27,8 @@ const std::string kCtl = CONAV_CTL_PATH;
 const std::string kRobot = CONAV_ROBOT_PATH;
 const std::string kStation = CONAV_STATION_PATH;
 
-/// The base's side of the ROS 2 wire: publishes Odometry, reads the Twists.
+/// The base's side of the ROS 2 wire: publishes Odometry, reads the Twists; and, when told,
+/// TF as odometry and localization publish it (odom -> base, map -> odom on /tf).
 class FakeDriver {
  public:
   FakeDriver() {
@@ -44,7 +45,36 @@ class FakeDriver {
   }
   ~FakeDriver() { dds_delete(participant_); }
 
+  /// Frames of the TF sent with each odometry (empty: none); `map_odom` whether localization
+  /// is sending too.
+  std::string map_frame, odom_frame, base_frame;
+  bool map_odom = true;
+
+  void publish_tf(const char* parent, const char* child, double x, double y) {
+    if (tf_ == 0) {
+      tf_ = dds::make_ros_writer(
+          participant_,
+          dds::make_ros_topic(participant_, &tf2_msgs_msg_dds__TFMessage__desc, "/tf"));
+    }
+    geometry_msgs_msg_dds__TransformStamped_ t{};
+    t.header.stamp = dds::ros_now();
+    t.header.frame_id = const_cast<char*>(parent);
+    t.child_frame_id = const_cast<char*>(child);
+    t.transform.translation.x = x;
+    t.transform.translation.y = y;
+    t.transform.rotation = dds::quaternion_of(0.0);
+    tf2_msgs_msg_dds__TFMessage_ m{};
+    m.transforms._buffer = &t;
+    m.transforms._length = m.transforms._maximum = 1;
+    m.transforms._release = false;
+    dds_write(tf_, &m);
+  }
+
   void publish(double x, bool valid) {
+    if (!base_frame.empty()) {
+      publish_tf(odom_frame.c_str(), base_frame.c_str(), x, 0.0);
+      if (map_odom) publish_tf(map_frame.c_str(), odom_frame.c_str(), 1.0, 5.0);
+    }
     nav_msgs_msg_dds__Odometry_ m{};
     m.header.stamp = dds::ros_now();
     m.header.frame_id = const_cast<char*>("odom");
@@ -105,7 +135,7 @@ class FakeDriver {
   }
 
  private:
-  dds_entity_t participant_ = 0, odom_ = 0, cmd_ = 0;
+  dds_entity_t participant_ = 0, odom_ = 0, cmd_ = 0, tf_ = 0;
 };
 
 TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
@@ -164,6 +194,73 @@ TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
   EXPECT_NE(last_refused.find("refused (non-finite or degenerate) "), std::string::npos)
       << "the refusals are reported";
   EXPECT_EQ(last_refused.find("degenerate) 0"), std::string::npos) << last_refused;
+  station.signal(SIGTERM);
+  station.wait(5000);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(5000), 0);
+}
+
+// With the pose from TF (--pose-source tf): localization that stops sending map -> odom while
+// the odometry goes on makes the pose stale (--map-tf-timeout-ms), and the robot stops.
+// Breaking it looks like: the robot driving on odometry alone once localization is gone (the
+// CBF guarding a place the robot is drifting away from).
+TEST(StaleStateTest, WithThePoseFromTfLostLocalizationStopsTheRobotWithinItsTimeout) {
+  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+  const std::string address = start_server(server);
+  const ProcessResult made = run_process(kCtl + " --server " + address + " --json create-session");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json j = json::parse(made.out);
+  const std::string id = j["session_id"], token = j["token"];
+  FakeDriver driver;
+  driver.map_frame = "stale_map";
+  driver.odom_frame = "stale_odom";
+  driver.base_frame = "stale_base";
+  ChildProcess robot({kRobot,
+                      "--server",
+                      address,
+                      "--session",
+                      id,
+                      "--token",
+                      token,
+                      "--base",
+                      "dds",
+                      "--odom-topic",
+                      "/conav_stale/odom",
+                      "--cmd-vel-topic",
+                      "/conav_stale/cmd_vel",
+                      "--pose-source",
+                      "tf",
+                      "--map-frame",
+                      "stale_map",
+                      "--odom-frame",
+                      "stale_odom",
+                      "--base-frame",
+                      "stale_base",
+                      "--map-tf-timeout-ms",
+                      "500"});
+  ChildProcess station({kStation, "--server", address, "--session", id, "--token", token});
+  const auto moving = [](double v) { return std::abs(v) > 1e-6; };
+  const auto stopped = [](double v) { return v == 0.0; };
+  using std::chrono::milliseconds;
+  ASSERT_TRUE(driver.drive_until(true, true, moving, milliseconds(15000)))
+      << "localized, the station's commands drive the base";
+  driver.map_odom = false;  // Localization stops; odometry and odom -> base go on.
+  const auto lost = driver.drive_until(true, true, stopped, milliseconds(3000));
+  ASSERT_TRUE(lost) << "still driving without localization";
+  EXPECT_LE(*lost, 0.5 + 0.3) << "the map timeout, then the hold's 200 ms and a cmd_vel period";
+  int moving_twists = 0;
+  for (const auto& t : driver.twists_during(true, true, milliseconds(1000))) {
+    moving_twists += moving(t.speed_mps) ? 1 : 0;
+  }
+  EXPECT_EQ(moving_twists, 0) << "it stays stopped while localization is gone";
+  driver.map_odom = true;
+  ASSERT_TRUE(driver.drive_until(true, true, moving, milliseconds(5000)))
+      << "and drives again once localization is back";
+  std::printf("zero twist after map -> odom stopped: %.0f ms\n", 1e3 * *lost);
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
   station.signal(SIGTERM);
   station.wait(5000);
   server.signal(SIGTERM);
