@@ -1,5 +1,7 @@
 #include "clients/sim_robot/sim_ros_base.h"
 
+#include "clients/sim_robot/sim_localization.h"
+
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -44,6 +46,15 @@ void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
       ->capture_default_str();
   app.add_option("--odom-origin", o.origin_text,
                  "Pose x,y,theta of the odom frame in the world; default: the world's start");
+  app.add_flag("--publish-tf", o.publish_tf,
+               "Publish /tf as odometry and a localizer would: odom -> base_link at the "
+               "odometry's rate, map -> odom (which corrects the drift) at 10 Hz");
+  app.add_option("--odom-drift", o.odom_drift_m_per_m,
+                 "The odometry drifts sideways this much (m) for every metre driven")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--odom-drift-rad", o.odom_drift_rad_per_m,
+                 "The odometry's heading drifts this much (rad) for every metre driven")
+      ->check(CLI::Range(0.0, 1.0));
 }
 
 int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
@@ -63,7 +74,7 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);
   namespace dds = conav::devices::dds;
   const bool stamped = o.cmd_vel_type == "twist-stamped";
-  dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0;
+  dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0, tf_writer = 0;
   try {
     p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
     // As a ROS 2 driver: reliable both ways.
@@ -76,6 +87,10 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
                                     : &geometry_msgs_msg_dds__Twist__desc,
                             o.cmd_topic),
         true);
+    if (o.publish_tf) {
+      tf_writer = dds::make_ros_writer(
+          p, dds::make_ros_topic(p, &tf2_msgs_msg_dds__TFMessage__desc, "/tf"));
+    }
     if (world) {
       // A lidar driver's sensor-data QoS: best effort, keep the latest.
       dds_qos_t* q = dds_create_qos();
@@ -115,6 +130,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   const auto cmd_vel_timeout = std::chrono::milliseconds(o.cmd_vel_timeout_ms);
   const auto period = std::chrono::microseconds(1'000'000 / o.rate_hz);
   auto next = std::chrono::steady_clock::now();
+  conav::clients::DriftingOdometry drifting(origin, o.odom_drift_m_per_m, o.odom_drift_rad_per_m);
+  const int ticks_per_tf = std::max(1, o.rate_hz / 10);
+  conav::geometry::Pose2 reported;
   nav_msgs_msg_dds__Odometry_ out{};
   out.header.frame_id = const_cast<char*>("odom");
   out.child_frame_id = const_cast<char*>("base_link");
@@ -154,15 +172,25 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
       dds::take_each<geometry_msgs_msg_dds__Twist_>(reader, on_twist);
     }
     base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
-    const auto odom = base.latest_odometry();
-    out.pose.pose.position.x = odom->pose.x;
-    out.pose.pose.position.y = odom->pose.y;
-    out.pose.pose.orientation = conav::devices::dds::quaternion_of(odom->pose.theta);
+    const auto odom = base.latest_odometry();  // The truth, in the true odom frame.
+    drifting.travelled(std::abs(odom->speed_mps) * std::chrono::duration<double>(period).count());
+    reported = drifting.reported(odom->pose);
+    out.pose.pose.position.x = reported.x;
+    out.pose.pose.position.y = reported.y;
+    out.pose.pose.orientation = conav::devices::dds::quaternion_of(reported.theta);
     out.twist.twist.linear.x = odom->speed_mps;
     out.twist.twist.angular.z = odom->yaw_rate_radps;
     out.header.stamp = conav::devices::dds::ros_now();
     dds_write(writer, &out);
-    if (world && ++tick % static_cast<std::uint64_t>(ticks_per_scan) == 0) {
+    ++tick;
+    if (o.publish_tf) {
+      dds::write_transform(tf_writer, "odom", "base_link", reported.x, reported.y, reported.theta);
+      if (tick % static_cast<std::uint64_t>(ticks_per_tf) == 0) {
+        const conav::geometry::Pose2 m = drifting.map_to_odom();
+        dds::write_transform(tf_writer, "map", "odom", m.x, m.y, m.theta);
+      }
+    }
+    if (world && tick % static_cast<std::uint64_t>(ticks_per_scan) == 0) {
       const double t_s =
           world_start
               ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *world_start)
@@ -179,6 +207,12 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
       dds_write(scan_writer, &msg);
     }
   }
+  // Where it really is, and where its odometry alone (through the origin) says it is.
+  const auto last = base.latest_odometry();
+  const conav::geometry::Pose2 truth = drifting.in_map(last->pose);
+  const conav::geometry::Pose2 by_odometry = compose(origin, reported);
+  std::printf("conav-sim-robot: true pose %.4f %.4f %.4f; by odometry alone %.4f %.4f %.4f\n",
+              truth.x, truth.y, truth.theta, by_odometry.x, by_odometry.y, by_odometry.theta);
   std::printf("conav-sim-robot: twists accepted %llu, rejected %llu, stale %llu\n",
               static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected),
               static_cast<unsigned long long>(stale));

@@ -15,6 +15,8 @@ struct SimRobotOptions {
   int rate_hz = 50;
   std::string world_file, scan_topic = "/scan", laser_pose_text = "0,0,0", origin_text;
   int scan_hz = 10;
+  bool publish_tf = false;  ///< /tf: map -> odom (a perfect localizer's), odom -> base_link.
+  double odom_drift_m_per_m = 0.0, odom_drift_rad_per_m = 0.0;
 };
 
 void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o);

@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include "devices/dds/ros2_conversions.h"
+#include "ros2_messages.h"
+
 namespace conav::devices::dds {
 
 std::string dds_topic_name(const std::string& ros_topic) {
@@ -31,6 +34,22 @@ dds_entity_t make_ros_writer(dds_entity_t participant, dds_entity_t topic) {
   const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
   dds_delete_qos(q);
   return checked(w, "writer");
+}
+
+void write_transform(dds_entity_t writer, const std::string& parent, const std::string& child,
+                     double x_m, double y_m, double yaw_rad) {
+  geometry_msgs_msg_dds__TransformStamped_ t{};
+  t.header.stamp = ros_now();
+  t.header.frame_id = const_cast<char*>(parent.c_str());  // Cyclone only reads them.
+  t.child_frame_id = const_cast<char*>(child.c_str());
+  t.transform.translation.x = x_m;
+  t.transform.translation.y = y_m;
+  t.transform.rotation = quaternion_of(yaw_rad);
+  tf2_msgs_msg_dds__TFMessage_ m{};
+  m.transforms._buffer = &t;
+  m.transforms._length = m.transforms._maximum = 1;
+  m.transforms._release = false;  // Borrowed.
+  dds_write(writer, &m);
 }
 
 dds_entity_t make_ros_reader(dds_entity_t participant, dds_entity_t topic, bool reliable) {

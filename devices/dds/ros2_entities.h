@@ -22,6 +22,11 @@ dds_entity_t make_ros_writer(dds_entity_t participant, dds_entity_t topic);
 /// RELIABLE as ROS 2's default; best effort (KEEP_LAST 5) also matches sensor-data publishers.
 dds_entity_t make_ros_reader(dds_entity_t participant, dds_entity_t topic, bool reliable);
 
+/// Writes one transform (`child`'s pose in `parent`, planar) as a tf2_msgs/TFMessage stamped
+/// now (ros_now), as a tf2 broadcaster does, on a writer of /tf or /tf_static.
+void write_transform(dds_entity_t writer, const std::string& parent, const std::string& child,
+                     double x_m, double y_m, double yaw_rad);
+
 /// Takes every sample waiting on `reader` (16 a call, until none is left) and calls
 /// `on_sample(const T&)` for each valid one, T being the reader's message type; returns how
 /// many were taken. The loans go back before it returns, so `on_sample` must not keep a

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "server/core/geometry/scenario.h"
 #include "tests/integration/process.h"
 #include "tests/integration/whole_system.h"
 
@@ -170,14 +171,34 @@ TEST(DevicesProcessTest, ThroughDdsAndUdpTooAndMalformedDatagramsAreCountedNotAc
 
 // With TwistStamped on /cmd_vel: the simulated base acts only on commands stamped within its
 // 500 ms timeout (as Jazzy's diff_drive_controller), so an unstamped or badly stamped command
-// never moves it and the run times out.
-TEST(DevicesProcessTest, WithBothDevicesOnDdsAndStampedTwists) {
+// never moves it and the run times out. And with odometry that drifts, the pose from TF:
+// where the robot really ends is where the session thought it was (at the goal), while its
+// odometry alone would put it far off. Breaking it looks like: the robot steered on the drifted
+// odometry (the true pose away from the goal), or a drift too small to tell the two apart.
+TEST(DevicesProcessTest, WithBothDevicesOnDdsStampedTwistsAndThePoseFromTf) {
   ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
   Wiring w;
   w.dds_robot = true;
   w.dds_stylus = true;
   w.twist_stamped = true;
-  EXPECT_TRUE(run_whole_system(w).at_goal);
+  w.drift_and_tf = true;
+  const WholeSystemRun run = run_whole_system(w);
+  ASSERT_TRUE(run.at_goal);
+  geometry::Pose2 truth, by_odometry;
+  bool found = false;
+  for (const std::string& line : run.sim_robot_lines) {
+    found |= std::sscanf(line.c_str(),
+                         "conav-sim-robot: true pose %lf %lf %lf; by odometry alone %lf %lf %lf",
+                         &truth.x, &truth.y, &truth.theta, &by_odometry.x, &by_odometry.y,
+                         &by_odometry.theta) == 6;
+  }
+  ASSERT_TRUE(found) << ::testing::PrintToString(run.sim_robot_lines);
+  const geometry::Pose2 goal = geometry::builtin_scenario("default").goal;
+  EXPECT_LT(std::hypot(truth.x - goal.x, truth.y - goal.y), 0.3) << "really at the goal";
+  EXPECT_GT(std::hypot(by_odometry.x - truth.x, by_odometry.y - truth.y), 0.5)
+      << "the odometry alone is far off";
+  std::fprintf(stderr, "true end %.3f %.3f; odometry alone %.3f %.3f\n", truth.x, truth.y,
+               by_odometry.x, by_odometry.y);
 }
 
 TEST(DevicesProcessTest, ARobotCutOffFromALiveServerStopsReconnectsAndResumes) {

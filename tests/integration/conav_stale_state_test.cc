@@ -50,30 +50,19 @@ class FakeDriver {
   std::string map_frame, odom_frame, base_frame;
   bool map_odom = true;
 
-  void publish_tf(const char* parent, const char* child, double x, double y) {
+  void publish_tf(const std::string& parent, const std::string& child, double x, double y) {
     if (tf_ == 0) {
       tf_ = dds::make_ros_writer(
           participant_,
           dds::make_ros_topic(participant_, &tf2_msgs_msg_dds__TFMessage__desc, "/tf"));
     }
-    geometry_msgs_msg_dds__TransformStamped_ t{};
-    t.header.stamp = dds::ros_now();
-    t.header.frame_id = const_cast<char*>(parent);
-    t.child_frame_id = const_cast<char*>(child);
-    t.transform.translation.x = x;
-    t.transform.translation.y = y;
-    t.transform.rotation = dds::quaternion_of(0.0);
-    tf2_msgs_msg_dds__TFMessage_ m{};
-    m.transforms._buffer = &t;
-    m.transforms._length = m.transforms._maximum = 1;
-    m.transforms._release = false;
-    dds_write(tf_, &m);
+    dds::write_transform(tf_, parent, child, x, y, 0.0);
   }
 
   void publish(double x, bool valid) {
     if (!base_frame.empty()) {
-      publish_tf(odom_frame.c_str(), base_frame.c_str(), x, 0.0);
-      if (map_odom) publish_tf(map_frame.c_str(), odom_frame.c_str(), 1.0, 5.0);
+      publish_tf(odom_frame, base_frame, x, 0.0);
+      if (map_odom) publish_tf(map_frame, odom_frame, 1.0, 5.0);
     }
     nav_msgs_msg_dds__Odometry_ m{};
     m.header.stamp = dds::ros_now();

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "server/core/geometry/scenario.h"
 #include "tests/integration/process.h"
 
 namespace conav::testing {
@@ -58,6 +59,15 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   if (w.dds_robot) {
     std::vector<std::string> sim_args{kSimRobot};
     robot_args.insert(robot_args.end(), {"--base", "dds"});
+    if (w.drift_and_tf) {
+      // The odom frame starts at the session's start, as conav-robot assumes without TF.
+      const geometry::Pose2 start = geometry::builtin_scenario("default").start;
+      sim_args.insert(sim_args.end(), {"--publish-tf", "--odom-drift", "0.03", "--odom-drift-rad",
+                                       "0.02", "--odom-origin",
+                                       std::to_string(start.x) + "," + std::to_string(start.y) +
+                                           "," + std::to_string(start.theta)});
+      robot_args.insert(robot_args.end(), {"--pose-source", "tf"});
+    }
     if (w.twist_stamped) {
       sim_args.insert(sim_args.end(), {"--cmd-vel-type", "twist-stamped"});
       robot_args.insert(robot_args.end(), {"--cmd-vel-type", "twist-stamped"});
@@ -131,6 +141,9 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   if (sim_robot) {
     sim_robot->signal(SIGTERM);
     EXPECT_EQ(sim_robot->wait(5000), 0);
+    for (std::string line; !(line = sim_robot->read_line(1000)).empty();) {
+      run.sim_robot_lines.push_back(line);
+    }
   }
   if (relay) {
     relay->signal(SIGTERM);

@@ -9,9 +9,12 @@ namespace conav::testing {
 struct Wiring {
   bool dds_robot = false;      ///< conav-sim-robot <-DDS-> conav-robot, else an in-process base.
   bool twist_stamped = false;  ///< With dds_robot: TwistStamped on /cmd_vel, both sides.
-  bool udp_stylus = false;     ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
-  bool dds_stylus = false;     ///< conav-sim-haptic <-DDS-> conav-station.
-  int junk_datagrams = 0;      ///< Sent to the station's UDP port before the device starts.
+  /// With dds_robot: odometry that drifts (3 cm and 0.02 rad a metre) and the pose from TF
+  /// (conav-sim-robot --publish-tf, conav-robot --pose-source tf).
+  bool drift_and_tf = false;
+  bool udp_stylus = false;  ///< conav-sim-haptic <-UDP-> conav-station, else in-process.
+  bool dds_stylus = false;  ///< conav-sim-haptic <-DDS-> conav-station.
+  int junk_datagrams = 0;   ///< Sent to the station's UDP port before the device starts.
   /// When set, the station reaches the server through conav-relay with these arguments
   /// (besides --listen and --target).
   std::vector<std::string> relay_args;
@@ -26,9 +29,10 @@ struct WholeSystemRun {
   /// The robot's edge (0.2 m) to the nearest obstacle's, over every robot state the session's
   /// recording holds, against the recorded map.
   double min_clearance_m = 1e9;
-  double seconds_to_goal = 0.0;            ///< From the station's start to the at-goal snapshot.
-  std::vector<std::string> station_lines;  ///< Its stdout, after the goal.
-  std::vector<std::string> relay_lines;    ///< conav-relay's stdout.
+  double seconds_to_goal = 0.0;              ///< From the station's start to the at-goal snapshot.
+  std::vector<std::string> station_lines;    ///< Its stdout, after the goal.
+  std::vector<std::string> relay_lines;      ///< conav-relay's stdout.
+  std::vector<std::string> sim_robot_lines;  ///< conav-sim-robot's stdout, at its exit.
 };
 
 /// Runs server, robot and station (and the device processes and the relay the wiring asks

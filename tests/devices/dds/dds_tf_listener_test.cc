@@ -55,18 +55,7 @@ class Broadcaster {
   }
   ~Broadcaster() { dds_delete(p_); }
   void send(bool is_static, const char* parent, const char* child, double x, double y, double yaw) {
-    geometry_msgs_msg_dds__TransformStamped_ t{};
-    t.header.stamp = ros_now();
-    t.header.frame_id = const_cast<char*>(parent);
-    t.child_frame_id = const_cast<char*>(child);
-    t.transform.translation.x = x;
-    t.transform.translation.y = y;
-    t.transform.rotation = quaternion_of(yaw);
-    tf2_msgs_msg_dds__TFMessage_ m{};
-    m.transforms._buffer = &t;
-    m.transforms._length = m.transforms._maximum = 1;
-    m.transforms._release = false;
-    dds_write(is_static ? static_ : dynamic_, &m);
+    write_transform(is_static ? static_ : dynamic_, parent, child, x, y, yaw);
   }
 
  private:
