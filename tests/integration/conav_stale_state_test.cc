@@ -127,19 +127,51 @@ class FakeDriver {
   dds_entity_t participant_ = 0, odom_ = 0, cmd_ = 0, tf_ = 0;
 };
 
-TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
-  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
-  ChildProcess server(
-      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
-  const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address + " --json create-session");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
-  const json j = json::parse(made.out);
-  const std::string id = j["session_id"], token = j["token"];
+/// A real server with one session, for conav-robot and a station to drive.
+class StaleStateTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+    server_ = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+    address = start_server(*server_);
+    const ProcessResult made =
+        run_process(kCtl + " --server " + address + " --json create-session");
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    const json j = json::parse(made.out);
+    id = j["session_id"];
+    token = j["token"];
+  }
+  void TearDown() override {
+    server_->signal(SIGTERM);
+    EXPECT_EQ(server_->wait(5000), 0);
+  }
+  /// conav-robot on the fake driver's topics, with `extra` flags.
+  std::vector<std::string> robot_args(const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> a{kRobot,
+                               "--server",
+                               address,
+                               "--session",
+                               id,
+                               "--token",
+                               token,
+                               "--base",
+                               "dds",
+                               "--odom-topic",
+                               "/conav_stale/odom",
+                               "--cmd-vel-topic",
+                               "/conav_stale/cmd_vel"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+
+  std::unique_ptr<ChildProcess> server_;
+  std::string address, id, token;
+};
+
+TEST_F(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
   FakeDriver driver;
-  ChildProcess robot({kRobot, "--server", address, "--session", id, "--token", token, "--base",
-                      "dds", "--odom-topic", "/conav_stale/odom", "--cmd-vel-topic",
-                      "/conav_stale/cmd_vel"});
+  ChildProcess robot(robot_args());
   ChildProcess station({kStation, "--server", address, "--session", id, "--token", token});
   const auto moving = [](double v) { return std::abs(v) > 1e-6; };
   const auto stopped = [](double v) { return v == 0.0; };
@@ -185,50 +217,20 @@ TEST(StaleStateTest, NoOrOnlyNaNOdometryStopsTheRobotWithin300Ms) {
   EXPECT_EQ(last_refused.find("degenerate) 0"), std::string::npos) << last_refused;
   station.signal(SIGTERM);
   station.wait(5000);
-  server.signal(SIGTERM);
-  EXPECT_EQ(server.wait(5000), 0);
 }
 
 // With the pose from TF (--pose-source tf): localization that stops sending map -> odom while
 // the odometry goes on makes the pose stale (--map-tf-timeout-ms), and the robot stops.
 // Breaking it looks like: the robot driving on odometry alone once localization is gone (the
 // CBF guarding a place the robot is drifting away from).
-TEST(StaleStateTest, WithThePoseFromTfLostLocalizationStopsTheRobotWithinItsTimeout) {
-  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
-  ChildProcess server(
-      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
-  const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address + " --json create-session");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
-  const json j = json::parse(made.out);
-  const std::string id = j["session_id"], token = j["token"];
+TEST_F(StaleStateTest, WithThePoseFromTfLostLocalizationStopsTheRobotWithinItsTimeout) {
   FakeDriver driver;
   driver.map_frame = "stale_map";
   driver.odom_frame = "stale_odom";
   driver.base_frame = "stale_base";
-  ChildProcess robot({kRobot,
-                      "--server",
-                      address,
-                      "--session",
-                      id,
-                      "--token",
-                      token,
-                      "--base",
-                      "dds",
-                      "--odom-topic",
-                      "/conav_stale/odom",
-                      "--cmd-vel-topic",
-                      "/conav_stale/cmd_vel",
-                      "--pose-source",
-                      "tf",
-                      "--map-frame",
-                      "stale_map",
-                      "--odom-frame",
-                      "stale_odom",
-                      "--base-frame",
-                      "stale_base",
-                      "--map-tf-timeout-ms",
-                      "500"});
+  ChildProcess robot(
+      robot_args({"--pose-source", "tf", "--map-frame", "stale_map", "--odom-frame", "stale_odom",
+                  "--base-frame", "stale_base", "--map-tf-timeout-ms", "500"}));
   ChildProcess station({kStation, "--server", address, "--session", id, "--token", token});
   const auto moving = [](double v) { return std::abs(v) > 1e-6; };
   const auto stopped = [](double v) { return v == 0.0; };
@@ -252,8 +254,6 @@ TEST(StaleStateTest, WithThePoseFromTfLostLocalizationStopsTheRobotWithinItsTime
   EXPECT_EQ(robot.wait(5000), 0);
   station.signal(SIGTERM);
   station.wait(5000);
-  server.signal(SIGTERM);
-  EXPECT_EQ(server.wait(5000), 0);
 }
 
 }  // namespace
