@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -113,6 +114,16 @@ MapImage read_png(const std::string& path, std::uint64_t max_pixels) {
 }  // namespace
 
 MapImage read_map_image(const std::string& path, std::uint64_t max_pixels) {
+  // A map's image is a file of bounded size: never a device or a pipe read without end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) fail(path, "cannot be read (the map's image)");
+  if (!std::filesystem::is_regular_file(status)) fail(path, "is not a regular file");
+  // Text PGM, the largest form: up to four bytes a pixel, plus a header.
+  const std::uint64_t max_bytes = 4 * max_pixels + 4096;
+  if (std::filesystem::file_size(path, ec) > max_bytes || ec) {
+    fail(path, "is larger than any image of at most " + std::to_string(max_pixels) + " cells");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot be read (the map's image)");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

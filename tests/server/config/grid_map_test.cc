@@ -168,6 +168,8 @@ TEST_F(GridMapTest, BadFilesGetOneLineNamingTheField) {
   write("huge.pgm", "P5\n5000 5000\n255\n");
   EXPECT_THAT(error("image: huge.pgm\nresolution: 1\norigin: [0, 0, 0]\n"),
               HasSubstr("past the limit of 16777216 cells"));
+  EXPECT_THAT(error("image: /dev/zero\nresolution: 1\norigin: [0, 0, 0]\n"),
+              HasSubstr("/dev/zero: is not a regular file"));
   write("text.pgm", "not an image");
   EXPECT_THAT(error("image: text.pgm\nresolution: 1\norigin: [0, 0, 0]\n"),
               HasSubstr("neither a PGM"));
