@@ -148,9 +148,9 @@ void BM_GuidanceStepMap(benchmark::State& state) {
     const geometry::Pose2& p = path[i / substeps];
     const double along = static_cast<double>(i % substeps) / static_cast<double>(substeps);
     i = (i + 1) % ((path.size() - 30) * substeps);
-    const Eigen::Vector2d x =
-        (1.0 - along) * p.position() + along * path[i / substeps + 1].position() +
-        Eigen::Vector2d(0.0, 0.05);
+    const Eigen::Vector2d x = (1.0 - along) * p.position() +
+                              along * path[i / substeps + 1].position() +
+                              Eigen::Vector2d(0.0, 0.05);
     if (cells) cells->update(x, obs, first);  // As the session does.
     const guidance::GuidanceOutput out = g.step({x, p.theta, 0.5 * p.heading()}, obs);
     benchmark::DoNotOptimize(out.force_n);
