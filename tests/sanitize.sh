@@ -52,7 +52,7 @@ for t in "${tsan_tests[@]}"; do
   # The allocation count needs an operator new of its own, which TSan's runtime takes: it runs
   # in the gcc and ASan suites.
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan_build/bin/$t" --gtest_brief=1 \
-    --gtest_filter='-SessionTest.GuidanceAllocatesNothing*' || {
+    --gtest_filter='-*AllocatesNothing*' || {
     echo "sanitize: ThreadSanitizer failed $t (its report is above)"
     exit 1
   }
