@@ -48,9 +48,9 @@ RobotDevices open_robot_devices(const RobotOptions& o, const geometry::Pose2& la
           devices::dds::DdsTfListener::Frames{o.map_frame, o.odom_frame, o.base_frame});
       auto localized = std::make_unique<devices::dds::TfLocalizedBase>(
           std::move(d.base), std::move(tf), std::chrono::milliseconds(o.map_tf_timeout_ms),
-          [](double m, double rad) {
-            std::printf("conav-robot: relocalized: %s -> %s moved %.2f m, %.2f rad\n", "map",
-                        "odom", m, rad);
+          [map = o.map_frame, odom = o.odom_frame](double m, double rad) {
+            std::printf("conav-robot: relocalized: %s -> %s moved %.2f m, %.2f rad\n", map.c_str(),
+                        odom.c_str(), m, rad);
             std::fflush(stdout);
           });
       d.tf = localized.get();

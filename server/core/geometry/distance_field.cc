@@ -42,7 +42,10 @@ void transform_1d(const double* f, std::size_t n, double* d, std::uint32_t* arg,
 
 }  // namespace
 
-DistanceField::DistanceField(OccupancyGrid grid) : grid_(std::move(grid)) {
+DistanceField::DistanceField(OccupancyGrid grid)
+    : grid_(std::move(grid)),
+      cos_(std::cos(grid_.origin.theta)),
+      sin_(std::sin(grid_.origin.theta)) {
   validate_grid(grid_);
   const std::uint32_t w = grid_.width, h = grid_.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -77,28 +80,27 @@ DistanceField::DistanceField(OccupancyGrid grid) : grid_(std::move(grid)) {
   }
 }
 
-bool DistanceField::cell_of(const Eigen::Vector2d& p, std::uint32_t* x, std::uint32_t* y) const {
-  const Eigen::Vector2d q = grid_.to_grid(p) / grid_.resolution_m;
-  const bool inside = q.x() >= 0.0 && q.y() >= 0.0 && q.x() < grid_.width && q.y() < grid_.height;
-  *x = static_cast<std::uint32_t>(std::clamp(std::floor(q.x()), 0.0, grid_.width - 1.0));
-  *y = static_cast<std::uint32_t>(std::clamp(std::floor(q.y()), 0.0, grid_.height - 1.0));
-  return inside;
+Eigen::Vector2d DistanceField::to_cells(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d d = (p - grid_.origin.position()) / grid_.resolution_m;
+  return {cos_ * d.x() + sin_ * d.y(), -sin_ * d.x() + cos_ * d.y()};
 }
 
 double DistanceField::clearance_m(const Eigen::Vector2d& p) const {
-  std::uint32_t x = 0, y = 0;
-  const bool inside = cell_of(p, &x, &y);
+  // In the grid's frame, in cells: one rotation a query (the planner asks per edge point).
+  const Eigen::Vector2d q = to_cells(p);
+  const double w = grid_.width, h = grid_.height, res = grid_.resolution_m;
+  const bool inside = q.x() >= 0.0 && q.y() >= 0.0 && q.x() < w && q.y() < h;
+  const auto x = static_cast<std::uint32_t>(std::clamp(std::floor(q.x()), 0.0, w - 1.0));
+  const auto y = static_cast<std::uint32_t>(std::clamp(std::floor(q.y()), 0.0, h - 1.0));
   double best = std::numeric_limits<double>::infinity();
   if (const std::uint32_t f = nearest(x, y); f != kNone) {
-    const Eigen::Vector2d c = grid_.centre(x, y);
-    const Eigen::Vector2d o = grid_.centre(f % grid_.width, f / grid_.width);
+    const Eigen::Vector2d c(x + 0.5, y + 0.5);
+    const Eigen::Vector2d o((f % grid_.width) + 0.5, (f / grid_.width) + 0.5);
     // Triangle inequality twice: |p - wall| >= |c - o| - |p - c| - half the cell diagonal.
-    best = (c - o).norm() - (p - c).norm() - cell_radius_m();
+    best = ((c - o).norm() - (q - c).norm()) * res - cell_radius_m();
   }
   if (!grid_.unknown_free) {  // Beyond the edge is unknown: the edge is a wall.
-    const Eigen::Vector2d q = grid_.to_grid(p);
-    const double edge = std::min({q.x(), q.y(), grid_.width * grid_.resolution_m - q.x(),
-                                  grid_.height * grid_.resolution_m - q.y()});
+    const double edge = std::min({q.x(), q.y(), w - q.x(), h - q.y()}) * res;
     best = std::min(best, inside ? edge : std::min(edge, 0.0));
   }
   return best;
@@ -111,7 +113,7 @@ std::size_t DistanceField::nearby_cells(const Eigen::Vector2d& p, double range_m
   if (sectors == 0) return 0;
   // All in the grid's frame, in cells: one rotation in, one per result out.
   const double res = grid_.resolution_m;
-  const Eigen::Vector2d g = grid_.to_grid(p) / res;
+  const Eigen::Vector2d g = to_cells(p);
   const double range = range_m / res, range2 = range * range;
   const double w = grid_.width, h = grid_.height;
   // Per sector (of the map frame's angle): the nearest cell found so far, squared distance.

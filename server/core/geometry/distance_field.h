@@ -48,10 +48,11 @@ class DistanceField {
   std::size_t bytes() const;
 
  private:
-  /// The cell p lies in, clamped into the grid; false when p is outside it.
-  bool cell_of(const Eigen::Vector2d& p, std::uint32_t* x, std::uint32_t* y) const;
+  /// A point of the map in the grid's frame, in cells (its turn's cosine and sine kept).
+  Eigen::Vector2d to_cells(const Eigen::Vector2d& p) const;
 
   OccupancyGrid grid_;
+  double cos_, sin_;
   std::vector<std::uint32_t> nearest_;  ///< Per cell, its nearest blocking cell (or kNone).
 };
 

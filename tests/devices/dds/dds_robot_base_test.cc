@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/eventually.h"
+
 #include "devices/dds/ros2_conversions.h"
 #include "devices/dds/ros2_entities.h"
 #include "ros2_messages.h"
@@ -27,14 +29,7 @@ class DdsTest : public ::testing::Test {
   }
 };
 
-template <class F>
-bool eventually(F f) {
-  for (int i = 0; i < 600; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(5ms);  // Waiting for discovery and delivery.
-  }
-  return false;
-}
+using conav::testing::eventually;
 
 TEST_F(DdsTest, ConversionsRoundTripYaw) {
   for (double yaw : {-3.0, -1.0, 0.0, 0.5, 2.9})

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/eventually.h"
+
 #include "devices/dds/ros2_conversions.h"
 #include "devices/dds/ros2_entities.h"
 #include "devices/dds/tf_localized_base.h"
@@ -18,14 +20,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-template <class F>
-bool eventually(F f) {
-  for (int i = 0; i < 600; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return false;
-}
+using conav::testing::eventually;
 
 /// A base whose odometry is given (the seam: its pose is not what TF localization uses).
 class GivenOdometry final : public RobotBase {
@@ -91,7 +86,7 @@ TEST(DdsTfTest, AStaticMapToOdomFromBeforeTheStartAndALiveOdomToBaseGiveTheMapPo
   tf2.send(false, "elsewhere", "t_base", 5.0, 5.0, 0.0);  // Not ours: ignored, not refused.
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(base.tf().rejected(), rejected + 1);
-  EXPECT_LE(base.tf().accepted(), accepted + 0);
+  EXPECT_EQ(base.tf().accepted(), accepted) << "another's frames are not taken";
 }
 
 TEST(DdsTfTest, AJumpOfMapToOdomIsOneRelocalization) {

@@ -10,19 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/eventually.h"
+
 namespace conav::devices::udp {
 namespace {
 
 using namespace std::chrono_literals;
 
-template <class F>
-bool eventually(F f) {
-  for (int i = 0; i < 400; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(5ms);  // Waiting for the socket thread, not timing anything.
-  }
-  return false;
-}
+using conav::testing::eventually;
 
 TEST(UdpLinkTest, StylusInForceOutAndGarbageCounted) {
   UdpHapticDevice station("127.0.0.1:0", "");
