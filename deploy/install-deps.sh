@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libompl-dev libnanoflann-dev
-  libyaml-cpp-dev libpng-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  libyaml-cpp-dev libpng-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev
   libboost-dev cyclonedds-dev cyclonedds-tools

@@ -6,6 +6,7 @@ add_library(conav_session
   credentials.cc
   event_log.cc
   force_limit.cc
+  grid_id.cc
   lease_keeper.cc
   map_store.cc
   planner_pool.cc

@@ -6,6 +6,7 @@
 
 #include "server/core/guidance/guidance_fields.h"
 #include "server/core/planning/planner_fields.h"
+#include "server/session/grid_id.h"
 
 namespace conav::session {
 namespace {
@@ -31,11 +32,21 @@ json map_json(const geometry::Map& m) {
   for (const geometry::Circle& c : m.obstacles) {
     obstacles.push_back({c.center.x(), c.center.y(), c.radius_m});
   }
-  return {{"bounds", {m.bounds.x_min, m.bounds.y_min, m.bounds.x_max, m.bounds.y_max}},
-          {"obstacles", obstacles}};
+  json out = {{"bounds", {m.bounds.x_min, m.bounds.y_min, m.bounds.x_max, m.bounds.y_max}},
+              {"obstacles", obstacles}};
+  if (m.grid) {
+    const geometry::OccupancyGrid& g = m.grid->grid();
+    out["grid"] = {{"id", grid_id(m.grid)},
+                   {"width", g.width},
+                   {"height", g.height},
+                   {"resolution_m", g.resolution_m},
+                   {"origin", pose_json(g.origin)},
+                   {"unknown_free", g.unknown_free}};
+  }
+  return out;
 }
 
-geometry::Map map_of(const json& j) {
+geometry::Map map_of(const json& j, const GridSource& grids) {
   geometry::Map m;
   const json& b = j.at("bounds");
   if (!b.is_array() || b.size() != 4) malformed("map.bounds must be 4 numbers");
@@ -43,6 +54,21 @@ geometry::Map map_of(const json& j) {
   for (const json& c : j.at("obstacles")) {
     if (!c.is_array() || c.size() != 3) malformed("a map obstacle must be [x, y, r]");
     m.obstacles.push_back({{c[0].get<double>(), c[1].get<double>()}, c[2].get<double>()});
+  }
+  if (j.contains("grid")) {
+    const json& g = j.at("grid");
+    GridRef ref{g.at("id").get<std::string>(),
+                g.at("width").get<std::uint32_t>(),
+                g.at("height").get<std::uint32_t>(),
+                g.at("resolution_m").get<double>(),
+                pose_of(g, "origin"),
+                g.at("unknown_free").get<bool>()};
+    if (!grids) malformed("map.grid " + ref.id + ": no grids to read it from");
+    try {
+      m.grid = grids(ref);
+    } catch (const std::invalid_argument& e) {
+      malformed("map.grid " + ref.id + ": " + e.what());
+    }
   }
   return m;
 }
@@ -134,8 +160,8 @@ std::string to_json(const SessionRecord& r) {
   return j.dump();
 }
 
-SessionRecord session_record_from_json(std::string_view text) {
-  return parsed(text, [](const json& j) {
+SessionRecord session_record_from_json(std::string_view text, const GridSource& grids) {
+  return parsed(text, [&](const json& j) {
     SessionRecord r;
     r.id = j.at("id").get<std::string>();
     if (r.id.empty()) malformed("empty id");
@@ -146,7 +172,7 @@ SessionRecord session_record_from_json(std::string_view text) {
     }
     r.owner = j.at("owner").get<std::string>();
     r.map_id = j.at("map_id").get<std::string>();
-    r.map = map_of(j.at("map"));
+    r.map = map_of(j.at("map"), grids);
     r.start = pose_of(j, "start");
     r.goal = pose_of(j, "goal");
     r.tree_start = pose_of(j, "tree_start");
@@ -194,14 +220,14 @@ std::string to_json(const MapRecord& r) {
       .dump();
 }
 
-MapRecord map_record_from_json(std::string_view text) {
-  return parsed(text, [](const json& j) {
+MapRecord map_record_from_json(std::string_view text, const GridSource& grids) {
+  return parsed(text, [&](const json& j) {
     MapRecord r;
     r.id = j.at("id").get<std::string>();
     if (r.id.empty()) malformed("empty map id");
     r.name = j.at("name").get<std::string>();
     r.owner = j.at("owner").get<std::string>();
-    r.map = map_of(j.at("map"));
+    r.map = map_of(j.at("map"), grids);
     return r;
   });
 }

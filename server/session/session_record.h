@@ -1,11 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "server/core/geometry/distance_field.h"
 #include "server/core/geometry/map.h"
 #include "server/core/geometry/pose2.h"
 #include "server/core/guidance/guidance_params.h"
@@ -59,13 +62,29 @@ struct MapRecord {
   geometry::Map map;
 };
 
+/// A grid as a record names it: its cells are kept once, apart, under `id` (grid_id.h), however
+/// many maps and sessions use it.
+struct GridRef {
+  std::string id;
+  std::uint32_t width = 0, height = 0;
+  double resolution_m = 0.0;
+  geometry::Pose2 origin;
+  bool unknown_free = false;
+};
+/// Where a reader finds the grids records name (the store's grids table).
+/// @throws std::invalid_argument when it has no grid `ref.id` or its cells do not fit `ref`.
+using GridSource =
+    std::function<std::shared_ptr<const geometry::DistanceField>(const GridRef& ref)>;
+
 /// The records as JSON text (doubles round-trip exactly: the tree is regrown from them).
-/// Carries `schema`, the record layout's version, so a later layout can read an older one.
+/// Carries `schema`, the record layout's version, so a later layout can read an older one. A
+/// map's grid is written as its GridRef.
 std::string to_json(const SessionRecord& record);
 std::string to_json(const MapRecord& record);
-/// @throws std::invalid_argument naming what is missing or malformed.
-SessionRecord session_record_from_json(std::string_view text);
-MapRecord map_record_from_json(std::string_view text);
+/// @throws std::invalid_argument naming what is missing or malformed, or a grid `grids`
+///   cannot give (no `grids`: any grid).
+SessionRecord session_record_from_json(std::string_view text, const GridSource& grids = {});
+MapRecord map_record_from_json(std::string_view text, const GridSource& grids = {});
 
 /// The record layout's version (the `schema` key).
 inline constexpr int kRecordSchema = 1;

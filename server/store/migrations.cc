@@ -23,6 +23,15 @@ const std::vector<Migration>& migrations() {
         " session_id TEXT PRIMARY KEY,"
         " replica TEXT NOT NULL,"
         " expires_unix_s DOUBLE PRECISION NOT NULL)"}},
+      // Occupancy grids, once each by content (grid_rows.h), named by the maps and sessions
+      // on them; touched_unix_s is when a record last named it.
+      {3,
+       {"CREATE TABLE grids ("
+        " id TEXT PRIMARY KEY,"
+        " cells TEXT NOT NULL,"
+        " touched_unix_s DOUBLE PRECISION NOT NULL)",
+        "ALTER TABLE sessions ADD COLUMN grid_id TEXT",
+        "ALTER TABLE maps ADD COLUMN grid_id TEXT"}},
   };
   return steps;
 }

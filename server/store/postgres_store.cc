@@ -2,6 +2,7 @@
 
 #include <pqxx/pqxx>
 
+#include "server/store/grid_rows.h"
 #include "server/store/migrations.h"
 
 namespace conav::store {
@@ -82,14 +83,31 @@ void PostgresStore::apply(const session::StoreBatch& batch) {
   const std::lock_guard lock(mutex_);
   guarded("write", [&](pqxx::connection& c) {
     pqxx::work w(c);
+    const double now = unix_now_s();
+    for (const auto& [id, field] : grids_of(batch)) {
+      // The cells go in only the first time: after that, naming the grid is enough.
+      const pqxx::result touched =
+          w.exec_params("UPDATE grids SET touched_unix_s = $2 WHERE id = $1 RETURNING id", id, now);
+      if (touched.empty()) {
+        w.exec_params(
+            "INSERT INTO grids (id, cells, touched_unix_s) VALUES ($1, $2, $3) "
+            "ON CONFLICT (id) DO UPDATE SET touched_unix_s = excluded.touched_unix_s",
+            id, encode_cells(field->grid().cells), now);
+      }
+    }
+    const auto grid_column = [](const geometry::Map& m) {
+      const std::string id = grid_id_of(m);
+      return id.empty() ? std::optional<std::string>() : std::optional(id);
+    };
     for (const session::SessionRecord& r : batch.sessions) {
       w.exec_params(
-          "INSERT INTO sessions (id, owner, state, written_unix_s, record) "
-          "VALUES ($1, $2, $3, $4, $5) ON CONFLICT (id) DO UPDATE SET "
+          "INSERT INTO sessions (id, owner, state, written_unix_s, record, grid_id) "
+          "VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (id) DO UPDATE SET "
           "owner = excluded.owner, state = excluded.state, "
-          "written_unix_s = excluded.written_unix_s, record = excluded.record",
+          "written_unix_s = excluded.written_unix_s, record = excluded.record, "
+          "grid_id = excluded.grid_id",
           r.id, r.owner, std::string(session::to_string(r.state)), r.written_unix_s,
-          session::to_json(r));
+          session::to_json(r), grid_column(r.map));
     }
     for (const std::string& id : batch.removed_sessions) {
       w.exec_params("DELETE FROM sessions WHERE id = $1", id);
@@ -97,12 +115,16 @@ void PostgresStore::apply(const session::StoreBatch& batch) {
     }
     for (const session::MapRecord& m : batch.maps) {
       w.exec_params(
-          "INSERT INTO maps (id, owner, record) VALUES ($1, $2, $3) "
-          "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, record = excluded.record",
-          m.id, m.owner, session::to_json(m));
+          "INSERT INTO maps (id, owner, record, grid_id) VALUES ($1, $2, $3, $4) "
+          "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, record = excluded.record, "
+          "grid_id = excluded.grid_id",
+          m.id, m.owner, session::to_json(m), grid_column(m.map));
     }
     for (const std::string& id : batch.removed_maps) {
       w.exec_params("DELETE FROM maps WHERE id = $1", id);
+    }
+    if (!batch.removed_maps.empty() || !batch.removed_sessions.empty()) {
+      w.exec_params(kForgetGrids, now - kGridKeepS);
     }
     w.commit();
     return 0;
@@ -117,7 +139,7 @@ std::vector<session::SessionRecord> PostgresStore::load_sessions(
     std::vector<session::SessionRecord> out;
     for (const auto& row : t.exec("SELECT id, record FROM sessions ORDER BY id")) {
       try {
-        out.push_back(session::session_record_from_json(row[1].as<std::string>()));
+        out.push_back(session::session_record_from_json(row[1].as<std::string>(), grids(t)));
       } catch (const std::invalid_argument&) {
         if (unreadable) unreadable->push_back(row[0].as<std::string>());
       }
@@ -133,7 +155,7 @@ std::optional<session::SessionRecord> PostgresStore::load_session(const std::str
     const pqxx::result r = t.exec_params("SELECT record FROM sessions WHERE id = $1", id);
     if (r.empty()) return std::optional<session::SessionRecord>();
     try {
-      return std::optional(session::session_record_from_json(r[0][0].as<std::string>()));
+      return std::optional(session::session_record_from_json(r[0][0].as<std::string>(), grids(t)));
     } catch (const std::invalid_argument& e) {
       throw StoreError("session " + id + " in " + shown_ + ": " + e.what());
     }
@@ -147,13 +169,22 @@ std::vector<session::MapRecord> PostgresStore::load_maps() {
     std::vector<session::MapRecord> out;
     for (const auto& row : t.exec("SELECT id, record FROM maps ORDER BY id")) {
       try {
-        out.push_back(session::map_record_from_json(row[1].as<std::string>()));
+        out.push_back(session::map_record_from_json(row[1].as<std::string>(), grids(t)));
       } catch (const std::invalid_argument& e) {
         throw StoreError("map " + row[0].as<std::string>() + " in " + shown_ + ": " + e.what());
       }
     }
     return out;
   });
+}
+
+session::GridSource PostgresStore::grids(pqxx::transaction_base& t) {
+  return [this, &t](const session::GridRef& ref) {
+    return shelf_.get(ref, [&t](const std::string& id) {
+      const pqxx::result r = t.exec_params("SELECT cells FROM grids WHERE id = $1", id);
+      return r.empty() ? std::string() : r[0][0].as<std::string>();
+    });
+  };
 }
 
 bool PostgresStore::shared() const { return true; }

@@ -5,6 +5,11 @@
 #include <string>
 
 #include "server/session/session_store.h"
+#include "server/store/grid_rows.h"
+
+namespace pqxx {
+class transaction_base;
+}
 
 namespace conav::store {
 
@@ -40,11 +45,14 @@ class PostgresStore final : public session::SessionStore {
   /// again).
   template <class F>
   auto guarded(const char* what, F&& f);
+  /// The grids records name, read in transaction `t` (which must outlive the calls).
+  session::GridSource grids(pqxx::transaction_base& t);
 
   std::string url_;
   std::string shown_;  ///< The URL without a password.
   std::mutex mutex_;
   std::unique_ptr<Connection> conn_;
+  GridShelf shelf_;
 };
 
 /// `url` with any password replaced by "***", for logs.

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include "server/store/grid_rows.h"
 #include "server/store/migrations.h"
 
 namespace conav::store {
@@ -26,6 +27,12 @@ class Statement {
         sqlite3_bind_text(stmt_, i, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT));
     return *this;
   }
+  /// An empty `text` as NULL.
+  Statement& bind_text_or_null(int i, const std::string& text) {
+    if (!text.empty()) return bind(i, text);
+    check(sqlite3_bind_null(stmt_, i));
+    return *this;
+  }
   Statement& bind(int i, double v) {
     check(sqlite3_bind_double(stmt_, i, v));
     return *this;
@@ -41,6 +48,10 @@ class Statement {
   void run() {
     while (step()) {
     }
+    reset();
+  }
+  /// Ready to bind and run again.
+  void reset() {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
   }
@@ -136,19 +147,35 @@ int SqliteStore::schema_version() {
 void SqliteStore::apply(const session::StoreBatch& batch) {
   if (batch.empty()) return;
   const std::lock_guard lock(mutex_);
+  const double now = unix_now_s();
   exec("BEGIN IMMEDIATE");
   try {
+    Statement touch(db_, "UPDATE grids SET touched_unix_s = ?2 WHERE id = ?1 RETURNING id");
+    Statement put_grid(db_,
+                       "INSERT INTO grids (id, cells, touched_unix_s) VALUES (?1, ?2, ?3) "
+                       "ON CONFLICT (id) DO UPDATE SET touched_unix_s = excluded.touched_unix_s");
+    for (const auto& [id, field] : grids_of(batch)) {
+      touch.bind(1, id).bind(2, now);
+      bool held = touch.step();
+      while (touch.step()) {
+      }
+      touch.reset();
+      // The cells go in only the first time: after that, naming the grid is enough.
+      if (!held) put_grid.bind(1, id).bind(2, encode_cells(field->grid().cells)).bind(3, now).run();
+    }
     Statement put(db_,
-                  "INSERT INTO sessions (id, owner, state, written_unix_s, record) "
-                  "VALUES (?1, ?2, ?3, ?4, ?5) ON CONFLICT (id) DO UPDATE SET "
+                  "INSERT INTO sessions (id, owner, state, written_unix_s, record, grid_id) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT (id) DO UPDATE SET "
                   "owner = excluded.owner, state = excluded.state, "
-                  "written_unix_s = excluded.written_unix_s, record = excluded.record");
+                  "written_unix_s = excluded.written_unix_s, record = excluded.record, "
+                  "grid_id = excluded.grid_id");
     for (const session::SessionRecord& r : batch.sessions) {
       put.bind(1, r.id)
           .bind(2, r.owner)
           .bind(3, std::string(session::to_string(r.state)))
           .bind(4, r.written_unix_s)
           .bind(5, session::to_json(r))
+          .bind_text_or_null(6, grid_id_of(r.map))
           .run();
     }
     Statement remove(db_, "DELETE FROM sessions WHERE id = ?1");
@@ -158,14 +185,22 @@ void SqliteStore::apply(const session::StoreBatch& batch) {
       unlease.bind(1, id).run();
     }
     Statement put_map(db_,
-                      "INSERT INTO maps (id, owner, record) VALUES (?1, ?2, ?3) "
+                      "INSERT INTO maps (id, owner, record, grid_id) VALUES (?1, ?2, ?3, ?4) "
                       "ON CONFLICT (id) DO UPDATE SET owner = excluded.owner, "
-                      "record = excluded.record");
+                      "record = excluded.record, grid_id = excluded.grid_id");
     for (const session::MapRecord& m : batch.maps) {
-      put_map.bind(1, m.id).bind(2, m.owner).bind(3, session::to_json(m)).run();
+      put_map.bind(1, m.id)
+          .bind(2, m.owner)
+          .bind(3, session::to_json(m))
+          .bind_text_or_null(4, grid_id_of(m.map))
+          .run();
     }
     Statement remove_map(db_, "DELETE FROM maps WHERE id = ?1");
     for (const std::string& id : batch.removed_maps) remove_map.bind(1, id).run();
+    if (!batch.removed_maps.empty() || !batch.removed_sessions.empty()) {
+      Statement forget(db_, kForgetGrids);
+      forget.bind(1, now - kGridKeepS).run();
+    }
     exec("COMMIT");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -180,7 +215,7 @@ std::vector<session::SessionRecord> SqliteStore::load_sessions(
   std::vector<session::SessionRecord> out;
   while (s.step()) {
     try {
-      out.push_back(session::session_record_from_json(s.text(1)));
+      out.push_back(session::session_record_from_json(s.text(1), grids_locked()));
     } catch (const std::invalid_argument&) {
       if (unreadable) unreadable->push_back(s.text(0));
     }
@@ -194,7 +229,7 @@ std::optional<session::SessionRecord> SqliteStore::load_session(const std::strin
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
   try {
-    return session::session_record_from_json(s.text(0));
+    return session::session_record_from_json(s.text(0), grids_locked());
   } catch (const std::invalid_argument& e) {
     throw StoreError("session " + id + " in " + describe() + ": " + e.what());
   }
@@ -270,12 +305,22 @@ std::vector<session::MapRecord> SqliteStore::load_maps() {
   std::vector<session::MapRecord> out;
   while (s.step()) {
     try {
-      out.push_back(session::map_record_from_json(s.text(1)));
+      out.push_back(session::map_record_from_json(s.text(1), grids_locked()));
     } catch (const std::invalid_argument& e) {
       throw StoreError("map " + s.text(0) + " in " + describe() + ": " + e.what());
     }
   }
   return out;
+}
+
+session::GridSource SqliteStore::grids_locked() {
+  return [this](const session::GridRef& ref) {
+    return shelf_.get(ref, [this](const std::string& id) {
+      Statement s(db_, "SELECT cells FROM grids WHERE id = ?1");
+      s.bind(1, id);
+      return s.step() ? s.text(0) : std::string();
+    });
+  };
 }
 
 }  // namespace conav::store

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "server/session/session_store.h"
+#include "server/store/grid_rows.h"
 
 struct sqlite3;
 
@@ -38,10 +39,13 @@ class SqliteStore final : public session::SessionStore {
  private:
   void exec(const std::string& sql);  // Requires mutex_.
   int version_locked();               // Requires mutex_.
+  /// The grids records name, read from this file. Call with mutex_ held; so is it called.
+  session::GridSource grids_locked();
 
   const std::string path_;
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
+  GridShelf shelf_;
 };
 
 }  // namespace conav::store

@@ -12,8 +12,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "server/core/geometry/distance_field.h"
 #include "server/core/geometry/scenario.h"
 #include "server/session/credentials.h"
+#include "server/store/grid_rows.h"
 #include "server/store/migrations.h"
 #include "server/store/open_store.h"
 #include "server/store/postgres_store.h"
@@ -37,6 +39,8 @@ class Backend {
   virtual ~Backend() = default;
   virtual std::unique_ptr<SessionStore> open() = 0;
   virtual void sql(const std::string& statement) = 0;
+  /// The first column of the first row a query gives.
+  virtual std::string value(const std::string& query) = 0;
   /// SQL that makes inserting a session with id 'refused' fail.
   virtual std::string refuse_trigger() const = 0;
 };
@@ -61,6 +65,20 @@ class SqliteBackend final : public Backend {
     sqlite3_close(db);
     ASSERT_EQ(rc, SQLITE_OK) << why;
   }
+  std::string value(const std::string& query) override {
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open((dir_ / "sessions.db").c_str(), &db), SQLITE_OK);
+    std::string out;
+    sqlite3_exec(
+        db, query.c_str(),
+        [](void* to, int, char** row, char**) {
+          *static_cast<std::string*>(to) = row[0] ? row[0] : "";
+          return 1;  // The first row is enough.
+        },
+        &out, nullptr);
+    sqlite3_close(db);
+    return out;
+  }
   std::string refuse_trigger() const override {
     return "CREATE TRIGGER refuse BEFORE INSERT ON sessions WHEN NEW.id = 'refused' "
            "BEGIN SELECT RAISE(ABORT, 'refused by a trigger'); END";
@@ -83,11 +101,16 @@ class PostgresBackend final : public Backend {
   PostgresBackend() {
     // Each test starts from an empty database.
     server().psql(
-        "DROP TABLE IF EXISTS sessions, maps, leases, conav_schema CASCADE; "
+        "DROP TABLE IF EXISTS sessions, maps, leases, grids, conav_schema CASCADE; "
         "DROP FUNCTION IF EXISTS refuse() CASCADE;");
   }
   std::unique_ptr<SessionStore> open() override { return open_store(server().url()); }
   void sql(const std::string& statement) override { server().psql(statement); }
+  std::string value(const std::string& query) override {
+    std::string out = server().psql(query);
+    out = out.substr(0, out.find('\n'));
+    return out;
+  }
   std::string refuse_trigger() const override {
     return "CREATE FUNCTION refuse() RETURNS trigger AS $$ BEGIN "
            "IF NEW.id = 'refused' THEN RAISE EXCEPTION 'refused by a trigger'; END IF; "
@@ -237,6 +260,84 @@ TEST_P(StoreContractTest, TwoServersOnOneStoreSeeEachOthersWrites) {
   b->apply({{record("s-b")}, {}, {}, {}});
   EXPECT_EQ(a->load_sessions(nullptr).size(), 2u);
   EXPECT_TRUE(b->load_session("s-a"));
+}
+
+/// An office-like grid: a wall across the middle with a door in it.
+geometry::Map grid_map() {
+  geometry::OccupancyGrid g;
+  g.width = 400;
+  g.height = 300;
+  g.resolution_m = 0.05;
+  g.origin = {-1.0, -2.0, 0.25};
+  g.cells.assign(std::size_t{g.width} * g.height, 0);
+  for (std::uint32_t y = 0; y < g.height; ++y) {
+    if (y < 140 || y > 160) g.cells[g.index(200, y)] = 100;
+  }
+  g.cells[0] = geometry::OccupancyGrid::kUnknown;
+  geometry::Map m;
+  m.grid = std::make_shared<geometry::DistanceField>(g);
+  m.bounds = m.grid->grid().extent();
+  m.obstacles = {{{3.0, 4.0}, 0.2}};
+  return m;
+}
+
+TEST_P(StoreContractTest, AGridIsStoredOnceAndReadBackSharedByEveryRecordOnIt) {
+  const geometry::Map m = grid_map();
+  SessionRecord a = record("s1"), b = record("s2");
+  a.map = b.map = m;
+  {
+    auto store = backend_->open();
+    store->apply({{a}, {}, {{"map-1", "office", "ops", m}, {"map-2", "again", "ops", m}}, {}});
+    store->apply({{b}, {}, {}, {}});
+  }
+  EXPECT_EQ(backend_->value("SELECT COUNT(*) FROM grids"), "1") << "the cells once, not 4 times";
+  auto store = backend_->open();  // A restarted server: nothing held yet.
+  const std::vector<MapRecord> maps = store->load_maps();
+  const std::vector<SessionRecord> sessions = store->load_sessions(nullptr);
+  ASSERT_EQ(maps.size(), 2u);
+  ASSERT_EQ(sessions.size(), 2u);
+  ASSERT_TRUE(maps[0].map.grid);
+  EXPECT_EQ(maps[0].map.grid->grid().cells, m.grid->grid().cells);
+  EXPECT_EQ(maps[0].map.grid->grid().origin, m.grid->grid().origin);
+  EXPECT_EQ(maps[0].map.obstacles.size(), 1u);
+  for (const auto* g :
+       {maps[1].map.grid.get(), sessions[0].map.grid.get(), sessions[1].map.grid.get()}) {
+    EXPECT_EQ(g, maps[0].map.grid.get()) << "one distance field for every record on the grid";
+  }
+  EXPECT_EQ(session::to_json(sessions[0]), session::to_json(a));
+}
+
+TEST_P(StoreContractTest, ASessionWhoseGridIsDamagedIsNeverLoadedWithoutItsWalls) {
+  SessionRecord a = record("s1");
+  a.map = grid_map();
+  backend_->open()->apply({{a, record("s2")}, {}, {{"map-1", "office", "ops", a.map}}, {}});
+  // Other cells under the same id: the hash no longer matches.
+  backend_->sql("UPDATE grids SET cells = '" + encode_cells(std::vector<std::uint8_t>(120000, 0)) +
+                "'");
+  auto store = backend_->open();
+  std::vector<std::string> unreadable;
+  const std::vector<SessionRecord> all = store->load_sessions(&unreadable);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].id, "s2");
+  EXPECT_EQ(unreadable, std::vector<std::string>{"s1"});
+  EXPECT_THROW(store->load_session("s1"), StoreError);
+  EXPECT_THROW(store->load_maps(), StoreError);
+  backend_->sql("DELETE FROM grids");
+  EXPECT_THROW(store->load_session("s1"), StoreError) << "and none at all";
+}
+
+TEST_P(StoreContractTest, AGridNoRecordNamesIsKeptForAnHourThenForgotten) {
+  auto store = backend_->open();
+  SessionRecord a = record("s1");
+  a.map = grid_map();
+  store->apply({{a}, {}, {}, {}});
+  store->apply({{}, {"s1"}, {}, {}});
+  EXPECT_EQ(backend_->value("SELECT COUNT(*) FROM grids"), "1") << "named an instant ago";
+  backend_->sql("UPDATE grids SET touched_unix_s = touched_unix_s - 3700");
+  store->apply({{record("s2")}, {}, {}, {}});
+  EXPECT_EQ(backend_->value("SELECT COUNT(*) FROM grids"), "1") << "only removals forget";
+  store->apply({{}, {"s2"}, {}, {}});
+  EXPECT_EQ(backend_->value("SELECT COUNT(*) FROM grids"), "0");
 }
 
 TEST_P(StoreContractTest, ALeaseIsOneReplicasUntilItExpiresOrIsReleased) {
