@@ -139,6 +139,25 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   EXPECT_EQ(mocked["reached_goal"], 3) << mock.out;
   EXPECT_EQ(mocked["failed"], 0) << mock.out;
 
+  // A stream's body has no end: nginx's default client_max_body_size (1 MiB) would end any
+  // stream past it with 413 (a pilot stream at 1 kHz after about half a minute). A 2,000 x
+  // 2,000 grid is 4 MB of MapParts.
+  {
+    const std::string pgm = dir + "/big.pgm";
+    std::ofstream img(pgm, std::ios::binary);
+    img << "P5\n2000 2000\n255\n";
+    std::string row(2000, static_cast<char>(254));
+    for (int y = 0; y < 2000; ++y) {
+      row[1000] = y % 400 < 300 ? 0 : static_cast<char>(254);  // A wall with doors.
+      img << row;
+    }
+    img.close();
+    std::ofstream(dir + "/big.yaml") << "image: big.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+    const ProcessResult big =
+        run_process(kCtl + " --server " + proxy + " upload-map " + dir + "/big.yaml");
+    EXPECT_EQ(big.exit_code, 0) << "4 MB through nginx: " << big.err;
+  }
+
   // A robot and a station through nginx; kill the replica that serves them mid-drive.
   // 2,000 nodes in the suite; CONAV_FAILOVER_NODES=20000 for the figure the README reports.
   const char* nodes = std::getenv("CONAV_FAILOVER_NODES");
