@@ -25,21 +25,10 @@ std::string upload(Ctl& ctl, const Options& o, geometry::Pose2& start, geometry:
   const config::MapDocument doc = config::load_map_file(o.map_file);
   if (!doc.start && o.start.empty()) throw Failure(o.map_file + " has no start: pass --start");
   if (!doc.goal && o.goal.empty()) throw Failure(o.map_file + " has no goal: pass --goal");
-  if (doc.map.grid) {
-    // The wire has no Map.grid yet: sending the bounds alone would guide blind to the walls.
-    throw Failure(o.map_file +
-                  " is a grid (map_server) map: the server takes circle maps only so far; "
-                  "plan on it with conav-sim plan --map");
-  }
-  v1::UploadMapRequest up;
-  *up.mutable_map() = convert::to_proto(doc.map, doc.name);
-  grpc::ClientContext ctx;
-  ctl.server_call(ctx);
-  v1::MapInfo info;
-  check(ctl.stub->UploadMap(&ctx, up, &info));
+  const std::string id = upload_map_file(ctl, doc).map_id();
   if (doc.start) start = *doc.start;
   if (doc.goal) goal = *doc.goal;
-  return info.map_id();
+  return id;
 }
 
 int run(Ctl& ctl, const Options& o) {

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "conav/v1/conav.grpc.pb.h"
+#include "server/config/map_yaml.h"
 
 namespace conav::ctl {
 
@@ -46,6 +47,8 @@ Command add_close_session(CLI::App& app);
 Command add_watch(CLI::App& app);
 Command add_health(CLI::App& app);
 Command add_replay(CLI::App& app);
+Command add_upload_map(CLI::App& app);
+Command add_get_map(CLI::App& app);
 
 /// A failed call, as one line for people ("CODE: message").
 struct Failure : std::runtime_error {
@@ -53,6 +56,11 @@ struct Failure : std::runtime_error {
 };
 /// @throws Failure unless `s` is OK.
 void check(const grpc::Status& s);
+
+/// Uploads a map file's map (in parts: a grid of any size); returns the server's answer (the
+/// map's id, the map without its cells).
+/// @throws Failure when the server refuses it.
+v1::MapInfo upload_map_file(Ctl& ctl, const config::MapDocument& doc);
 
 /// A message as JSON with the proto's field names and every field shown.
 std::string to_json(const google::protobuf::Message& m);

@@ -21,8 +21,13 @@ int run(Ctl& ctl) {
     std::cout << to_json(all) << '\n';
   } else {
     for (const auto& m : all.maps()) {
-      std::printf("%-10s %-12s %d obstacles\n", m.map_id().c_str(), m.map().name().c_str(),
+      std::printf("%-17s %-12s %d obstacles", m.map_id().c_str(), m.map().name().c_str(),
                   m.map().obstacles_size());
+      if (m.map().has_grid()) {
+        const v1::OccupancyGrid& g = m.map().grid();
+        std::printf(", grid %u x %u cells of %g m", g.width(), g.height(), g.resolution_m());
+      }
+      std::printf("\n");
     }
   }
   return 0;

@@ -17,10 +17,10 @@ int main(int argc, char** argv) {
   app.add_flag("--json", ctl.json, "Print JSON");
   app.require_subcommand(1);
   std::map<const CLI::App*, conav::ctl::Run> runs;
-  for (auto* add :
-       {conav::ctl::add_create_session, conav::ctl::add_list_sessions, conav::ctl::add_get_session,
-        conav::ctl::add_close_session, conav::ctl::add_watch, conav::ctl::add_health,
-        conav::ctl::add_list_maps, conav::ctl::add_replay}) {
+  for (auto* add : {conav::ctl::add_create_session, conav::ctl::add_list_sessions,
+                    conav::ctl::add_get_session, conav::ctl::add_close_session,
+                    conav::ctl::add_watch, conav::ctl::add_health, conav::ctl::add_list_maps,
+                    conav::ctl::add_upload_map, conav::ctl::add_get_map, conav::ctl::add_replay}) {
     conav::ctl::Command c = add(app);
     runs[c.app] = std::move(c.run);
   }

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <thread>
 
+#include "clients/common/map_transfer.h"
 #include "clients/ctl/ctl.h"
 #include "proto/convert/geometry_wire.h"
 #include "server/report/scene_svg.h"
@@ -22,12 +23,12 @@ struct Options {
 void draw(Ctl& ctl, const Options& o, const std::string& map_id, const report::Scene& seen) {
   grpc::ClientContext ctx;
   ctl.session_call(ctx, o.id, o.token);
-  v1::GetMapRequest req;
-  req.set_map_id(map_id);
-  v1::MapInfo map;
-  check(ctl.stub->GetMap(&ctx, req, &map));
   report::Scene scene = seen;
-  scene.map = convert::from_proto(map.map());
+  try {
+    scene.map = clients::download_map(*ctl.stub, ctx, map_id);  // A grid's cells too.
+  } catch (const std::runtime_error& e) {
+    throw Failure(e.what());
+  }
   report::write_file(o.svg, report::scene_svg(scene));
 }
 

@@ -19,6 +19,9 @@ inline constexpr double kMaxPredictS = 10.0;  ///< PilotCommand.predict_s.
 inline constexpr double kMaxCoordinateM = 1e6;
 /// Obstacles in an uploaded map.
 inline constexpr std::size_t kMaxMapObstacles = 10'000;
+/// Grid cells in one MapPart (UploadMapParts, GetMapParts): 1 MiB, well under gRPC's
+/// default 4 MiB message.
+inline constexpr std::size_t kMaxMapPartCells = 1024 * 1024;
 /// Dynamic obstacles in one UpdateObstacles.
 inline constexpr std::size_t kMaxDynamicObstacles = 1'000;
 /// Watch snapshots per second: (0, kMaxWatchRateHz]; 0 asks for kDefaultWatchRateHz.

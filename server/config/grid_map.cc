@@ -1,5 +1,7 @@
 #include "server/config/grid_map.h"
 
+#include "server/core/geometry/distance_field.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -74,9 +76,11 @@ geometry::OccupancyGrid grid_from_image(const MapImage& image, const MapServerFi
   return g;
 }
 
-void write_map_server(const geometry::OccupancyGrid& g,
-                      const std::vector<geometry::Circle>& obstacles, const std::string& name,
+void write_map_server(const geometry::Map& map, const std::string& name,
                       const std::string& yaml_path, const std::string& pgm_path) {
+  if (!map.grid) throw std::invalid_argument("map '" + name + "' has no grid to write as a PGM");
+  const geometry::OccupancyGrid& g = map.grid->grid();
+  const std::vector<geometry::Circle>& obstacles = map.obstacles;
   bool trinary = true;
   for (std::uint8_t v : g.cells) {
     trinary &=
@@ -113,6 +117,10 @@ void write_map_server(const geometry::OccupancyGrid& g,
     << "occupied_thresh: 0.65\n"
     << "free_thresh: 0.1\n";
   if (g.unknown_free) y << "unknown: free\n";
+  const geometry::Bounds e = g.extent(), &b = map.bounds;
+  if (b.x_min != e.x_min || b.y_min != e.y_min || b.x_max != e.x_max || b.y_max != e.y_max) {
+    y << "bounds: [" << b.x_min << ", " << b.y_min << ", " << b.x_max << ", " << b.y_max << "]\n";
+  }
   if (!obstacles.empty()) {
     y << "obstacles:\n";
     for (const geometry::Circle& c : obstacles) {

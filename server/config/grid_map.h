@@ -33,13 +33,14 @@ struct MapServerFields {
 geometry::OccupancyGrid grid_from_image(const MapImage& image, const MapServerFields& fields,
                                         const std::string& source);
 
-/// Writes `grid` as a map_server pair, YAML and PGM, that map_server loads back as `grid`
-/// unchanged: trinary (occupied 0, free 254, unknown 205) when every cell is 0, 100 or
-/// unknown, raw otherwise; with conav's `unknown: free` when the grid says so and any
-/// `obstacles` (circles on the grid, which map_server ignores).
-/// @throws std::runtime_error naming a file that cannot be written.
-void write_map_server(const geometry::OccupancyGrid& grid,
-                      const std::vector<geometry::Circle>& obstacles, const std::string& name,
+/// Writes a grid map as a map_server pair, YAML and PGM, that map_server loads back as its
+/// grid unchanged: trinary (occupied 0, free 254, unknown 205) when every cell is 0, 100 or
+/// unknown, raw otherwise; with conav's `unknown: free` when the grid says so, the map's
+/// `obstacles` (circles on the grid, which map_server ignores) and its `bounds` when they
+/// are not the grid's extent.
+/// @throws std::invalid_argument for a map without a grid; std::runtime_error naming a file
+///   that cannot be written.
+void write_map_server(const geometry::Map& map, const std::string& name,
                       const std::string& yaml_path, const std::string& pgm_path);
 
 }  // namespace conav::config

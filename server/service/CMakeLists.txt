@@ -3,6 +3,7 @@
 add_library(conav_service
   conav_service.cc
   delayed_calls.cc
+  map_parts_reactors.cc
   pilot_reactor.cc
   robot_reactor.cc
   session_stream.cc

@@ -129,28 +129,45 @@ grpc::ServerUnaryReactor* CoNavService::UploadMap(grpc::CallbackServerContext* c
     const session::Caller who = caller(*this, ctx);
     const geometry::Map map = convert::from_proto(req->map());
     resp->set_map_id(manager_.maps().upload(map, req->map().name(), who));
-    *resp->mutable_map() = req->map();
+    *resp->mutable_map() = convert::to_proto(map, req->map().name());  // No cells back.
   });
+}
+
+geometry::Map CoNavService::readable_map(const grpc::CallbackServerContext* ctx,
+                                         const std::string& map_id, std::string* name) {
+  // A session's holder may read its map; otherwise the API key decides.
+  if (!metadata(ctx, "x-conav-token").empty()) {
+    const auto s = authorize(*this, ctx, session::Need::kWatch);
+    if (s->map_id() != map_id) {
+      throw ServiceError(ErrorCode::kPermissionDenied,
+                         "a session's token reads only its own map ('" + s->map_id() + "')");
+    }
+    *name = map_id;
+    return s->scenario().map;
+  }
+  session::MapStore::Entry e = manager_.maps().entry(map_id, caller(*this, ctx));
+  *name = e.name;
+  return e.map;
 }
 
 grpc::ServerUnaryReactor* CoNavService::GetMap(grpc::CallbackServerContext* ctx,
                                                const v1::GetMapRequest* req, v1::MapInfo* resp) {
   return unary(*this, ctx, [&] {
-    // A session's holder may read its map; otherwise the API key decides.
-    geometry::Map map;
-    if (!metadata(ctx, "x-conav-token").empty()) {
-      const auto s = authorize(*this, ctx, session::Need::kWatch);
-      if (s->map_id() != req->map_id()) {
-        throw ServiceError(ErrorCode::kPermissionDenied,
-                           "a session's token reads only its own map ('" + s->map_id() + "')");
-      }
-      map = s->scenario().map;
-    } else {
-      map = manager_.maps().get(req->map_id(), caller(*this, ctx));
-    }
+    std::string name;
+    const geometry::Map map = readable_map(ctx, req->map_id(), &name);
     resp->set_map_id(req->map_id());
-    *resp->mutable_map() = convert::to_proto(map, req->map_id());
+    *resp->mutable_map() = convert::to_proto(map, name);
   });
+}
+
+grpc::ServerReadReactor<v1::MapPart>* CoNavService::UploadMapParts(grpc::CallbackServerContext* ctx,
+                                                                   v1::MapInfo* resp) {
+  return make_upload_map_parts_reactor(*this, ctx, resp);
+}
+
+grpc::ServerWriteReactor<v1::MapPart>* CoNavService::GetMapParts(grpc::CallbackServerContext* ctx,
+                                                                 const v1::GetMapRequest* req) {
+  return make_get_map_parts_reactor(*this, ctx, req);
 }
 
 grpc::ServerUnaryReactor* CoNavService::DeleteMap(grpc::CallbackServerContext* ctx,

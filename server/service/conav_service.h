@@ -66,6 +66,10 @@ class CoNavService final : public v1::CoNav::CallbackService {
                                       const v1::UploadMapRequest* req, v1::MapInfo* resp) override;
   grpc::ServerUnaryReactor* GetMap(grpc::CallbackServerContext* ctx, const v1::GetMapRequest* req,
                                    v1::MapInfo* resp) override;
+  grpc::ServerReadReactor<v1::MapPart>* UploadMapParts(grpc::CallbackServerContext* ctx,
+                                                       v1::MapInfo* resp) override;
+  grpc::ServerWriteReactor<v1::MapPart>* GetMapParts(grpc::CallbackServerContext* ctx,
+                                                     const v1::GetMapRequest* req) override;
   grpc::ServerUnaryReactor* DeleteMap(grpc::CallbackServerContext* ctx,
                                       const v1::DeleteMapRequest* req,
                                       v1::DeleteMapResponse* resp) override;
@@ -113,6 +117,12 @@ class CoNavService final : public v1::CoNav::CallbackService {
   bool add_watcher();
   void remove_watcher() { --watchers_; }
   session::SessionManager& manager() { return manager_; }
+  /// Map `map_id` if the call may read it: a session's token (or watch token) reads its
+  /// session's map, an API key the maps it may use.
+  /// @throws session::ServiceError (kNotFound, kPermissionDenied, authentication).
+  /// Its name too: the uploader's, or for a session's token the map's id.
+  geometry::Map readable_map(const grpc::CallbackServerContext* ctx, const std::string& map_id,
+                             std::string* name);
   const ServiceHooks& hooks() const { return hooks_; }
   /// Reports an error status to the hooks and returns it.
   grpc::Status failed(const grpc::Status& s) const;

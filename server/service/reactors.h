@@ -20,4 +20,12 @@ grpc::ServerWriteReactor<v1::SessionSnapshot>* make_watch_reactor(CoNavService& 
                                                                   grpc::CallbackServerContext* ctx,
                                                                   const v1::WatchRequest* req);
 
+/// UploadMapParts: gathers a map's parts, then stores it as UploadMap does.
+grpc::ServerReadReactor<v1::MapPart>* make_upload_map_parts_reactor(
+    CoNavService& svc, grpc::CallbackServerContext* ctx, v1::MapInfo* resp);
+/// GetMapParts: the map, then its grid's cells, a part at a time.
+grpc::ServerWriteReactor<v1::MapPart>* make_get_map_parts_reactor(CoNavService& svc,
+                                                                  grpc::CallbackServerContext* ctx,
+                                                                  const v1::GetMapRequest* req);
+
 }  // namespace conav::service

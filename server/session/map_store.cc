@@ -48,14 +48,14 @@ std::string MapStore::upload(const geometry::Map& map, const std::string& name,
   return id;
 }
 
-geometry::Map MapStore::get(const std::string& id, const Caller& caller) const {
+MapStore::Entry MapStore::entry(const std::string& id, const Caller& caller) const {
   const std::lock_guard lock(mutex_);
   for (const auto& [seq, e] : maps_) {
     if (e.id != id) continue;
     if (!may_use(e, caller)) {
       throw ServiceError(ErrorCode::kPermissionDenied, "map '" + id + "' belongs to another key");
     }
-    return e.map;
+    return e;
   }
   throw ServiceError(ErrorCode::kNotFound,
                      "no map '" + id + "'; ListMaps shows the ids (built-ins: default, trap)");

@@ -29,7 +29,9 @@ class MapStore {
   std::string upload(const geometry::Map& map, const std::string& name, const Caller& owner);
   /// The map, if `caller` may use it.
   /// @throws ServiceError(kNotFound) for an unknown id, (kPermissionDenied) for another's.
-  geometry::Map get(const std::string& id, const Caller& caller) const;
+  geometry::Map get(const std::string& id, const Caller& caller) const {
+    return entry(id, caller).map;
+  }
 
   struct Entry {
     std::string id;
@@ -37,6 +39,8 @@ class MapStore {
     std::string owner;  ///< Empty for the built-ins.
     geometry::Map map;
   };
+  /// The map with its name and owner, as get().
+  Entry entry(const std::string& id, const Caller& caller) const;
   struct Page {
     std::vector<Entry> maps;
     std::string next_page_token;  ///< Empty on the last page.

@@ -2,11 +2,14 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "server/config/map_yaml.h"
+#include "server/core/geometry/distance_field.h"
 #include "tests/integration/process.h"
 
 namespace conav::testing {
@@ -123,17 +126,63 @@ TEST_F(ServerProcessTest, LoadAlternatesServerAndEchoRoundsAndReportsTheirMedian
   EXPECT_FALSE(json::parse(none.out).contains("p99_ratio"));
 }
 
-// The wire carries circle maps only so far: a grid map is refused before it is uploaded (its
-// bounds alone would have the server guide blind to the walls), and so is a grid world for
-// the simulated laser.
-TEST_F(ServerProcessTest, GridMapsAreRefusedWhereTheyCannotBeUsedYet) {
+// A SLAM map through conav-ctl: up in parts, listed, back as a map_server pair map_server
+// loads as the same grid, a session on it, all kept across a restart; a bad file stores
+// nothing. The simulated laser does not cast on grids yet: a grid world is refused there.
+TEST(GridMapProcessTest, AGridMapGoesUpComesBackAsAMapServerPairAndOutlivesARestart) {
   const std::string office = CONAV_SOURCE_DIR "/deploy/maps/office.yaml";
-  const ProcessResult created = run_process(ctl("create-session --map " + office));
-  EXPECT_EQ(created.exit_code, 2);
-  EXPECT_THAT(created.err, HasSubstr("is a grid (map_server) map"));
-  const ProcessResult maps = run_process(ctl("maps"));
-  EXPECT_EQ(maps.exit_code, 0) << maps.err;
-  EXPECT_THAT(maps.out, Not(HasSubstr("office"))) << "nothing was stored";
+  const std::string store = test_store();
+  auto server = std::make_unique<ChildProcess>(std::vector<std::string>{
+      kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", store});
+  std::string address = start_server(*server);
+  const auto ctl = [&](const std::string& args) {
+    return run_process(kCtl + " --server " + address + " " + args);
+  };
+  const ProcessResult up = ctl("upload-map " + office);
+  ASSERT_EQ(up.exit_code, 0) << up.err;
+  const std::string id = up.out.substr(0, up.out.find('\n'));
+  EXPECT_THAT(id, ::testing::StartsWith("map-"));
+  EXPECT_THAT(ctl("maps").out, HasSubstr(id + "  office"));
+  EXPECT_THAT(ctl("maps").out, HasSubstr("grid 660 x 460 cells of 0.05 m"));
+  const ProcessResult session = ctl("--json create-session --map " + office + " --nodes 2000");
+  ASSERT_EQ(session.exit_code, 0) << session.err;
+  const json made = json::parse(session.out);
+
+  const std::string bad = temp_path("bad.yaml");
+  {
+    std::ofstream(bad) << "image: " CONAV_SOURCE_DIR "/deploy/maps/office.pgm\n"
+                       << "resolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.7\n";
+  }
+  const ProcessResult refused = ctl("upload-map " + bad);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("free_thresh"));
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+
+  server->signal(SIGTERM);
+  ASSERT_EQ(server->wait(5000), 0);
+  server = std::make_unique<ChildProcess>(std::vector<std::string>{
+      kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", store});
+  address = start_server(*server);
+  const ProcessResult maps = ctl("maps");
+  EXPECT_EQ(std::count(maps.out.begin(), maps.out.end(), '\n'), 4)
+      << "default, trap, and office twice (uploaded, and by create-session): " << maps.out;
+  const std::string pgm = temp_path("back.pgm");
+  const std::string yaml = pgm.substr(0, pgm.size() - 3) + "yaml";
+  const ProcessResult back = ctl("get-map " + id + " --pgm " + pgm);
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  const config::MapDocument original = config::load_map_file(office);
+  const config::MapDocument written = config::load_map_file(yaml);
+  ASSERT_TRUE(written.map.grid);
+  EXPECT_EQ(written.map.grid->grid().cells, original.map.grid->grid().cells);
+  EXPECT_EQ(written.map.grid->grid().origin, original.map.grid->grid().origin);
+  EXPECT_EQ(written.name, "office");
+  EXPECT_THAT(read_text(yaml), HasSubstr("mode: trinary"));
+  const ProcessResult get = ctl("get " + made["session_id"].get<std::string>() + " --token " +
+                                made["token"].get<std::string>());
+  EXPECT_EQ(get.exit_code, 0) << "the session on the grid came back: " << get.err;
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait(5000), 0);
+
   const ProcessResult sim =
       run_process(CONAV_SIM_ROBOT_PATH " --world " + office, std::chrono::seconds(20));
   EXPECT_NE(sim.exit_code, 0);

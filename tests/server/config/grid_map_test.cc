@@ -122,7 +122,12 @@ TEST_F(GridMapTest, AWrittenPairReadsBackAsTheSameGrid) {
   for (const bool scaled : {false, true}) {
     if (scaled) g.cells[1] = 42;  // Not trinary: written raw.
     g.unknown_free = scaled;
-    write_map_server(g, {{{1.0, 2.0}, 0.3}}, "lab", path("out.yaml"), path("out.pgm"));
+    geometry::Map m;
+    m.grid = std::make_shared<geometry::DistanceField>(g);
+    m.bounds = m.grid->grid().extent();
+    m.obstacles = {{{1.0, 2.0}, 0.3}};
+    if (scaled) m.bounds = {-1.0, 3.5, 0.5, 4.0};  // Not the grid's extent: written out.
+    write_map_server(m, "lab", path("out.yaml"), path("out.pgm"));
     const MapDocument d = load_map_file(path("out.yaml"));
     EXPECT_EQ(grid_of(d).cells, g.cells);
     EXPECT_EQ(grid_of(d).width, 4U);
@@ -131,6 +136,8 @@ TEST_F(GridMapTest, AWrittenPairReadsBackAsTheSameGrid) {
     EXPECT_EQ(grid_of(d).unknown_free, scaled);
     ASSERT_EQ(d.map.obstacles.size(), 1U);
     EXPECT_EQ(d.name, "lab");
+    EXPECT_EQ(d.map.bounds.x_min, m.bounds.x_min);
+    EXPECT_EQ(d.map.bounds.y_max, m.bounds.y_max);
     std::ifstream y(path("out.yaml"));
     const std::string yaml((std::istreambuf_iterator<char>(y)), std::istreambuf_iterator<char>());
     EXPECT_THAT(yaml, HasSubstr("image: out.pgm\n"));

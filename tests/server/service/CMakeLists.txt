@@ -1,3 +1,3 @@
 conav_add_test(conav_service_test
-  SOURCES conav_service_test.cc
-  LIBS conav::service conav::server_convert)
+  SOURCES conav_service_test.cc map_parts_test.cc
+  LIBS conav::service conav::server_convert conav::client_common)
