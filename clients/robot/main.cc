@@ -3,7 +3,8 @@
 // fresh command has come within the deadman's timeout or the odometry goes stale; it
 // reconnects with backoff and resumes, and stops on answers retrying cannot change. With a
 // ROS 2 base (--base dds) it also reads the laser (sensor_msgs/LaserScan on /scan) and sends
-// what it sees to the session as sensed obstacles, from a thread of its own (laser_link).
+// what it sees to the session as sensed obstacles, from a thread of its own (laser_link); with
+// --map-topic it uploads the robot's map (map_link).
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "clients/common/session_stream_loop.h"
 #include "clients/robot/base_hold.h"
 #include "clients/robot/laser_link.h"
+#include "clients/robot/map_link.h"
 #include "clients/robot/odometry_stream.h"
 #include "clients/robot/robot_devices.h"
 #include "clients/robot/robot_options.h"
@@ -55,6 +57,22 @@ int main(int argc, char** argv) {
     run_base_loop(
         *d.base, hold, d.period(), [&] { return d.odometry_stamp(); }, [&] { d.tick(); }, g_stop);
   });
+  std::thread map_loop;
+  MapLinkCounts map_counts;
+  std::unique_ptr<conav::devices::dds::DdsMapListener> maps;
+  const auto map_stub = conav::v1::CoNav::NewStub(channel);
+  if (!o.map_topic.empty()) {
+    try {
+      maps = std::make_unique<conav::devices::dds::DdsMapListener>(o.map_topic);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-robot: error: %s\n", e.what());
+      g_stop = true;
+      base_loop.join();
+      return 2;
+    }
+    map_loop = std::thread(
+        [&] { map_counts = relay_maps(*maps, *map_stub, o.connection.api_key, g_stop); });
+  }
   std::thread laser_loop;
   LaserLinkCounts laser_counts;
   if (d.laser)
@@ -70,9 +88,16 @@ int main(int argc, char** argv) {
                                                   "conav-robot", open, std::ref(stream));
   g_stop = true;  // The base's loop stops the base; the laser's loop ends.
   if (laser_loop.joinable()) laser_loop.join();
+  if (map_loop.joinable()) map_loop.join();
   base_loop.join();
   if (d.laser) print_laser_counts(laser_counts, *d.laser);
   d.report_refused();
+  if (maps) {
+    std::printf("conav-robot: %s: %llu maps uploaded, %llu failed, %llu refused\n",
+                o.map_topic.c_str(), static_cast<unsigned long long>(map_counts.uploaded),
+                static_cast<unsigned long long>(map_counts.failed),
+                static_cast<unsigned long long>(maps->rejected()));
+  }
   std::printf("conav-robot: odometry -> drive command %s\n",
               latency_summary(stream.round_trips_us()).c_str());
   return refused.ok() ? 0 : 2;

@@ -55,6 +55,9 @@ void add_robot_flags(CLI::App& app, RobotOptions& o) {
   app.add_option("--laser-pose", o.laser_pose_text,
                  "The laser's mounting pose x,y,theta on the base (m, m, rad)")
       ->capture_default_str();
+  app.add_option("--map-topic", o.map_topic,
+                 "Upload each nav_msgs/OccupancyGrid on this topic (map_server's or SLAM's /map) "
+                 "as a map, with --api-key; empty: none");
   app.add_option("--drive-log", o.drive_log_path,
                  "Write every drive command received here, a JSON object a line (t_s on the "
                  "steady clock, the twist, pilot_stale, and the pilot command's seq and stamp, "

@@ -24,6 +24,7 @@ struct RobotOptions {
   std::string laser_pose_text = "0,0,0";
   int deadman_ms = 200, odom_timeout_ms = 200, rate_hz = 50;
   std::string drive_log_path;
+  std::string map_topic;  ///< nav_msgs/OccupancyGrid to upload ("": none).
 };
 
 /// Adds conav-robot's flags (the connection's included) to `app`, bound to `o`.

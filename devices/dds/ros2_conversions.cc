@@ -2,6 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 namespace conav::devices::dds {
 
@@ -95,6 +99,66 @@ builtin_interfaces_msg_dds__Time_ ros_now() {
   t.sec = static_cast<std::int32_t>(ns / 1'000'000'000);
   t.nanosec = static_cast<std::uint32_t>(ns % 1'000'000'000);
   return t;
+}
+
+geometry::OccupancyGrid grid_of(const nav_msgs_msg_dds__OccupancyGrid_& m) {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("/map: " + what); };
+  geometry::OccupancyGrid g;
+  g.width = m.info.width;
+  g.height = m.info.height;
+  const std::uint64_t n = static_cast<std::uint64_t>(g.width) * g.height;
+  if (n > geometry::kMaxGridCells) {
+    fail(std::to_string(g.width) + " x " + std::to_string(g.height) +
+         " cells is past the limit of " + std::to_string(geometry::kMaxGridCells));
+  }
+  if (m.data._length != n) {
+    fail("data has " + std::to_string(m.data._length) + " cells, but " + std::to_string(g.width) +
+         " x " + std::to_string(g.height) + " needs " + std::to_string(n));
+  }
+  // float32 on the wire: 0.05 arrives as 0.0500000007; the value the map was made with is
+  // the shortest decimal that rounds to it.
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", static_cast<double>(m.info.resolution));
+  g.resolution_m = std::strtod(text, nullptr);
+  const auto& p = m.info.origin.position;
+  const auto& q = m.info.origin.orientation;
+  const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+  if (!(norm2 > 0.25 && norm2 < 2.25)) fail("info.origin.orientation is not a rotation");
+  g.origin = {p.x, p.y, yaw_of(q)};
+  g.cells.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int8_t v = m.data._buffer[i];
+    if (v < -1 || v > 100) {
+      fail("cell (" + std::to_string(i % g.width) + ", " + std::to_string(i / g.width) +
+           ") holds " + std::to_string(v) + "; cells are -1 (unknown) or 0-100");
+    }
+    g.cells[i] = static_cast<std::uint8_t>(v);  // -1 is 255: unknown.
+  }
+  try {
+    geometry::validate_grid(g);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  return g;
+}
+
+nav_msgs_msg_dds__OccupancyGrid_ to_ros(const geometry::OccupancyGrid& g,
+                                        const std::string& frame_id) {
+  nav_msgs_msg_dds__OccupancyGrid_ m{};
+  m.header.stamp = ros_now();
+  m.header.frame_id = const_cast<char*>(frame_id.c_str());  // Cyclone only reads it.
+  m.info.map_load_time = m.header.stamp;
+  m.info.resolution = static_cast<float>(g.resolution_m);
+  m.info.width = g.width;
+  m.info.height = g.height;
+  m.info.origin.position.x = g.origin.x;
+  m.info.origin.position.y = g.origin.y;
+  m.info.origin.orientation = quaternion_of(g.origin.theta);
+  // 255 (unknown) is -1 as int8: the bytes are nav_msgs' as they are.
+  m.data._buffer = const_cast<std::int8_t*>(reinterpret_cast<const std::int8_t*>(g.cells.data()));
+  m.data._length = m.data._maximum = static_cast<std::uint32_t>(g.cells.size());
+  m.data._release = false;  // Borrowed.
+  return m;
 }
 
 }  // namespace conav::devices::dds

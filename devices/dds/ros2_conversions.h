@@ -5,6 +5,7 @@
 
 #include "devices/api/robot_base.h"
 #include "ros2_messages.h"
+#include "server/core/geometry/occupancy_grid.h"
 #include "server/core/sensing/scan_circles.h"
 
 namespace conav::devices::dds {
@@ -43,6 +44,19 @@ geometry_msgs_msg_dds__Twist_ twist_of(double speed_mps, double yaw_rate_radps);
 /// string lives.
 geometry_msgs_msg_dds__TwistStamped_ twist_stamped_of(double speed_mps, double yaw_rate_radps,
                                                       const std::string& frame_id);
+
+/// A nav_msgs/OccupancyGrid (map_server's, slam_toolbox's /map) as a grid: its cells as they
+/// are, -1 as unknown (255: the same byte), the origin's yaw from its quaternion; the
+/// resolution is float32 on the wire and rounded to 6 significant digits (0.05 stays 0.05).
+/// @throws std::invalid_argument "/map: ..." naming the field: data that is not width x
+///   height cells, a cell outside -1..100, a degenerate quaternion, or what validate_grid
+///   refuses (the size limit, a non-finite resolution or origin).
+geometry::OccupancyGrid grid_of(const nav_msgs_msg_dds__OccupancyGrid_& m);
+
+/// The grid as an OccupancyGrid stamped now in `frame_id`. The message borrows the grid's
+/// cells and `frame_id`: write it while both live and are unchanged.
+nav_msgs_msg_dds__OccupancyGrid_ to_ros(const geometry::OccupancyGrid& grid,
+                                        const std::string& frame_id);
 
 /// A header stamp's age against now on the system clock (s; negative for one from the future).
 double stamp_age_s(const builtin_interfaces_msg_dds__Time_& stamp);

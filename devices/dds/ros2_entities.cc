@@ -52,6 +52,16 @@ void write_transform(dds_entity_t writer, const std::string& parent, const std::
   dds_write(writer, &m);
 }
 
+dds_entity_t make_map_writer(dds_entity_t participant, dds_entity_t topic) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
+  dds_delete_qos(q);
+  return checked(w, "writer");
+}
+
 dds_entity_t make_ros_reader(dds_entity_t participant, dds_entity_t topic, bool reliable) {
   dds_qos_t* q = dds_create_qos();
   if (reliable) {

@@ -27,6 +27,10 @@ dds_entity_t make_ros_reader(dds_entity_t participant, dds_entity_t topic, bool 
 void write_transform(dds_entity_t writer, const std::string& parent, const std::string& child,
                      double x_m, double y_m, double yaw_rad);
 
+/// A writer as map_server's for /map: reliable, transient local, KEEP_LAST 1 (a reader that
+/// comes later still gets the map).
+dds_entity_t make_map_writer(dds_entity_t participant, dds_entity_t topic);
+
 /// Takes every sample waiting on `reader` (16 a call, until none is left) and calls
 /// `on_sample(const T&)` for each valid one, T being the reader's message type; returns how
 /// many were taken. The loans go back before it returns, so `on_sample` must not keep a

@@ -11,11 +11,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "devices/dds/ros2_conversions.h"
+#include "devices/dds/ros2_entities.h"
+#include "ros2_messages.h"
+#include "server/config/map_yaml.h"
+#include "server/core/geometry/distance_field.h"
 #include "server/core/geometry/scenario.h"
 #include "tests/integration/process.h"
 #include "tests/integration/whole_system.h"
@@ -199,6 +205,68 @@ TEST(DevicesProcessTest, WithBothDevicesOnDdsStampedTwistsAndThePoseFromTf) {
       << "the odometry alone is far off";
   std::fprintf(stderr, "true end %.3f %.3f; odometry alone %.3f %.3f\n", truth.x, truth.y,
                by_odometry.x, by_odometry.y);
+}
+
+// The robot's map, published by "map_server" before conav-robot starts (transient local),
+// goes up to the server and comes back cell for cell; a malformed one is refused, not sent.
+TEST(DevicesProcessTest, TheRobotsMapFromItsTopicIsUploadedAndComesBackCellForCell) {
+  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  using namespace devices::dds;
+  const dds_entity_t p = checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "p");
+  const dds_entity_t w =
+      make_map_writer(p, make_ros_topic(p, &nav_msgs_msg_dds__OccupancyGrid__desc, "/t_map_proc"));
+  geometry::OccupancyGrid g;
+  g.width = 300;
+  g.height = 200;
+  g.resolution_m = 0.05;
+  g.origin = {-2.0, -1.0, 0.1};
+  g.cells.assign(std::size_t{g.width} * g.height, 0);
+  for (std::size_t i = 0; i < g.cells.size(); i += 7) g.cells[i] = i % 3 == 0 ? 100 : 255;
+  const std::string frame = "map";
+  const nav_msgs_msg_dds__OccupancyGrid_ m = to_ros(g, frame);
+  dds_write(w, &m);
+
+  ChildProcess server(
+      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+  const std::string address = start_server(server);
+  const Session s = create_session(address);
+  ChildProcess robot({kRobot, "--server", address, "--session", s.id, "--token", s.token,
+                      "--map-topic", "/t_map_proc"});
+  std::string id, line;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (id.empty() && std::chrono::steady_clock::now() < deadline) {
+    line = robot.read_line(1000);
+    char got[64] = {0};
+    if (std::sscanf(line.c_str(), "conav-robot: /t_map_proc uploaded as map %63s", got) == 1) {
+      id = got;
+      EXPECT_THAT(line, HasSubstr("(300 x 200 cells, 0.05 m)"));
+    }
+  }
+  ASSERT_FALSE(id.empty()) << "no upload line; last: " << line;
+  const std::string pgm = temp_path("robot_map.pgm");
+  const ProcessResult back =
+      run_process(kCtl + " --server " + address + " get-map " + id + " --pgm " + pgm);
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  const config::MapDocument doc = config::load_map_file(pgm.substr(0, pgm.size() - 3) + "yaml");
+  ASSERT_TRUE(doc.map.grid);
+  EXPECT_EQ(doc.map.grid->grid().cells, g.cells);
+  EXPECT_EQ(doc.map.grid->grid().resolution_m, 0.05);
+  EXPECT_NEAR(doc.map.grid->grid().origin.theta, 0.1, 1e-9);
+
+  nav_msgs_msg_dds__OccupancyGrid_ bad = to_ros(g, frame);
+  bad.data._length = 10;  // Not 300 x 200.
+  dds_write(w, &bad);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // Delivery; then the count.
+  robot.signal(SIGTERM);
+  std::string summary;
+  for (int i = 0; i < 200 && summary.empty(); ++i) {
+    line = robot.read_line(2000);
+    if (line.find("/t_map_proc: ") != std::string::npos) summary = line;
+    if (line.empty()) break;
+  }
+  EXPECT_THAT(summary, HasSubstr("1 maps uploaded, 0 failed, 1 refused"));
+  EXPECT_EQ(robot.wait(5000), 0);
+  dds_delete(p);
 }
 
 TEST(DevicesProcessTest, ARobotCutOffFromALiveServerStopsReconnectsAndResumes) {
