@@ -88,6 +88,7 @@ guidance:
   p: 1.6
   q: 4
   d_safe_m2: 0.5
+  robot_radius_m: 0         # > 0: counted with every obstacle's radius (buildings: docs/maps.md).
   max_speed_mps: 1.0
   speed_polygon_sides: 16
   use_obstacle_velocity: false

@@ -56,6 +56,7 @@ guidance:                   # Algorithm 1 and eq. (5)-(11); the seed leaves thes
   p: 1.6                    # CLF rate: |u_clf| = 0.8 (1/s) x distance to the temp goal.
   q: 4                      # alpha(h) = q h.
   d_safe_m2: 0.5            # Eq. (7): h >= 0 keeps sqrt(r^2 + 0.5) between centres.
+  robot_radius_m: 0         # The seed's point robot; > 0 counts the robot's radius with every obstacle's.
   max_speed_mps: 1.0        # U: the speed limit of the CLF and the CBF-QP.
   speed_polygon_sides: 16
   use_obstacle_velocity: false  # The seed's form; true adds the obstacles' velocities.

@@ -29,8 +29,8 @@ double margin_at(const State& s, double t, std::span<const MovingCircle> obstacl
   for (const MovingCircle& o : obstacles) {
     const double ox = o.center.x() + o.velocity_mps.x() * t;
     const double oy = o.center.y() + o.velocity_mps.y() * t;
-    m = std::min(m,
-                 std::hypot(s.x - ox, s.y - oy) - std::sqrt(o.radius_m * o.radius_m + p.d_safe_m2));
+    const double r = o.radius_m + p.robot_radius_m;
+    m = std::min(m, std::hypot(s.x - ox, s.y - oy) - std::sqrt(r * r + p.d_safe_m2));
   }
   return m;
 }

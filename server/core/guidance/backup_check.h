@@ -17,7 +17,8 @@ struct BackupParams {
   double hold_s = 0.1;     ///< A command is held this long before a backup takes over.
   double horizon_s = 1.5;  ///< How long a backup must keep clear.
   double step_s = 0.05;
-  double d_safe_m2 = 0.5;  ///< Clear: the centre outside sqrt(r^2 + d_safe).
+  double d_safe_m2 = 0.5;       ///< Clear: the centre outside sqrt((r + R)^2 + d_safe).
+  double robot_radius_m = 0.0;  ///< R, as CbfParams::robot_radius_m.
 };
 
 /// How clear the robot stays when it holds `command` for hold_s and then does the best of a

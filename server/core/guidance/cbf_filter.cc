@@ -13,6 +13,9 @@ void validate(const CbfParams& p) {
   CONAV_THROW_UNLESS(std::isfinite(p.q) && p.q > 0.0, "cbf: q must be > 0, got " << p.q);
   CONAV_THROW_UNLESS(std::isfinite(p.d_safe_m2) && p.d_safe_m2 >= 0.0,
                      "cbf: d_safe_m2 must be >= 0, got " << p.d_safe_m2);
+  CONAV_THROW_UNLESS(
+      std::isfinite(p.robot_radius_m) && p.robot_radius_m >= 0.0 && p.robot_radius_m <= 2.0,
+      "cbf: robot_radius_m must be in [0, 2], got " << p.robot_radius_m);
   CONAV_THROW_UNLESS(std::isfinite(p.max_speed_mps) && p.max_speed_mps > 0.0,
                      "cbf: max_speed_mps must be > 0, got " << p.max_speed_mps);
   CONAV_THROW_UNLESS(p.speed_polygon_sides >= 4 && p.speed_polygon_sides <= 64,
@@ -43,7 +46,8 @@ void CbfFilter::reserve(std::size_t obstacles) {
 }
 
 double CbfFilter::barrier(const Eigen::Vector2d& x, const MovingCircle& o) const {
-  return (x - o.center).squaredNorm() - o.radius_m * o.radius_m - params_.d_safe_m2;
+  const double r = barrier_radius_m(o.radius_m, params_);
+  return (x - o.center).squaredNorm() - r * r - params_.d_safe_m2;
 }
 
 CbfResult CbfFilter::filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_nominal,
@@ -67,7 +71,8 @@ CbfResult CbfFilter::filter(const Eigen::Vector2d& x, const Eigen::Vector2d& u_n
 
 double CbfFilter::lookahead_barrier(const Eigen::Vector2d& p, const MovingCircle& o,
                                     const Eigen::Vector2d& p_velocity) const {
-  double rho_l = std::sqrt(o.radius_m * o.radius_m + params_.d_safe_m2) + params_.lookahead_m;
+  const double r = barrier_radius_m(o.radius_m, params_);
+  double rho_l = std::sqrt(r * r + params_.d_safe_m2) + params_.lookahead_m;
   const Eigen::Vector2d d = p - o.center;
   const double distance = d.norm();
   if (params_.braking_decel_mps2 > 0.0 && distance > 0.0) {

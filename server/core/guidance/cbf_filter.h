@@ -18,6 +18,11 @@ struct CbfParams {
   /// The buffer of eq. (7), h = |x - o|^2 - r^2 - d_safe: m^2, as in the seed. The barrier's
   /// zero level is at distance sqrt(r^2 + d_safe) from the centre. >= 0.
   double d_safe_m2 = 0.5;
+  /// The robot's footprint radius R (m): every obstacle's barrier counts its radius plus R,
+  /// h = |x - o|^2 - (r + R)^2 - d_safe, so the margin beyond contact is the same for a wall's
+  /// cells and for a person (README, "Safety on grids"). 0, the seed's: a point robot, whose
+  /// d_safe alone keeps it off the obstacles. [0, 2].
+  double robot_radius_m = 0.0;
   /// The input set U: |u| <= max_speed, as the regular polygon of `speed_polygon_sides`
   /// sides inscribed in that disk (so the QP stays linear; 16 sides reach 98 % of the disk).
   double max_speed_mps = 1.0;
@@ -39,6 +44,11 @@ struct CbfParams {
 
 /// @throws std::invalid_argument when a value is outside its documented range.
 void validate(const CbfParams& params);
+
+/// The radius obstacle `radius_m` counts in every barrier: its own and the robot's.
+inline double barrier_radius_m(double radius_m, const CbfParams& p) {
+  return radius_m + p.robot_radius_m;
+}
 
 /// What the filter did.
 enum class CbfOutcome : std::uint8_t {

@@ -40,6 +40,7 @@ planning::NodeId Guidance::reroute(const geometry::Pose2& pose,
   if (!tracker_ || !pose.is_finite()) return planning::kNoNode;
   RerouteParams r;
   r.d_safe_m2 = params_.cbf.d_safe_m2;
+  r.robot_radius_m = params_.cbf.robot_radius_m;
   r.extra_ring_m = params_.cbf_model == CbfModel::kLookahead ? params_.cbf.lookahead_m : 0.0;
   return tracker_->reroute(control_point(pose.position(), pose.theta), obstacles, r)
              ? tracker_->path().first_node()

@@ -12,6 +12,7 @@ void visit_guidance_params(P& p, F&& f) {
   f("p", p.p);
   f("q", p.cbf.q);
   f("d_safe_m2", p.cbf.d_safe_m2);
+  f("robot_radius_m", p.cbf.robot_radius_m);
   f("max_speed_mps", p.cbf.max_speed_mps);
   f("speed_polygon_sides", p.cbf.speed_polygon_sides);
   f("use_obstacle_velocity", p.cbf.use_obstacle_velocity);

@@ -12,7 +12,8 @@ bool blocking(const MovingCircle& o, const RerouteParams& p) {
 }
 
 double ring_m(const MovingCircle& o, const RerouteParams& p) {
-  return std::sqrt(o.radius_m * o.radius_m + p.d_safe_m2) + p.extra_ring_m;
+  const double r = o.radius_m + p.robot_radius_m;
+  return std::sqrt(r * r + p.d_safe_m2) + p.extra_ring_m;
 }
 
 bool inside_a_ring(const Eigen::Vector2d& q, std::span<const MovingCircle> obstacles,

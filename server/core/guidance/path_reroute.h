@@ -16,6 +16,7 @@ struct RerouteParams {
   /// A path point is blocked when it lies within an obstacle's ring: sqrt(r^2 + d_safe), the
   /// CBF's zero level, plus `extra_ring_m` (the look-ahead model's l).
   double d_safe_m2 = 0.5;
+  double robot_radius_m = 0.0;  ///< Counted with every obstacle's radius, as the CBF's.
   double extra_ring_m = 0.0;
   double horizon_m = 3.0;   ///< How far ahead along a path blocking is looked for.
   double reach_m = 1.5;     ///< A new branch starts at a node at most this far from x.

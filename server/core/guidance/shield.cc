@@ -29,6 +29,7 @@ Shield::Shield(const GuidanceParams& params, std::size_t expected_obstacles)
   backup_.accel_mps2 = params.shield_accel_mps2;
   backup_.yaw_accel_radps2 = params.shield_yaw_accel_radps2;
   backup_.d_safe_m2 = params.cbf.d_safe_m2;
+  backup_.robot_radius_m = params.cbf.robot_radius_m;
   reserve_obstacles(expected_obstacles);
 }
 
@@ -40,7 +41,7 @@ Twist Shield::with_a_way_out(const geometry::Pose2& pose, const Twist& measured,
   for (const MovingCircle& o : obstacles) {
     const double reach =
         (backup_.hold_s + backup_.horizon_s) * (p.max_speed_mps + o.velocity_mps.norm()) +
-        std::sqrt(o.radius_m * o.radius_m + p.d_safe_m2);
+        std::sqrt(barrier_radius_m(o.radius_m, p) * barrier_radius_m(o.radius_m, p) + p.d_safe_m2);
     if ((o.center - pose.position()).norm() < reach) near_.push_back(o);
   }
   const auto margin = [&](const Twist& command) {
