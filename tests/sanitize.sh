@@ -27,10 +27,11 @@ cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 # Third-party libraries (gRPC, Cyclone DDS, OMPL) keep process-lifetime state that LSan
 # would report; leaks in our own code are found by the fuzzers, which check for them. Two at a
 # time: unit tests time nothing, and the sanitized studies alone take a minute serially.
-# The four longest studies (2 minutes of the 4 here) run in the gcc suite only: every part they
+# The five longest studies (2 minutes of the 4 here, and the building's) run in the gcc suite
+# only: every part they
 # drive (planner, guidance, CBF, shield, pilots, trials) has its unit tests here, and the
 # shorter studies (disagreeing pilots, the trap) still run under the sanitizers.
-long_studies='^StudyTest\.(ClfCollidesSometimesClfCbfNever|TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot|TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles|SameSeedSameResultsWhateverTheThreads)$'
+long_studies='^StudyTest\.(ClfCollidesSometimesClfCbfNever|TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot|TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles|SameSeedSameResultsWhateverTheThreads)$|^BuildingTest\.TheCbfKeepsTheRobotOffWallsAndPeopleWhereTheClfAloneHitsThem$'
 # RSS under churn means nothing under ASan (its quarantine keeps freed memory): gcc and TSan run it.
 not_under_asan="$long_studies|^SessionManagerLimitsTest\.ChurnWithADistinctTreePerSessionStaysUnderTheCacheBudget$"
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "server/core/geometry/distance_field.h"
 #include "server/core/guidance/tree_path.h"
+#include "server/report/grid_image.h"
 #include "server/report/svg_canvas.h"
 
 namespace conav::report {
@@ -13,9 +15,16 @@ std::string trial_svg(const sim::TrialEnvironment& env, const sim::TrialResult& 
   const geometry::Map& map = env.scenario.map;
   const double d_safe = params.guidance.cbf.d_safe_m2;
   SvgCanvas svg(map.bounds, 700.0 / std::max(map.bounds.width_m(), map.bounds.height_m()));
+  if (map.grid) {  // The building under everything.
+    const geometry::OccupancyGrid& g = map.grid->grid();
+    svg.image(g.origin.position(), g.width * g.resolution_m, g.height * g.resolution_m,
+              g.origin.theta, grid_png_data_uri(g), "");
+  }
   svg.rect(map.bounds, R"(fill="none" stroke="black" stroke-width="1.5")");
+  const double robot_r = params.guidance.cbf.robot_radius_m;
   const auto safe_ring = [&](const Eigen::Vector2d& c, double r) {
-    svg.circle(c, std::sqrt(r * r + d_safe), R"(fill="none" stroke="#d62728" stroke-width="1")");
+    svg.circle(c, std::sqrt((r + robot_r) * (r + robot_r) + d_safe),
+               R"(fill="none" stroke="#d62728" stroke-width="1")");
   };
   for (const geometry::Circle& c : map.obstacles) {
     svg.circle(c.center, c.radius_m, R"(fill="#9a9a9a" stroke="none")");

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "server/config/map_yaml.h"
 #include "server/config/study_config.h"
 #include "server/core/sim/study.h"
 #include "server/report/study_json.h"
@@ -29,6 +30,10 @@ void add_robot_options(CLI::App* c, RobotOptions& o) {
                 "seed (F_omega of seed §IV-B) or toward-safe-velocity; default: the config's");
   c->add_flag("--shield", o.shield,
               "The safety shield: the CBF filters the pilot's command before it drives");
+  c->add_option("--map", o.map_file,
+                "Run the random trials in this building (a map YAML, e.g. a map_server map): "
+                "starts and goals in its free space at least 5 m apart")
+      ->check(CLI::ExistingFile);
 }
 
 }  // namespace
@@ -94,8 +99,20 @@ sim::StudyParams load_params(const std::string& config, const RobotOptions& r) {
                                 "'; cues are: seed, toward-safe-velocity");
   }
   if (r.shield) p.guidance.shield = true;
+  if (!r.map_file.empty()) {
+    p.building = std::make_shared<const geometry::Map>(config::load_map_file(r.map_file).map);
+  }
   sim::validate(p);
   return p;
+}
+
+/// A building's trials are trips between random places: the trap and the disagreement are
+/// the arena's.
+void refuse_building_scenario(const sim::StudyParams& params, sim::ScenarioKind scenario) {
+  if (params.building && scenario != sim::ScenarioKind::kRandom) {
+    throw std::invalid_argument("--map takes the random scenario only, not '" +
+                                std::string(sim::to_string(scenario)) + "'");
+  }
 }
 
 /// A progress bar on the terminal, for people; nothing when stderr is not a terminal.
@@ -125,6 +142,7 @@ void print_table(const sim::StudyOptions& o, const sim::StudySummary& s,
               std::string(sim::to_string(o.scenario)).c_str(),
               std::string(sim::to_string(o.pilot)).c_str(),
               static_cast<unsigned long long>(o.seed));
+  if (p.building) std::printf("  building: %s\n", o.building_name.c_str());
   std::printf("  robot %s, CBF model %s, turn cue %s, shield %s\n",
               std::string(sim::to_string(p.robot.kind)).c_str(),
               std::string(guidance::to_string(p.guidance.cbf_model)).c_str(),
@@ -160,7 +178,9 @@ int run_study_command(const StudyCommandOptions& c) {
   o.trials = c.trials;
   o.seed = c.seed;
   o.threads = c.threads;
+  o.building_name = c.map_file;
   const sim::StudyParams params = load_params(c.config, c);
+  refuse_building_scenario(params, o.scenario);
   std::ofstream trials_out;
   if (!c.trials_out.empty()) {
     trials_out.open(c.trials_out);
@@ -204,6 +224,7 @@ int run_trial_command(const TrialCommandOptions& c) {
                                          ? sim::ScenarioKind::kDisagreement
                                          : sim::ScenarioKind::kRandom;
   const sim::StudyParams params = load_params(c.config, c);
+  refuse_building_scenario(params, scenario);
   const sim::TrialEnvironment env = sim::make_environment(scenario, c.seed, params);
   const sim::TrialResult trial = sim::run_trial(env, mode, pilot, params, !c.svg.empty());
   if (!c.svg.empty()) report::write_file(c.svg, report::trial_svg(env, trial, params));

@@ -7,8 +7,9 @@
 
 namespace conav::sim_app {
 
-/// The robot and the safety options shared by `study` and `trial`.
+/// The robot, the safety options and the building shared by `study` and `trial`.
 struct RobotOptions {
+  std::string map_file;  ///< --map: a building (map YAML) instead of the random arena.
   std::string robot = "point";
   std::string cbf_model;  ///< Empty: "lookahead" for the unicycle, "point" for the point robot.
   std::string turn_cue;   ///< Empty: the config's; "seed" or "toward-safe-velocity".

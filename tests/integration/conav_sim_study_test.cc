@@ -71,6 +71,29 @@ TEST(ConavSimStudyTest, ThreadsDoNotChangeResults) {
   std::remove(two.c_str());
 }
 
+// The study in a building (--map): the same trials whatever the threads, the building named
+// in the summary, its walls under the figures.
+TEST(ConavSimStudyTest, InABuildingThreadsDoNotChangeResultsAndTheFiguresShowTheWalls) {
+  const std::string flags =
+      " study --map " CONAV_SOURCE_DIR "/deploy/maps/office.yaml --config " CONAV_SOURCE_DIR
+      "/deploy/study-office.yaml --trials 4 --seed 5 --json";
+  const std::string one = temp_path("office1.jsonl"), two = temp_path("office2.jsonl");
+  const std::string figures = temp_path("office-figures");
+  const ProcessResult a =
+      run_process(kSim + flags + " --threads 1 --trials-out " + one + " --svg-dir " + figures);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(run_process(kSim + flags + " --threads 2 --trials-out " + two).exit_code, 0);
+  EXPECT_EQ(read_text(one), read_text(two)) << "byte for byte";
+  EXPECT_EQ(read_lines(one).size(), 4u);
+  const json s = json::parse(a.out);
+  EXPECT_THAT(s["building"].get<std::string>(), HasSubstr("office.yaml"));
+  EXPECT_EQ(s["params"]["guidance"]["robot_radius_m"], 0.2);
+  EXPECT_THAT(read_text(figures + "/trial-0.svg"), HasSubstr("data:image/png;base64,"));
+  const ProcessResult trap = run_process(kSim + flags + " --scenario trap");
+  EXPECT_EQ(trap.exit_code, 2);
+  EXPECT_THAT(trap.err, HasSubstr("random scenario only"));
+}
+
 TEST(ConavSimStudyTest, ATrialReproducesItsStudyLineAndDrawsIt) {
   const std::string lines = temp_path("trials.jsonl");
   ASSERT_EQ(

@@ -1,10 +1,12 @@
 #include "server/core/sim/environment.h"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
 
+#include "server/core/geometry/distance_field.h"
 #include "server/core/planning/plan_tree.h"
 #include "server/core/sim/seeds.h"
 
@@ -58,6 +60,40 @@ std::optional<geometry::Scenario> random_scenario(Rng& rng, const StudyParams& p
   return s;
 }
 
+/// A pose in the building's free space: clear of its walls and circles by `keep`, facing
+/// anywhere.
+std::optional<geometry::Pose2> free_pose(Rng& rng, const geometry::Map& m, double keep) {
+  const geometry::Bounds& b = m.bounds;
+  for (int tries = 0; tries < 1000; ++tries) {
+    const Eigen::Vector2d q(uniform(rng, b.x_min, b.x_max), uniform(rng, b.y_min, b.y_max));
+    if (geometry::bounds_clearance_m(b, q) >= keep &&
+        geometry::obstacle_clearance_m(m, q) >= keep) {
+      return geometry::Pose2{q.x(), q.y(), uniform(rng, -std::numbers::pi, std::numbers::pi)};
+    }
+  }
+  return std::nullopt;
+}
+
+/// A trip through the building: start and goal in its free space, kMinBuildingTripM apart.
+std::optional<geometry::Scenario> building_scenario(Rng& rng, const StudyParams& p) {
+  const double keep = p.planner.clearance_m + 0.1;
+  geometry::Scenario s;
+  s.name = "building";
+  s.map = *p.building;
+  const std::optional<geometry::Pose2> start = free_pose(rng, s.map, keep);
+  if (!start) return std::nullopt;
+  for (int tries = 0; tries < 100; ++tries) {
+    const std::optional<geometry::Pose2> goal = free_pose(rng, s.map, keep);
+    if (!goal) return std::nullopt;
+    if ((goal->position() - start->position()).norm() >= kMinBuildingTripM) {
+      s.start = *start;
+      s.goal = *goal;
+      return s;
+    }
+  }
+  return std::nullopt;
+}
+
 /// A swing across the path at a random fraction of it, clear of statics, start and goal.
 std::optional<DynamicObstacle> place_dynamic(Rng& rng, const geometry::Scenario& s,
                                              const std::vector<geometry::Pose2>& path,
@@ -75,6 +111,12 @@ std::optional<DynamicObstacle> place_dynamic(Rng& rng, const geometry::Scenario&
         s.map.bounds.contains(o.start_m, d.radius_m) && s.map.bounds.contains(end, d.radius_m);
     for (const Circle& c : s.map.obstacles) {
       ok = ok && segment_distance(c.center, o.start_m, end) >= c.radius_m + d.radius_m + 0.05;
+    }
+    if (s.map.grid) {  // And clear of the walls all along its swing.
+      for (int i = 0; ok && i <= 40; ++i) {
+        const Eigen::Vector2d q = o.start_m + (i / 40.0) * (end - o.start_m);
+        ok = s.map.grid->clearance_m(q) >= d.radius_m + 0.05;
+      }
     }
     // Keep it off the start and the goal, where no one could avoid it.
     const double away = d.radius_m + p.sim.robot_radius_m + 1.0;
@@ -158,6 +200,10 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> point_along(const std::vector<geomet
 }
 
 TrialEnvironment make_environment(ScenarioKind kind, std::uint64_t seed, const StudyParams& p) {
+  if (p.building && kind != ScenarioKind::kRandom) {
+    throw std::invalid_argument("a building (--map) takes the random scenario only, not '" +
+                                std::string(to_string(kind)) + "'");
+  }
   Rng rng(seed);
   TrialEnvironment env;
   env.seed = seed;
@@ -165,6 +211,8 @@ TrialEnvironment make_environment(ScenarioKind kind, std::uint64_t seed, const S
     std::optional<geometry::Scenario> s;
     if (kind == ScenarioKind::kTrap) {
       s = geometry::builtin_scenario("trap");
+    } else if (p.building) {
+      s = building_scenario(rng, p);
     } else {
       s = random_scenario(rng, p);
     }

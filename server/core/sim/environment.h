@@ -40,7 +40,9 @@ struct TrialEnvironment {
 /// Draws the environment of trial `seed`: the same seed always gives the same environment.
 /// Environments where the planner cannot connect the start, or the dynamic obstacle finds no
 /// clear swing across the path, are drawn again (counted in `attempts`).
-/// @throws std::runtime_error when 100 draws in a row fail (the arena is too crowded).
+/// With params.building, the random scenario's start and goal are drawn in the building.
+/// @throws std::runtime_error when 100 draws in a row fail (the arena is too crowded);
+///   std::invalid_argument for a building with another scenario than the random one.
 TrialEnvironment make_environment(ScenarioKind kind, std::uint64_t seed, const StudyParams& params);
 
 /// The point at `fraction` (0..1) of a polyline's length, and the unit tangent there.

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "server/core/sim/trial.h"
@@ -16,6 +17,7 @@ struct StudyOptions {
   std::size_t trials = 50;
   std::uint64_t seed = 1;
   unsigned threads = 1;
+  std::string building_name;  ///< For reports: the building's file (params.building), if any.
 };
 
 /// The study's totals over its trials.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 
 #include "server/core/geometry/map.h"
 #include "server/core/guidance/guidance_params.h"
@@ -44,6 +45,9 @@ struct SimParams {
   double unknown_radius_m = 0.5;
 };
 
+/// How far apart a building trial's start and goal are at least (m).
+inline constexpr double kMinBuildingTripM = 5.0;
+
 /// Every constant of a study: one documented set (deploy/study.yaml is the same).
 struct StudyParams {
   ArenaParams arena;
@@ -52,6 +56,10 @@ struct StudyParams {
   planning::PlannerParams planner;
   guidance::GuidanceParams guidance;
   UnicycleParams robot;  ///< Its kind (point, the default, or unicycle) and the unicycle's limits.
+  /// A building to run the random trials in (`conav-sim study --map`) instead of the arena:
+  /// its walls and circles are the statics; starts and goals are drawn in its free space at
+  /// least kMinBuildingTripM apart. Null: the arena (the seed's study).
+  std::shared_ptr<const geometry::Map> building;
 
   /// The defaults used for the seed's reproduction: planner clearance covering the CBF's safe
   /// ring, 2,000-node trees, and the guidance constants the seed leaves unstated.

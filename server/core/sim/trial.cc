@@ -18,18 +18,19 @@ TrialResult run_trial(const TrialEnvironment& env, guidance::GuidanceMode mode,
   guidance::GuidanceParams gp = params.guidance;
   gp.mode = mode;
   const SimParams& sim = params.sim;
-  TrialRecorder rec(env, sim, record_trace, gp.shield);
-  guidance::Guidance guide(gp, env.tree, env.scenario.goal, rec.known.size());
+  TrialRecorder rec(env, sim, gp, record_trace, gp.shield);
+  guidance::Guidance guide(gp, env.tree, env.scenario.goal, rec.capacity());
   VirtualPilot pilot(pilot_kind, gp.k_f, gp.cbf, sim.pilot_d_safe_m2);
   // The shield of a fully actuated robot: the CBF-QP of eq. (8) on the pilot's own u_ref.
   std::optional<guidance::CbfFilter> shield;
-  if (gp.shield) shield.emplace(gp.cbf, rec.known.size());
+  if (gp.shield) shield.emplace(gp.cbf, rec.capacity());
 
   Eigen::Vector2d x = env.scenario.start.position();
   double heading = env.scenario.start.theta;
   for (std::size_t k = 0; k < rec.max_steps(); ++k) {
     const double t = static_cast<double>(k) * sim.dt_s;
     rec.move_obstacles(t);
+    rec.see_grid(x);
     const guidance::GuidanceOutput out = guide.step({x, heading, pilot.command()}, rec.known);
     if (rec.on_step(k, t, out, x, heading)) break;
 

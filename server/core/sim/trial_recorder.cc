@@ -9,16 +9,21 @@ namespace {
 
 using guidance::MovingCircle;
 
-/// min over every physical obstacle of |x - c| - r - robot radius at time `t` (the dynamic
-/// obstacle, if any, is the last of `known`, placed by `env` at t).
+/// min over every physical obstacle of |x - c| - r - robot radius at time `t`: the circles
+/// (`circles`: the map's, then the dynamic one at `dynamic`, placed by `env` at t), the grid's
+/// blocking cells (the distance field's lower bound: a graze within a cell's diagonal of a
+/// wall counts as a collision), and what only the pilot sees.
 double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
-                          std::span<const MovingCircle> known,
+                          std::span<const MovingCircle> circles, std::size_t dynamic,
                           std::span<const MovingCircle> unknown, double robot_radius_m, double t) {
   double clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < known.size(); ++i) {
+  for (std::size_t i = 0; i < circles.size(); ++i) {
     const Eigen::Vector2d c =
-        env.dynamic && i + 1 == known.size() ? env.dynamic->position(t) : known[i].center;
-    clearance = std::min(clearance, (x - c).norm() - known[i].radius_m - robot_radius_m);
+        env.dynamic && i == dynamic ? env.dynamic->position(t) : circles[i].center;
+    clearance = std::min(clearance, (x - c).norm() - circles[i].radius_m - robot_radius_m);
+  }
+  if (env.scenario.map.grid) {
+    clearance = std::min(clearance, env.scenario.map.grid->clearance_m(x) - robot_radius_m);
   }
   for (const MovingCircle& u : unknown) {
     clearance = std::min(clearance, (x - u.center).norm() - u.radius_m - robot_radius_m);
@@ -28,7 +33,8 @@ double physical_clearance(const Eigen::Vector2d& x, const TrialEnvironment& env,
 
 }  // namespace
 
-TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim, bool record_trace,
+TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim,
+                             const guidance::GuidanceParams& guidance, bool record_trace,
                              bool shield)
     : env_(env),
       sim_(sim),
@@ -38,7 +44,13 @@ TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim, 
   for (const geometry::Circle& c : env.scenario.map.obstacles) {
     known.push_back({c.center, c.radius_m, Eigen::Vector2d::Zero()});
   }
+  dynamic_ = known.size();
   if (env.dynamic) known.push_back({env.dynamic->start_m, env.dynamic->radius_m, {0, 0}});
+  grid_first_ = known.size();
+  if (env.scenario.map.grid) {
+    grid_.emplace(env.scenario.map.grid, guidance.grid_range_m, guidance.grid_max_constraints);
+    known.reserve(grid_first_ + grid_->max_cells());
+  }
   for (const geometry::Circle& c : env.unknown) unknown.push_back({c.center, c.radius_m, {0, 0}});
   result_.seed = env.seed;
   TrialMetrics& m = result_.metrics;
@@ -49,8 +61,12 @@ TrialRecorder::TrialRecorder(const TrialEnvironment& env, const SimParams& sim, 
 
 void TrialRecorder::move_obstacles(double t) {
   if (!env_.dynamic) return;
-  known.back().center = env_.dynamic->position(t);
-  known.back().velocity_mps = env_.dynamic->velocity(t);
+  known[dynamic_].center = env_.dynamic->position(t);
+  known[dynamic_].velocity_mps = env_.dynamic->velocity(t);
+}
+
+void TrialRecorder::see_grid(const Eigen::Vector2d& x) {
+  if (grid_) grid_->update(x, known, grid_first_);
 }
 
 bool TrialRecorder::on_step(std::size_t k, double t, const guidance::GuidanceOutput& out,
@@ -73,7 +89,7 @@ bool TrialRecorder::on_step(std::size_t k, double t, const guidance::GuidanceOut
     if (k % kTraceEvery == 0) {
       trace.robot.push_back(x);
       trace.headings.push_back(heading);
-      if (env_.dynamic) trace.dynamic.push_back(known.back().center);
+      if (env_.dynamic) trace.dynamic.push_back(known[dynamic_].center);
     }
     if (k % force_every_ == 0) trace.forces.push_back({x, out.force_n});
     if (trace.paths.empty() || trace.paths.back() != out.path_id) {
@@ -90,7 +106,8 @@ void TrialRecorder::on_shielded(std::size_t k, const Eigen::Vector2d& x) {
 
 bool TrialRecorder::on_moved(const Eigen::Vector2d& x, double t_next) {
   TrialMetrics& m = result_.metrics;
-  const double clearance = physical_clearance(x, env_, known, unknown, sim_.robot_radius_m, t_next);
+  const double clearance = physical_clearance(x, env_, std::span(known).first(grid_first_),
+                                              dynamic_, unknown, sim_.robot_radius_m, t_next);
   m.min_clearance_m = std::min(m.min_clearance_m, clearance);
   if (clearance < 0.0) {
     m.collided = true;

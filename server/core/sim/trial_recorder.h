@@ -1,10 +1,12 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "server/core/guidance/grid_obstacles.h"
 #include "server/core/guidance/guidance.h"
 #include "server/core/sim/trial.h"
 
@@ -16,16 +18,24 @@ namespace conav::sim {
 /// at the goal, then after moving the robot on_moved(), which says whether it collided.
 class TrialRecorder {
  public:
-  TrialRecorder(const TrialEnvironment& env, const SimParams& sim, bool record_trace, bool shield);
+  /// `guidance` says how far and how many of a grid map's cells the CBF sees.
+  TrialRecorder(const TrialEnvironment& env, const SimParams& sim,
+                const guidance::GuidanceParams& guidance, bool record_trace, bool shield);
 
-  /// What the CBF sees: the map's obstacles, then the dynamic one (moved every step).
+  /// What the CBF sees: the map's obstacles, then the dynamic one (moved every step), then on
+  /// a grid map the blocking cells near the robot (see_grid).
   std::vector<guidance::MovingCircle> known;
+  /// The most obstacles `known` holds: what the guidance and the shield reserve for.
+  std::size_t capacity() const { return known.capacity(); }
   /// What only the pilot sees (the disagreement scenario's obstacle).
   std::vector<guidance::MovingCircle> unknown;
 
   std::size_t max_steps() const { return max_steps_; }
   /// Places the dynamic obstacle at time t.
   void move_obstacles(double t);
+  /// On a grid map, makes the cells near `x` the last of `known` (as a session does before
+  /// each guidance step); nothing otherwise.
+  void see_grid(const Eigen::Vector2d& x);
   /// Records the guidance step k at time t with the robot at (x, heading). Returns true when
   /// the robot is at the goal: the trial is over.
   bool on_step(std::size_t k, double t, const guidance::GuidanceOutput& out,
@@ -40,6 +50,9 @@ class TrialRecorder {
  private:
   const TrialEnvironment& env_;
   const SimParams& sim_;
+  std::size_t dynamic_ = 0;     ///< The dynamic obstacle's index in `known` (when there is one).
+  std::size_t grid_first_ = 0;  ///< Where the grid's cells start in `known`.
+  std::optional<guidance::GridObstacles> grid_;
   bool record_trace_;
   TrialResult result_;
   double force_sum_ = 0.0;

@@ -18,10 +18,10 @@ TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMo
   const SimParams& sim = params.sim;
   const UnicycleParams& robot = params.robot;
 
-  TrialRecorder rec(env, sim, record_trace, gp.shield);
-  guidance::Guidance guide(gp, env.tree, env.scenario.goal, rec.known.size());
+  TrialRecorder rec(env, sim, gp, record_trace, gp.shield);
+  guidance::Guidance guide(gp, env.tree, env.scenario.goal, rec.capacity());
   std::optional<guidance::Shield> shield;
-  if (gp.shield) shield.emplace(gp, rec.known.size());
+  if (gp.shield) shield.emplace(gp, rec.capacity());
   // The station's mapping, with the robot's limits as its command limits.
   stylus::StylusMapping mapping;
   mapping.max_speed_mps = robot.max_speed_mps;
@@ -37,6 +37,7 @@ TrialResult run_unicycle_trial(const TrialEnvironment& env, guidance::GuidanceMo
   for (std::size_t k = 0; k < rec.max_steps(); ++k) {
     const double t = static_cast<double>(k) * sim.dt_s;
     rec.move_obstacles(t);
+    rec.see_grid(state.pose.position());
     const stylus::StylusMapping::Command cmd = pilot.command();
     model.heading_rad = state.pose.theta;
     const Eigen::Vector2d u_ref =
