@@ -11,7 +11,7 @@ namespace conav::ctl {
 namespace {
 
 struct Options {
-  std::string scenario = "default", map_file, start, goal;
+  std::string scenario = "default", map_file, map_id, start, goal;
   std::uint32_t seed = 0, nodes = 0;
   bool forward_turn = false;
   std::string cbf_model;  ///< Empty: the server's.
@@ -36,6 +36,9 @@ int run(Ctl& ctl, const Options& o) {
   geometry::Pose2 start, goal;
   if (!o.map_file.empty()) {
     req.set_map_id(upload(ctl, o, start, goal));
+  } else if (!o.map_id.empty()) {
+    if (o.start.empty() || o.goal.empty()) throw Failure("--map-id needs --start and --goal");
+    req.set_map_id(o.map_id);
   } else {
     const geometry::Scenario sc = geometry::builtin_scenario(o.scenario);
     req.set_map_id(o.scenario);
@@ -75,6 +78,8 @@ Command add_create_session(CLI::App& app) {
   c->add_option("--scenario", o->scenario, "Built-in map: default, trap")->capture_default_str();
   c->add_option("--map", o->map_file, "Upload this map file (YAML) and use it")
       ->check(CLI::ExistingFile);
+  c->add_option("--map-id", o->map_id,
+                "Use this map on the server (an id `maps` lists; with --start and --goal)");
   c->add_option("--start", o->start, "Start pose x,y,theta; default: the scenario's");
   c->add_option("--goal", o->goal, "Goal pose x,y,theta; default: the scenario's");
   c->add_option("--seed", o->seed, "Planner seed");
