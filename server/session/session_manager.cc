@@ -180,6 +180,10 @@ SessionManager::Created SessionManager::create(const SessionRequest& r, const Ca
     sessions_.erase(created.id);
     throw;
   }
+  // A server of its own store writes the new session now too, not at the writer's next
+  // period: a crash right after the client heard of it must not lose it. Best effort: a store
+  // that refuses keeps the writer's retries.
+  if (writer_ && !(store_ && store_->shared())) writer_->flush();
   return created;
 }
 
