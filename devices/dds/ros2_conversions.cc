@@ -106,10 +106,11 @@ geometry::OccupancyGrid grid_of(const nav_msgs_msg_dds__OccupancyGrid_& m) {
   geometry::OccupancyGrid g;
   g.width = m.info.width;
   g.height = m.info.height;
-  const std::uint64_t n = static_cast<std::uint64_t>(g.width) * g.height;
-  if (n > geometry::kMaxGridCells) {
-    fail(std::to_string(g.width) + " x " + std::to_string(g.height) +
-         " cells is past the limit of " + std::to_string(geometry::kMaxGridCells));
+  std::uint64_t n = 0;
+  try {
+    n = geometry::checked_grid_cells(g.width, g.height);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
   }
   if (m.data._length != n) {
     fail("data has " + std::to_string(m.data._length) + " cells, but " + std::to_string(g.width) +

@@ -52,10 +52,11 @@ void fill_grid_header(const geometry::OccupancyGrid& g, v1::OccupancyGrid* out) 
 std::shared_ptr<const geometry::DistanceField> grid_from_proto(const v1::OccupancyGrid& g,
                                                                std::string_view parts) {
   const std::string_view cells = g.cells().empty() ? parts : std::string_view(g.cells());
-  const std::uint64_t n = static_cast<std::uint64_t>(g.width()) * g.height();
-  if (n > geometry::kMaxGridCells) {
-    throw WireError("map.grid: " + std::to_string(g.width()) + " x " + std::to_string(g.height()) +
-                    " cells is past the limit of " + std::to_string(geometry::kMaxGridCells));
+  std::uint64_t n = 0;
+  try {
+    n = geometry::checked_grid_cells(g.width(), g.height());
+  } catch (const std::invalid_argument& e) {
+    throw WireError(e.what());
   }
   if (cells.size() != n) {
     throw WireError("map.grid: " + std::to_string(cells.size()) + " cells sent, but " +

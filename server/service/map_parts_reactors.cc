@@ -56,12 +56,11 @@ class UploadMapPartsReactor final : public grpc::ServerReadReactor<v1::MapPart> 
       if (!part.has_map()) return invalid("the first MapPart must hold the map");
       header_ = std::move(*part.mutable_map());
       if (header_.has_grid()) {
-        const std::uint64_t n =
-            static_cast<std::uint64_t>(header_.grid().width()) * header_.grid().height();
-        if (n > geometry::kMaxGridCells) {
-          return invalid("map.grid: " + std::to_string(header_.grid().width()) + " x " +
-                         std::to_string(header_.grid().height()) + " cells is past the limit of " +
-                         std::to_string(geometry::kMaxGridCells));
+        std::uint64_t n = 0;
+        try {  // Before reserving room for the cells.
+          n = geometry::checked_grid_cells(header_.grid().width(), header_.grid().height());
+        } catch (const std::invalid_argument& e) {
+          return invalid(e.what());
         }
         expected_ = n;
         cells_ = std::move(*header_.mutable_grid()->mutable_cells());

@@ -64,9 +64,7 @@ std::shared_ptr<const geometry::DistanceField> GridShelf::get(
   grid.resolution_m = ref.resolution_m;
   grid.origin = ref.origin;
   grid.unknown_free = ref.unknown_free;
-  const std::uint64_t n = static_cast<std::uint64_t>(ref.width) * ref.height;
-  if (n > geometry::kMaxGridCells) throw std::invalid_argument("grid past the size limit");
-  grid.cells = decode_cells(text, n);
+  grid.cells = decode_cells(text, geometry::checked_grid_cells(ref.width, ref.height));
   auto field = std::make_shared<const geometry::DistanceField>(std::move(grid));
   if (session::grid_id(field) != ref.id) {
     throw std::invalid_argument("grid " + ref.id + "'s cells do not hash to its id");

@@ -32,14 +32,19 @@ Bounds OccupancyGrid::extent() const {
   return b;
 }
 
+std::uint64_t checked_grid_cells(std::uint32_t width, std::uint32_t height) {
+  const std::uint64_t n = static_cast<std::uint64_t>(width) * height;
+  CONAV_THROW_UNLESS(n <= kMaxGridCells, "map: grid of " << width << " x " << height << " = " << n
+                                                         << " cells is past the limit of "
+                                                         << kMaxGridCells << " cells");
+  return n;
+}
+
 void validate_grid(const OccupancyGrid& g) {
   CONAV_THROW_UNLESS(
       g.width > 0 && g.height > 0,
       "map: grid width and height must be positive, got " << g.width << " x " << g.height);
-  const std::uint64_t n = static_cast<std::uint64_t>(g.width) * g.height;
-  CONAV_THROW_UNLESS(n <= kMaxGridCells, "map: grid of " << g.width << " x " << g.height << " = "
-                                                         << n << " cells is past the limit of "
-                                                         << kMaxGridCells << " cells");
+  const std::uint64_t n = checked_grid_cells(g.width, g.height);
   CONAV_THROW_UNLESS(g.cells.size() == n, "map: grid has " << g.cells.size() << " cells, but "
                                                            << g.width << " x " << g.height
                                                            << " needs " << n);

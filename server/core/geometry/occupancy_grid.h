@@ -51,6 +51,10 @@ struct OccupancyGrid {
 /// field takes 4 bytes a cell.
 inline constexpr std::uint64_t kMaxGridCells = 4096ULL * 4096ULL;
 
+/// width * height, checked against kMaxGridCells before anything of that size is allocated.
+/// @throws std::invalid_argument "map: grid of W x H = N cells is past the limit ...".
+std::uint64_t checked_grid_cells(std::uint32_t width, std::uint32_t height);
+
 /// Checks that a grid can be used: a size within kMaxGridCells, width * height cells, each
 /// 0-100 or kUnknown, a finite resolution in [0.001, 10] m and a finite origin.
 /// @throws std::invalid_argument "map: grid ..." naming the field and its value.
