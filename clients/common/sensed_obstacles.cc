@@ -4,6 +4,7 @@
 
 #include "proto/convert/obstacles_wire.h"
 #include "proto/convert/wire_limits.h"
+#include "server/core/sensing/map_returns.h"
 
 namespace conav::clients {
 
@@ -17,7 +18,14 @@ v1::UpdateObstaclesRequest SensedObstacles::update(const sensing::LaserScan& sca
                                                    const geometry::Pose2& robot_in_map,
                                                    double stamp_s) {
   const geometry::Pose2 laser = geometry::compose(robot_in_map, laser_on_base_);
-  std::vector<geometry::Circle> circles = sensing::scan_circles(scan, laser, params_);
+  std::vector<geometry::Circle> circles;
+  if (field_) {
+    sensing::LaserScan masked = scan;
+    masked_ += sensing::mask_map_returns(masked, laser, *field_);
+    circles = sensing::scan_circles(masked, laser, params_);
+  } else {
+    circles = sensing::scan_circles(scan, laser, params_);
+  }
   if (circles.size() > convert::kMaxDynamicObstacles) {
     // Near ones matter first; the server would refuse the whole update otherwise.
     const Eigen::Vector2d at = robot_in_map.position();

@@ -1,6 +1,10 @@
 #pragma once
 
+#include <cstdint>
+#include <memory>
+
 #include "conav/v1/conav.pb.h"
+#include "server/core/geometry/distance_field.h"
 #include "server/core/geometry/pose2.h"
 #include "server/core/sensing/obstacle_tracker.h"
 #include "server/core/sensing/scan_circles.h"
@@ -21,11 +25,21 @@ class SensedObstacles {
   /// server takes in one update), with `sensed` set.
   v1::UpdateObstaclesRequest update(const sensing::LaserScan& scan,
                                     const geometry::Pose2& robot_in_map, double stamp_s);
+  /// The map the robot drives in: with a grid, the returns on its walls are masked
+  /// (sensing::mask_map_returns) before the scan becomes circles.
+  void set_map(std::shared_ptr<const geometry::DistanceField> field) { field_ = std::move(field); }
+  /// Returns masked as the map's walls so far.
+  std::uint64_t masked() const { return masked_; }
+  /// The robot's pose jumped (a relocalization): the obstacles seen since are followed afresh,
+  /// so the jump does not read as their motion.
+  void relocalized() { tracker_ = sensing::ObstacleTracker(); }
 
  private:
   geometry::Pose2 laser_on_base_;
   sensing::ScanCircleParams params_;
   sensing::ObstacleTracker tracker_;
+  std::shared_ptr<const geometry::DistanceField> field_;
+  std::uint64_t masked_ = 0;
 };
 
 }  // namespace conav::clients

@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
 #include "clients/common/connection.h"
+#include "clients/common/map_transfer.h"
 
 namespace conav::clients {
 
@@ -35,6 +37,8 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
     const grpc::Status s = stub.UpdateObstacles(&ctx, req, &resp);
     if (s.ok()) {
       ++counts.sent;
+      counts.circles += static_cast<std::uint64_t>(req.obstacles_size());
+      counts.as_map += resp.dropped_as_map();
       if (failing) std::printf("conav-robot: laser: sensed obstacles reach the server again\n");
       failing = false;
     } else {
@@ -47,7 +51,40 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
     }
     std::fflush(stdout);
   }
+  counts.masked = sensed.masked();
   return counts;
+}
+
+std::shared_ptr<const geometry::DistanceField> session_grid(v1::CoNav::Stub& stub,
+                                                            const std::string& session,
+                                                            const std::string& token) {
+  try {
+    grpc::ClientContext info_ctx;
+    authorize(info_ctx, session, token);
+    v1::GetSessionRequest req;
+    req.set_session_id(session);
+    v1::SessionInfo info;
+    const grpc::Status s = stub.GetSession(&info_ctx, req, &info);
+    if (!s.ok()) throw std::runtime_error(describe(s));
+    grpc::ClientContext map_ctx;
+    authorize(map_ctx, session, token);
+    const geometry::Map map = download_map(stub, map_ctx, info.map_id());
+    if (!map.grid) return nullptr;
+    const geometry::OccupancyGrid& g = map.grid->grid();
+    std::printf(
+        "conav-robot: laser: the returns on map %s's walls (%u x %u cells) are the map's own\n",
+        info.map_id().c_str(), g.width, g.height);
+    std::fflush(stdout);
+    return map.grid;
+  } catch (const std::exception& e) {
+    // The server still drops circles centred on the map's walls; only the mask is missing.
+    std::printf(
+        "conav-robot: laser: the session's map could not be had (%s): its walls may "
+        "come back as sensed obstacles\n",
+        e.what());
+    std::fflush(stdout);
+    return nullptr;
+  }
 }
 
 LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry::Pose2& laser_pose,
@@ -58,11 +95,18 @@ LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry
                             const std::atomic<bool>& stop) {
   SensedObstacles sensed(laser_pose);
   auto stub = v1::CoNav::NewStub(channel);
+  sensed.set_map(session_grid(*stub, session, token));
+  std::uint64_t relocalizations = 0;
   return relay_scans(
       laser, sensed,
       [&]() -> std::optional<geometry::Pose2> {
         const auto odom = base.latest_odometry();
         if (!odom || !hold.fresh(Clock::now(), odom->stamp)) return std::nullopt;
+        if (odom->relocalizations != relocalizations) {
+          // Every obstacle jumps with the pose: not a motion to give them velocities for.
+          relocalizations = odom->relocalizations;
+          sensed.relocalized();
+        }
         return odom_to_map(origin, odom->pose);
       },
       *stub, session, token, stop);
@@ -71,10 +115,12 @@ LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry
 void print_laser_counts(const LaserLinkCounts& c, devices::dds::DdsLaserScanner& laser) {
   std::printf(
       "conav-robot: laser: %llu scans sent as sensed obstacles (%llu accepted, %llu "
-      "failed), %llu skipped for stale odometry, %llu refused as malformed\n",
+      "failed), %llu skipped for stale odometry, %llu refused as malformed; %llu circles, "
+      "%llu of them the map's own; %llu returns on the map's walls\n",
       static_cast<unsigned long long>(c.scans), static_cast<unsigned long long>(c.sent),
       static_cast<unsigned long long>(c.failed), static_cast<unsigned long long>(c.skipped),
-      static_cast<unsigned long long>(laser.rejected()));
+      static_cast<unsigned long long>(laser.rejected()), static_cast<unsigned long long>(c.circles),
+      static_cast<unsigned long long>(c.as_map), static_cast<unsigned long long>(c.masked));
 }
 
 }  // namespace conav::clients

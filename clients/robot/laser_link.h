@@ -21,6 +21,9 @@ struct LaserLinkCounts {
   std::uint64_t skipped = 0;  ///< Scans dropped for want of fresh odometry to place them.
   std::uint64_t sent = 0;     ///< Updates the server accepted.
   std::uint64_t failed = 0;   ///< Updates that failed (server gone, deadline).
+  std::uint64_t circles = 0;  ///< Circles sent in accepted updates.
+  std::uint64_t as_map = 0;   ///< Of those, how many the server dropped as the map's own.
+  std::uint64_t masked = 0;   ///< Returns masked as the map's walls (SensedObstacles::set_map).
 };
 
 /// Sends each new scan to the session as its sensed obstacles, at the laser's rate, until
@@ -33,8 +36,15 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
                             v1::CoNav::Stub& stub, const std::string& session,
                             const std::string& token, const std::atomic<bool>& stop);
 
-/// relay_scans() as conav-robot runs it: the laser mounted at `laser_pose` on the base, the
-/// robot placed by the base's odometry from `origin` while `hold` finds it fresh.
+/// The grid of the session's map (GetSession, then GetMapParts with the session's token), or
+/// null when the map has none or cannot be had (said in one line).
+std::shared_ptr<const geometry::DistanceField> session_grid(v1::CoNav::Stub& stub,
+                                                            const std::string& session,
+                                                            const std::string& token);
+
+/// relay_scans() as conav-robot runs it: the returns on the session's map's walls masked, the
+/// laser mounted at `laser_pose` on the base, the robot placed by the base's odometry from `origin`
+/// while `hold` finds it fresh.
 LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry::Pose2& laser_pose,
                             devices::RobotBase& base, const BaseHold& hold,
                             const geometry::Pose2& origin,

@@ -39,6 +39,7 @@ bool OdometryStream::operator()(Stream& stream, grpc::ClientContext& ctx) {
     *state.mutable_pose() = convert::to_proto(odom_to_map(origin_, odom->pose));
     state.set_speed_mps(odom->speed_mps);
     state.set_yaw_rate_radps(odom->yaw_rate_radps);
+    state.set_relocalizations(odom->relocalizations);
     v1::DriveCommand cmd;
     const auto sent = Clock::now();
     if (!stream.Write(state) || !stream.Read(&cmd)) break;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 
 #include "server/core/geometry/pose2.h"
@@ -16,6 +17,9 @@ struct Odometry {
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
   DeviceTime stamp;
+  /// How many times the pose jumped on purpose (a localizer's relocalization); 0 for a base's
+  /// own odometry, which never does.
+  std::uint64_t relocalizations = 0;
 };
 
 /// A mobile base (an AgileX LIMO, a wheelchair, a simulator). Implementations are

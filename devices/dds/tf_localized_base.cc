@@ -25,8 +25,10 @@ std::optional<Odometry> TfLocalizedBase::latest_odometry() {
     }
     if (map_odom) last_map_odom_ = map_odom;
   }
-  return localized(map_odom, tf_->odom_base(), base_->latest_odometry(),
-                   std::chrono::steady_clock::now(), map_timeout_);
+  std::optional<Odometry> odom = localized(map_odom, tf_->odom_base(), base_->latest_odometry(),
+                                           std::chrono::steady_clock::now(), map_timeout_);
+  if (odom) odom->relocalizations = relocalizations_;
+  return odom;
 }
 
 }  // namespace conav::devices::dds

@@ -108,7 +108,7 @@ WireProblem robot_state_problem(const v1::RobotState& r) {
 }
 
 session::RobotInput from_proto(const v1::RobotState& r) {
-  return {from_proto(r.pose()), r.speed_mps(), r.yaw_rate_radps()};
+  return {from_proto(r.pose()), r.speed_mps(), r.yaw_rate_radps(), r.relocalizations()};
 }
 
 void fill(const session::DriveResult& d, v1::DriveCommand* out) {

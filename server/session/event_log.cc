@@ -20,6 +20,8 @@ const char* kind_name(SessionEvent::Kind kind) {
       return "qp-infeasible";
     case SessionEvent::Kind::kPilotStale:
       return "pilot-stale";
+    case SessionEvent::Kind::kRelocalized:
+      return "relocalized";
   }
   return "?";
 }

@@ -21,6 +21,7 @@ struct SessionEvent {
     kRejected,      ///< A pilot command was not usable (the first of a run of them).
     kQpInfeasible,  ///< The CBF QP had no solution (the first step of a run of them).
     kPilotStale,    ///< The pilot went silent past the timeout: the robot gets zero twist.
+    kRelocalized,   ///< The robot's localization jumped; the guidance took up the new pose.
   };
   Kind kind = Kind::kReady;
   planning::NodeId path_id = planning::kNoNode;  ///< With kNewPath: the new path's first node.
@@ -28,7 +29,7 @@ struct SessionEvent {
 };
 
 /// A stable name for the kind ("ready", "failed", "new-path", "at-goal", "planning",
-/// "rejected", "qp-infeasible", "pilot-stale"): the operator page's classes, JSON's "kind".
+/// "rejected", "qp-infeasible", "pilot-stale", "relocalized"): the operator page's classes, JSON's "kind".
 const char* kind_name(SessionEvent::Kind kind);
 /// What Watch says about it: "ready", "new path 17", "failed: WHY", "pilot stale", ...
 std::string describe(const SessionEvent& e, const std::string& failure);

@@ -275,6 +275,13 @@ DriveResult Session::drive(const RobotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
   expire_sensed(now);
+  if (relocalizations_ && *relocalizations_ != in.relocalizations) {
+    // The localizer moved the robot on purpose: take the path up from where it is now, not
+    // from the progress made at the old pose.
+    if (guidance_) guidance_->relocalized();
+    event(SessionEvent::Kind::kRelocalized);
+  }
+  relocalizations_ = in.relocalizations;
   robot_pose_ = in.pose;
   robot_speed_mps_ = in.speed_mps;
   robot_yaw_rate_radps_ = in.yaw_rate_radps;
@@ -353,11 +360,13 @@ void Session::expire_sensed(TimePoint now) {
 std::size_t Session::set_sensed_obstacles(
     std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> obs) {
   // The map's own obstacles, seen by the laser, are already known: keep only the others.
+  // On a grid map the laser also sees the walls; those scan_circles does not drop as straight
+  // (a door jamb's corner, a desk's) fit circles centred in or at the wall.
   const auto is_map = [&](const guidance::MovingCircle& o) {
     for (const geometry::Circle& m : scenario_.map.obstacles) {
       if ((o.center - m.center).norm() <= m.radius_m + kMapMatchM) return true;
     }
-    return false;
+    return scenario_.map.grid && scenario_.map.grid->clearance_m(o.center) <= kMapMatchM;
   };
   const std::size_t before = obs.size();
   std::erase_if(obs, [&](const auto& entry) { return is_map(entry.second); });
@@ -469,6 +478,7 @@ bool Session::attach_robot() {
 void Session::detach_robot() {
   const std::lock_guard lock(mutex_);
   robot_attached_ = false;
+  relocalizations_.reset();  // A new robot stream counts its own.
   note_detached();
 }
 bool Session::add_watcher(std::size_t limit) {

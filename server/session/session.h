@@ -85,6 +85,7 @@ struct RobotInput {
   geometry::Pose2 pose;
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
+  std::uint64_t relocalizations = 0;  ///< The robot's count of localization jumps.
 };
 
 /// What the robot is told to do: the pilot's latest command, or nothing once the pilot has
@@ -284,6 +285,8 @@ class Session {
   std::optional<TimePoint> last_pilot_;    ///< The last driven command's arrival.
   WindowedMin<double> pilot_delay_{10.0};  ///< arrival - stamp, this pilot stream's.
   std::optional<TimePoint> last_robot_;
+  /// The robot stream's count of localization jumps (unset until its first state).
+  std::optional<std::uint64_t> relocalizations_;
   PilotInput last_command_;
   Eigen::Vector2d last_u_ref_ = Eigen::Vector2d::Zero();
   guidance::GuidanceOutput last_output_;

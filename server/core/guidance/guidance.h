@@ -95,6 +95,12 @@ class Guidance {
   /// paths already keep clear of. Returns the new path's id, or kNoNode when the path stays.
   planning::NodeId reroute(const geometry::Pose2& pose, std::span<const MovingCircle> obstacles);
 
+  /// The robot's pose jumped on purpose (a relocalization): the path tracker finds the robot
+  /// on the suggested path again from scratch (PathTracker::relocalized).
+  void relocalized() {
+    if (tracker_) tracker_->relocalized();
+  }
+
   const GuidanceParams& params() const { return params_; }
   /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.
   void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }

@@ -63,6 +63,12 @@ class PathTracker {
   /// Back to the path it started on.
   void reset();
 
+  /// The robot's pose jumped (a relocalization): keeps P, but forgets how far along it the
+  /// robot had come, so the next update() finds i_near over all of P again (and Algorithm 3
+  /// may offer a closer branch). The progress made at the old pose would otherwise hold the
+  /// temporary goal ahead of a robot now set back, or behind one set forward.
+  void relocalized() { progress_ = 0; }
+
   /// When P ahead of x is blocked by an obstacle the planner did not know (path_ahead_blocked),
   /// takes the best branch around it (branch_around) as P. Returns true when P changed (the
   /// pilot gets a new path, as after Algorithm 3). Linear in the tree and allocation-free:

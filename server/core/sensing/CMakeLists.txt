@@ -1,6 +1,6 @@
 # Obstacles from the robot's own laser: a scan turned into circles in the map frame, and the
 # circles tracked over scans for their velocity. Eigen and geometry only.
-add_library(conav_sensing obstacle_tracker.cc scan_circles.cc scan_simulator.cc)
+add_library(conav_sensing map_returns.cc obstacle_tracker.cc scan_circles.cc scan_simulator.cc)
 add_library(conav::sensing ALIAS conav_sensing)
 target_include_directories(conav_sensing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_sensing PUBLIC conav::geometry conav::guidance PRIVATE conav::warnings)

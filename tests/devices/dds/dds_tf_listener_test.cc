@@ -107,6 +107,7 @@ TEST(DdsTfTest, AJumpOfMapToOdomIsOneRelocalization) {
     return std::abs(base.tf().map_odom()->pose.x - 0.05) < 1e-9;
   }));
   EXPECT_EQ(base.relocalizations(), 0U);
+  EXPECT_EQ(base.latest_odometry()->relocalizations, 0U);
   tf2.send(false, "j_map", "j_odom", 1.05, 0.0, 0.0);  // Relocalized a metre away.
   ASSERT_TRUE(eventually([&] {
     base.latest_odometry();
@@ -114,6 +115,7 @@ TEST(DdsTfTest, AJumpOfMapToOdomIsOneRelocalization) {
   }));
   EXPECT_EQ(told, 1);
   EXPECT_NEAR(base.latest_odometry()->pose.x, 2.05, 1e-9) << "the new pose is taken";
+  EXPECT_EQ(base.latest_odometry()->relocalizations, 1U) << "what the session is told";
 }
 
 }  // namespace

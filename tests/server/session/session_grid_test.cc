@@ -102,6 +102,20 @@ TEST(SessionGridTest, TheShieldKeepsARobotPushedAtAGridWallOffIt) {
   EXPECT_GT(c, 0.0);
 }
 
+// Breaking it looks like: the laser's view of a door jamb kept as a sensed obstacle, which the
+// CBF then counts twice and the reroute takes for something new in the doorway.
+TEST(SessionGridTest, WhatTheLaserSeesOfTheGridsWallsIsTheMapsOwn) {
+  GridSession s(true);
+  const std::size_t dropped = s.session->set_sensed_obstacles(
+      {{1, {{5.0, 5.9}, 0.15, Eigen::Vector2d::Zero()}},    // In the wall, by the door.
+       {2, {{5.2, 7.0}, 0.10, Eigen::Vector2d::Zero()}},    // Just past the jamb's corner.
+       {3, {{3.0, 3.0}, 0.30, Eigen::Vector2d::Zero()}}});  // On the open floor.
+  EXPECT_EQ(dropped, 2u);
+  const Snapshot snap = s.session->snapshot();
+  ASSERT_EQ(snap.sensed.size(), 1u);
+  EXPECT_EQ(snap.sensed[0].first, 3u);
+}
+
 TEST(SessionGridTest, GuidanceOnAGridAllocatesNothing) {
   GridSession s(true);
   PilotInput in;

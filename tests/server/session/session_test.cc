@@ -257,6 +257,54 @@ TEST(SessionTest, SensedObstaclesAreASetOfTheirOwnThatTheCbfRespectsUntilTheyExp
   EXPECT_EQ(session.snapshot().obstacles.size(), 1u);
 }
 
+/// A robot that follows the temporary goal at 0.5 m/s for 3 s, then is set back 0.7 m along
+/// its own track (0.55 m), told (`relocalizations` 1) or not (0, the control): how far the
+/// temporary goal of the step after the jump is from it, and whether a kRelocalized event came.
+std::pair<double, bool> set_back(bool told) {
+  Ready r;
+  std::vector<geometry::Pose2> track;
+  geometry::Pose2 pose = r.scenario.start;
+  PilotInput in;
+  in.planar = true;
+  for (int k = 0; k < 150; ++k) {
+    r.session->drive({pose, 0.5, 0.0, 0});
+    in.seq = static_cast<std::uint64_t>(k) + 1;
+    const PilotResult res = r.session->guide(in);
+    const Eigen::Vector2d to = res.out.temp_goal_m - pose.position();
+    pose.theta = std::atan2(to.y(), to.x());
+    pose.x += 0.5 * 0.02 * std::cos(pose.theta);
+    pose.y += 0.5 * 0.02 * std::sin(pose.theta);
+    track.push_back(pose);
+    r.clock.advance(std::chrono::milliseconds(20));
+  }
+  // 0.55 m: past the 0.5 m of a relocalization, within d_max (0.6 m), where Algorithm 3 would
+  // offer a new path anyway.
+  const geometry::Pose2 back = track[track.size() - 1 - 55];  // Steps of 0.01 m.
+  std::uint64_t cursor = 0;
+  r.session->snapshot(&cursor);  // Past the events so far.
+  r.session->drive({back, 0.5, 0.0, told ? 1U : 0U});
+  in.seq = 1000;
+  const PilotResult after = r.session->guide(in);
+  bool event = false;
+  for (const SessionEvent& e : r.session->snapshot(&cursor).events) {
+    event = event || e.kind == SessionEvent::Kind::kRelocalized;
+  }
+  return {(after.out.temp_goal_m - back.position()).norm(), event};
+}
+
+// Breaking it looks like: the guidance keeps the progress made at the old pose, so the
+// temporary goal of a robot set back stays where it was, 0.7 m further ahead than the
+// look-ahead puts it (the control).
+TEST(SessionRobotTest, ARelocalizedRobotTakesThePathUpFromItsNewPose) {
+  const auto [control_m, control_event] = set_back(false);
+  const auto [told_m, told_event] = set_back(true);
+  EXPECT_FALSE(control_event);
+  EXPECT_TRUE(told_event) << "watchers are told";
+  EXPECT_LT(told_m, control_m - 0.3) << "the temporary goal comes back with the robot";
+  std::fprintf(stderr, "temporary goal after the jump: %.3f m told, %.3f m not\n", told_m,
+               control_m);
+}
+
 TEST(SessionRobotTest, ARobotThatFallsSilentIsLostAndTheForceGoesToZero) {
   Ready r;
   PilotInput in;
