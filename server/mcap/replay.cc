@@ -160,10 +160,9 @@ Replay replay(const McapFile& f) {
       const Eigen::Vector2d p(st.pose().x_m(), st.pose().y_m());
       r.scene.track.push_back({p.x(), p.y(), st.pose().theta_rad()});
       speed.samples.emplace_back(t, std::abs(st.speed_mps()));
-      double c = std::numeric_limits<double>::infinity();
-      for (const geometry::Circle& o : r.scene.map.obstacles) {
-        c = std::min(c, (p - o.center).norm() - o.radius_m);
-      }
+      // The map's circles and its grid's blocking cells (a lower bound within a cell's
+      // diagonal: DistanceField::clearance_m), then what was given and sensed.
+      double c = geometry::obstacle_clearance_m(r.scene.map, p);
       for (const auto* set : {&given, &sensed}) {
         for (const guidance::MovingCircle& o : *set) {
           c = std::min(c, (p - o.center).norm() - o.radius_m);

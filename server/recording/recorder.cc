@@ -217,7 +217,9 @@ Recorder::File* Recorder::file_for(const std::shared_ptr<session::Session>& s) {
                                        " " + std::to_string(sc.goal.theta)},
                           {"d_safe_m2", std::to_string(s->settings().guidance.cbf.d_safe_m2)},
                           {"replica", manager_.replica_name()}});
-    write(*f, kMap, log_ns(), convert::to_proto(sc.map, s->map_id()).SerializeAsString());
+    // With a grid, its cells: a recording holds all it takes to replay the session.
+    write(*f, kMap, log_ns(),
+          convert::to_proto_with_cells(sc.map, s->map_id()).SerializeAsString());
   } catch (const std::exception& e) {
     log_("recording of session " + s->id() + " stopped: " + e.what(), true);
     const std::lock_guard lock(stats_mutex_);
