@@ -3,9 +3,12 @@
 // stamp as Jazzy's diff_drive_controller does) on /cmd_vel, publishes nav_msgs/Odometry on /odom
 // (its odom frame starts at 0, 0, 0). Twists with non-finite values are refused and counted. With
 // --world FILE it also publishes sensor_msgs/LaserScan on /scan (best effort, as lidar drivers
-// do) of that world: its static obstacles, its moving ones and its walls, as a LIMO's 2-D
-// lidar sees them (server/core/sensing/scan_simulator.h). The base does not collide: the
-// tests judge clearance from the session's snapshots.
+// do) of that world: its static obstacles, its moving ones and its walls, and for a map_server
+// (grid) world its occupied cells, as a LIMO's 2-D lidar sees them
+// (server/core/sensing/scan_simulator.h); a grid world's grid also goes out on /map. With
+// --publish-tf it publishes /tf as odometry and a localizer would, and --kidnap-after-m makes
+// that localizer relocalize once. The base does not collide: the tests judge clearance from the
+// session's snapshots.
 #include <csignal>
 #include <cstdio>
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "ros2_messages.h"
 #include "server/config/map_yaml.h"
 #include "server/config/pose_text.h"
+#include "server/core/geometry/distance_field.h"
 #include "server/core/sensing/scan_simulator.h"
 
 namespace conav::clients {
@@ -55,6 +57,15 @@ void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
   app.add_option("--odom-drift-rad", o.odom_drift_rad_per_m,
                  "The odometry's heading drifts this much (rad) for every metre driven")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--map-topic", o.map_topic,
+                 "With a grid (map_server) world: nav_msgs/OccupancyGrid topic it is published "
+                 "on, reliable and transient local as map_server does")
+      ->capture_default_str();
+  app.add_option("--kidnap-after-m", o.kidnap_after_m,
+                 "After so many metres driven, carry the robot back 0.7 m along its track "
+                 "without its wheels turning (a kidnapped robot): the odometry does not see it, "
+                 "map -> odom on /tf jumps to put it right (a relocalization); 0: never")
+      ->check(CLI::Range(0.0, 1e6));
 }
 
 int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
@@ -63,18 +74,14 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   laser_pose = conav::config::parse_pose_text(o.laser_pose_text);
   if (!o.world_file.empty()) {
     world = conav::config::load_world_file(o.world_file);
-    if (world->map.grid) {
-      // Its laser would see the circles and not the walls.
-      throw std::runtime_error(o.world_file +
-                               ": a grid (map_server) world; the simulated laser sees circle "
-                               "worlds only so far");
-    }
     if (world->start) origin = *world->start;
   }
   if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);
   namespace dds = conav::devices::dds;
   const bool stamped = o.cmd_vel_type == "twist-stamped";
-  dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0, tf_writer = 0;
+  const conav::geometry::OccupancyGrid* grid =
+      world && world->map.grid ? &world->map.grid->grid() : nullptr;
+  dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0, tf_writer = 0, map_writer = 0;
   try {
     p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
     // As a ROS 2 driver: reliable both ways.
@@ -103,6 +110,13 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
           "writer");
       dds_delete_qos(q);
     }
+    if (grid != nullptr) {
+      map_writer = dds::make_map_writer(
+          p, dds::make_ros_topic(p, &nav_msgs_msg_dds__OccupancyGrid__desc, o.map_topic));
+      // Once: transient local keeps it for readers that come later, as map_server's.
+      const nav_msgs_msg_dds__OccupancyGrid_ m = dds::to_ros(*grid, "map");
+      dds::checked(dds_write(map_writer, &m), "write /map");
+    }
   } catch (...) {
     if (p != 0) dds_delete(p);
     throw;
@@ -114,6 +128,10 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
     std::printf("conav-sim-robot: world %s: %zu obstacles, %zu moving; laser on %s at %d Hz\n",
                 o.world_file.c_str(), world->map.obstacles.size(), world->moving_obstacles.size(),
                 dds_topic_name(o.scan_topic).c_str(), o.scan_hz);
+  }
+  if (grid != nullptr) {
+    std::printf("conav-sim-robot: grid %u x %u cells at %g m on %s\n", grid->width, grid->height,
+                grid->resolution_m, dds_topic_name(o.map_topic).c_str());
   }
   std::fflush(stdout);
 
@@ -133,6 +151,12 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   conav::clients::DriftingOdometry drifting(origin, o.odom_drift_m_per_m, o.odom_drift_rad_per_m);
   const int ticks_per_tf = std::max(1, o.rate_hz / 10);
   conav::geometry::Pose2 reported;
+  // The true poses in the map every kTrackStepM driven, newest last: where a kidnapping
+  // carries the robot back to.
+  constexpr double kTrackStepM = 0.05;
+  std::deque<conav::geometry::Pose2> track;
+  double travelled_m = 0.0, tracked_at_m = 0.0;
+  bool kidnapped = false;
   nav_msgs_msg_dds__Odometry_ out{};
   out.header.frame_id = const_cast<char*>("odom");
   out.child_frame_id = const_cast<char*>("base_link");
@@ -173,7 +197,24 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
     }
     base.step(std::chrono::duration<double>(period).count(), std::chrono::steady_clock::now());
     const auto odom = base.latest_odometry();  // The truth, in the true odom frame.
-    drifting.travelled(std::abs(odom->speed_mps) * std::chrono::duration<double>(period).count());
+    const double moved_m =
+        std::abs(odom->speed_mps) * std::chrono::duration<double>(period).count();
+    drifting.travelled(moved_m);
+    travelled_m += moved_m;
+    if (travelled_m - tracked_at_m >= kTrackStepM || track.empty()) {
+      tracked_at_m = travelled_m;
+      track.push_back(drifting.in_map(odom->pose));
+      if (track.size() > 64) track.pop_front();
+    }
+    if (o.kidnap_after_m > 0.0 && !kidnapped && travelled_m >= o.kidnap_after_m) {
+      kidnapped = true;
+      const std::size_t back = static_cast<std::size_t>(std::lround(kKidnapBackM / kTrackStepM));
+      const conav::geometry::Pose2 to = track[track.size() > back ? track.size() - 1 - back : 0];
+      drifting.kidnap(odom->pose, to);
+      std::printf("conav-sim-robot: kidnapped after %.2f m: carried back to %.3f %.3f %.3f\n",
+                  travelled_m, to.x, to.y, to.theta);
+      std::fflush(stdout);
+    }
     reported = drifting.reported(odom->pose);
     out.pose.pose.position.x = reported.x;
     out.pose.pose.position.y = reported.y;
@@ -198,10 +239,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
               : 0.0;
       seen = world->map.obstacles;
       for (const auto& m : world->moving_obstacles) seen.push_back(m.at(t_s));
-      const auto laser =
-          conav::geometry::compose(conav::geometry::compose(origin, odom->pose), laser_pose);
+      const auto laser = conav::geometry::compose(drifting.in_map(odom->pose), laser_pose);
       const conav::sensing::LaserScan scan =
-          conav::sensing::simulate_scan(seen, world->map.bounds, laser, {}, rng);
+          conav::sensing::simulate_scan(seen, world->map.bounds, laser, {}, rng, grid);
       const sensor_msgs_msg_dds__LaserScan_ msg =
           conav::devices::dds::to_ros(scan, 1.0 / o.scan_hz);
       dds_write(scan_writer, &msg);

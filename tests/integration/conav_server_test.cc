@@ -128,7 +128,7 @@ TEST_F(ServerProcessTest, LoadAlternatesServerAndEchoRoundsAndReportsTheirMedian
 
 // A SLAM map through conav-ctl: up in parts, listed, back as a map_server pair map_server
 // loads as the same grid, a session on it, all kept across a restart; a bad file stores
-// nothing. The simulated laser does not cast on grids yet: a grid world is refused there.
+// nothing.
 TEST(GridMapProcessTest, AGridMapGoesUpComesBackAsAMapServerPairAndOutlivesARestart) {
   const std::string office = CONAV_SOURCE_DIR "/deploy/maps/office.yaml";
   const std::string store = test_store();
@@ -182,11 +182,6 @@ TEST(GridMapProcessTest, AGridMapGoesUpComesBackAsAMapServerPairAndOutlivesARest
   EXPECT_EQ(get.exit_code, 0) << "the session on the grid came back: " << get.err;
   server->signal(SIGTERM);
   EXPECT_EQ(server->wait(5000), 0);
-
-  const ProcessResult sim =
-      run_process(CONAV_SIM_ROBOT_PATH " --world " + office, std::chrono::seconds(20));
-  EXPECT_NE(sim.exit_code, 0);
-  EXPECT_THAT(sim.err, HasSubstr("a grid (map_server) world"));
 }
 
 TEST(ServerProcessErrorsTest, ClientsExplainAMissingServer) {
