@@ -11,12 +11,16 @@
 #     same session and drive on. The server serves its operator page on a free loopback port
 #     (printed) and records that session (out/recordings/*.mcap); conav-ctl replay summarises
 #     and draws each recording;
-#  2. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
+#  2. the whole system in a building (deploy/office-drive.sh): from room to room of
+#     deploy/maps/office.yaml through its doors on the pose TF gives, with TwistStamped, the
+#     laser casting on the grid and a relocalization on the way (figure: out/office.svg);
+#  3. the seed's simulation study both ways: RRT* + CLF only (eq. 11) and RRT* + CLF + CBF
 #     (eq. 9), and one trial drawn like the seed's Fig. 5.
 # --station-delay-ms D runs the station's link to the server through conav-relay with D ms
 # one-way delay each way (and D/5 ms jitter): a station far from the server.
 # Figures and per-trial results go to ./out. Exits non-zero when a mock session missed the
-# goal or collided, or when the seed's method (clf-cbf) had a collision in the study.
+# goal or collided, when a whole-system drive missed its goal (or, in the office, touched a
+# wall), or when the seed's method (clf-cbf) had a collision in the study.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/bin
@@ -150,6 +154,13 @@ for f in out/recordings/"$session_id"*.mcap; do
 done
 
 echo
+echo "== The whole system in a building: deploy/maps/office.yaml from room to room through its"
+echo "   doors; the pose from TF (drifting odometry, a localizer, one relocalization), TwistStamped"
+echo "   to the base, the laser casting on the grid (deploy/office-drive.sh) =="
+office_status=0
+bash deploy/office-drive.sh || office_status=$?
+
+echo
 echo "== The seed's study, RRT* + CLF only (eq. 11): the baseline =="
 "$bin/conav-sim" study --mode clf --trials "$trials" --seed 1 --trials-out out/study-clf.jsonl
 
@@ -164,7 +175,7 @@ echo "== One trial, drawn like the seed's Fig. 5 =="
 "$bin/conav-sim" trial --seed 1 --mode clf-cbf --svg out/trial.svg || true
 
 echo
-echo "Figures: out/mock.svg, out/system.svg, out/trial.svg, out/recordings/*.svg; per-trial"
+echo "Figures: out/mock.svg, out/system.svg, out/office.svg, out/trial.svg, out/recordings/*.svg; per-trial"
 echo "results: out/study-*.jsonl; recordings: out/recordings/*.mcap"
 if [ "$mock_status" != "0" ]; then
   echo "FAILED: a mock session missed the goal or collided" >&2
@@ -172,6 +183,10 @@ if [ "$mock_status" != "0" ]; then
 fi
 if [ "$system_status" != "0" ]; then
   echo "FAILED: the whole system (DDS robot, UDP station) did not reach the goal" >&2
+  exit 1
+fi
+if [ "$office_status" != "0" ]; then
+  echo "FAILED: the whole system in the office did not reach its goal clear of the walls" >&2
   exit 1
 fi
 if [ "$collisions" != "0" ]; then

@@ -6,6 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -82,6 +83,19 @@ std::optional<double> wait_stopped(ChildProcess& robot) {
     if (t->v == 0.0 && t->w == 0.0) return t->t;
   }
   return std::nullopt;
+}
+
+/// Where conav-sim-robot said at its exit the robot really is, and where its odometry alone
+/// would put it.
+bool sim_robot_end(const WholeSystemRun& run, geometry::Pose2* truth, geometry::Pose2* odometry) {
+  bool found = false;
+  for (const std::string& line : run.sim_robot_lines) {
+    found |= std::sscanf(line.c_str(),
+                         "conav-sim-robot: true pose %lf %lf %lf; by odometry alone %lf %lf %lf",
+                         &truth->x, &truth->y, &truth->theta, &odometry->x, &odometry->y,
+                         &odometry->theta) == 6;
+  }
+  return found;
 }
 
 struct Session {
@@ -191,20 +205,73 @@ TEST(DevicesProcessTest, WithBothDevicesOnDdsStampedTwistsAndThePoseFromTf) {
   const WholeSystemRun run = run_whole_system(w);
   ASSERT_TRUE(run.at_goal);
   geometry::Pose2 truth, by_odometry;
-  bool found = false;
-  for (const std::string& line : run.sim_robot_lines) {
-    found |= std::sscanf(line.c_str(),
-                         "conav-sim-robot: true pose %lf %lf %lf; by odometry alone %lf %lf %lf",
-                         &truth.x, &truth.y, &truth.theta, &by_odometry.x, &by_odometry.y,
-                         &by_odometry.theta) == 6;
-  }
-  ASSERT_TRUE(found) << ::testing::PrintToString(run.sim_robot_lines);
+  ASSERT_TRUE(sim_robot_end(run, &truth, &by_odometry))
+      << ::testing::PrintToString(run.sim_robot_lines);
   const geometry::Pose2 goal = geometry::builtin_scenario("default").goal;
   EXPECT_LT(std::hypot(truth.x - goal.x, truth.y - goal.y), 0.3) << "really at the goal";
   EXPECT_GT(std::hypot(by_odometry.x - truth.x, by_odometry.y - truth.y), 0.5)
       << "the odometry alone is far off";
   std::fprintf(stderr, "true end %.3f %.3f; odometry alone %.3f %.3f\n", truth.x, truth.y,
                by_odometry.x, by_odometry.y);
+}
+
+// The whole system in a building (the README's office drive): from the lower first room of
+// deploy/maps/office.yaml out through its door, along the corridor past the column and in
+// through the next room's door on the other side, on the pose TF gives (drifting odometry, a
+// localizer correcting it) and TwistStamped, the laser seeing the walls (which stay the map's)
+// and, 5 m in, the robot kidnapped 0.7 m back: the localizer relocalizes it, the session is
+// told, and the drive goes on to the goal. Breaking it looks like: a wall grazed (the
+// recording's clearance against the grid), the goal never reached, or no relocalization told.
+TEST(DevicesProcessTest, InAnOfficeFromRoomToRoomThroughDoorsOnTheTfPoseThroughAKidnapping) {
+  ::setenv("CYCLONEDDS_URI", "file://" CONAV_SOURCE_DIR "/deploy/cyclonedds.xml", 1);
+  Wiring w;
+  w.dds_robot = true;
+  w.twist_stamped = true;
+  w.drift_and_tf = true;
+  w.world = CONAV_SOURCE_DIR "/deploy/maps/office.yaml";
+  w.start = "4,2,1.5708";
+  w.goal = "12,16,1.5708";
+  w.session_flags = "--cbf-model lookahead";  // deploy/office-drive.sh's: a unicycle's CBF.
+  w.server_config = CONAV_SOURCE_DIR "/deploy/server-building.yaml";
+  w.kidnap_after_m = 5.0;
+  w.timeout_s = 150;
+  const WholeSystemRun run = run_whole_system(w);
+  ASSERT_TRUE(run.at_goal);
+  const auto said = [](const std::vector<std::string>& lines, const std::string& what) {
+    return std::count_if(lines.begin(), lines.end(),
+                         [&](const std::string& l) { return l.find(what) != std::string::npos; });
+  };
+  EXPECT_EQ(said(run.sim_robot_lines, "conav-sim-robot: kidnapped after"), 1)
+      << ::testing::PrintToString(run.sim_robot_lines);
+  EXPECT_EQ(said(run.robot_lines, "conav-robot: relocalized"), 1)
+      << ::testing::PrintToString(run.robot_lines);
+  EXPECT_EQ(said(run.events, "relocalized"), 1) << ::testing::PrintToString(run.events);
+  EXPECT_EQ(said(run.robot_lines, "conav-robot: /map uploaded as map map-"), 1)
+      << "the simulated robot's /map: " << ::testing::PrintToString(run.robot_lines);
+  EXPECT_EQ(said(run.robot_lines, "(660 x 460 cells, 0.05 m)"), 1);
+  unsigned long long circles = 0, as_map = 0, on_walls = 0;
+  for (const std::string& line : run.robot_lines) {
+    const auto at = line.find("refused as malformed; ");
+    if (at != std::string::npos) {
+      std::sscanf(line.c_str() + at,
+                  "refused as malformed; %llu circles, %llu of them the map's own; %llu", &circles,
+                  &as_map, &on_walls);
+    }
+  }
+  std::fprintf(stderr,
+               "office: the laser's circles %llu (the map's own %llu), %llu returns on walls\n",
+               circles, as_map, on_walls);
+  EXPECT_GT(on_walls, 10000U) << "the laser saw the walls: "
+                              << ::testing::PrintToString(run.robot_lines);
+  // Unmasked, 169 of 935 circles in one run were the walls' and not dropped as the map's. A
+  // few can stay: scans placed on the old pose between the kidnapping and the localizer's
+  // correction see the walls where the map has none.
+  EXPECT_LE(circles - as_map, 5U) << "the walls' returns are masked";
+  geometry::Pose2 truth, by_odometry;
+  ASSERT_TRUE(sim_robot_end(run, &truth, &by_odometry));
+  EXPECT_LT(std::hypot(truth.x - 12.0, truth.y - 16.0), 0.3) << "really at the goal";
+  std::fprintf(stderr, "office: %.1f s to the goal, min clearance %.3f m to the grid\n",
+               run.seconds_to_goal, run.min_clearance_m);
 }
 
 // The robot's map, published by "map_server" before conav-robot starts (transient local),

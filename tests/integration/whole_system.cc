@@ -42,13 +42,20 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   const std::string recordings = temp_path("recordings");
   std::filesystem::create_directories(recordings);
   const std::string config = temp_path("server.yaml");
-  std::ofstream(config) << "recording:\n  dir: " << recordings << "\n";
+  {
+    std::ofstream out(config);
+    if (!w.server_config.empty()) out << std::ifstream(w.server_config).rdbuf() << "\n";
+    out << "recording:\n  dir: " << recordings << "\n";
+  }
   ChildProcess server({kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen",
                        "off", "--store", test_store()});
   const std::string address = start_server(server);
+  std::string where;
+  if (!w.world.empty()) where = " --map " + w.world + " --start " + w.start + " --goal " + w.goal;
+  if (!w.session_flags.empty()) where += " " + w.session_flags;
   const ProcessResult made =
       run_process(kCtl + " --server " + address +
-                  " --json create-session --turn-toward-safe-velocity --record");
+                  " --json create-session --turn-toward-safe-velocity --record" + where);
   EXPECT_EQ(made.exit_code, 0) << made.err;
   const json j = json::parse(made.out);
   const std::string id = j["session_id"], token = j["token"], watch_token = j["watch_token"];
@@ -59,14 +66,24 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   if (w.dds_robot) {
     std::vector<std::string> sim_args{kSimRobot};
     robot_args.insert(robot_args.end(), {"--base", "dds"});
+    // The odom frame starts at the session's start, as conav-robot assumes without TF.
+    const geometry::Pose2 start = geometry::builtin_scenario("default").start;
+    sim_args.insert(sim_args.end(),
+                    {"--odom-origin", !w.start.empty() ? w.start
+                                                       : std::to_string(start.x) + "," +
+                                                             std::to_string(start.y) + "," +
+                                                             std::to_string(start.theta)});
     if (w.drift_and_tf) {
-      // The odom frame starts at the session's start, as conav-robot assumes without TF.
-      const geometry::Pose2 start = geometry::builtin_scenario("default").start;
-      sim_args.insert(sim_args.end(), {"--publish-tf", "--odom-drift", "0.03", "--odom-drift-rad",
-                                       "0.02", "--odom-origin",
-                                       std::to_string(start.x) + "," + std::to_string(start.y) +
-                                           "," + std::to_string(start.theta)});
+      sim_args.insert(sim_args.end(),
+                      {"--publish-tf", "--odom-drift", "0.03", "--odom-drift-rad", "0.02"});
       robot_args.insert(robot_args.end(), {"--pose-source", "tf"});
+    }
+    if (w.kidnap_after_m > 0.0) {
+      sim_args.insert(sim_args.end(), {"--kidnap-after-m", std::to_string(w.kidnap_after_m)});
+    }
+    if (!w.world.empty()) {
+      sim_args.insert(sim_args.end(), {"--world", w.world});
+      robot_args.insert(robot_args.end(), {"--scan-topic", "/scan", "--map-topic", "/map"});
     }
     if (w.twist_stamped) {
       sim_args.insert(sim_args.end(), {"--cmd-vel-type", "twist-stamped"});
@@ -122,7 +139,9 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   for (int i = 0; i < 10 * w.timeout_s && !at_goal; ++i) {  // 10 Hz snapshots.
     const std::string line = watch.read_line(2000);
     if (line.empty()) break;
-    at_goal = json::parse(line)["info"]["state"] == "SESSION_STATE_AT_GOAL";
+    const json snapshot = json::parse(line);
+    at_goal = snapshot["info"]["state"] == "SESSION_STATE_AT_GOAL";
+    for (const auto& e : snapshot.value("events", json::array())) run.events.push_back(e);
   }
   run.seconds_to_goal =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -138,6 +157,7 @@ WholeSystemRun run_whole_system(const Wiring& w) {
   }
   robot.signal(SIGTERM);
   EXPECT_EQ(robot.wait(5000), 0);
+  for (std::string line; !(line = robot.read_line(1000)).empty();) run.robot_lines.push_back(line);
   if (sim_robot) {
     sim_robot->signal(SIGTERM);
     EXPECT_EQ(sim_robot->wait(5000), 0);

@@ -21,6 +21,14 @@ struct Wiring {
   bool use_relay = false;
   std::string robot_drive_log;  ///< conav-robot --drive-log, when set.
   int timeout_s = 90;           ///< The longest the run may take to reach the goal.
+  /// A building instead of the default scenario: the session's map (a map_server YAML, or
+  /// the --map format), conav-sim-robot's world (its laser on /scan, its grid on /map) and
+  /// conav-robot's laser and map (--scan-topic, --map-topic); with start and goal (x,y,theta).
+  /// With dds_robot only.
+  std::string world, start, goal;
+  std::string session_flags;    ///< More conav-ctl create-session flags.
+  std::string server_config;    ///< Settings the server starts from (recording.dir is added).
+  double kidnap_after_m = 0.0;  ///< With drift_and_tf: conav-sim-robot --kidnap-after-m.
 };
 
 /// What a whole-system run saw.
@@ -33,6 +41,8 @@ struct WholeSystemRun {
   std::vector<std::string> station_lines;    ///< Its stdout, after the goal.
   std::vector<std::string> relay_lines;      ///< conav-relay's stdout.
   std::vector<std::string> sim_robot_lines;  ///< conav-sim-robot's stdout, at its exit.
+  std::vector<std::string> robot_lines;      ///< conav-robot's stdout, at its exit.
+  std::vector<std::string> events;           ///< The session's events, as Watch said them.
 };
 
 /// Runs server, robot and station (and the device processes and the relay the wiring asks
