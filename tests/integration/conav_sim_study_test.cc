@@ -201,8 +201,11 @@ TEST(ConavSimStudyTest, TrialResultsAreBitForBitThoseOfTheGoldenRun) {
 // The same for the unicycle (look-ahead CBF, stylus pilot) and for the shield against the
 // adversarial pilot: a change to the unicycle's guidance, its stylus or the shield that alters
 // a trial shows here. The golden files were written by conav-sim at 44657a9 (before issue
-// 26's changes, which leave them byte for byte); a change that means to alter results
-// replaces them and says why.
+// 26's changes, which leave them byte for byte) and replaced when the look-ahead CBF began to
+// count where a moving obstacle will be and to fall back on the least violating reachable
+// command (issue 21, item 4: the unicycle's trials and the adversarial runs' forces change;
+// the shielded runs' trajectories do not); a change that means to alter results replaces them
+// and says why.
 TEST(ConavSimStudyTest, UnicycleAndShieldTrialsAreBitForBitThoseOfTheGoldenRuns) {
   for (const auto& [flags, golden] : std::vector<std::pair<std::string, std::string>>{
            {"--robot unicycle", "study-unicycle-seed424242-6.jsonl"},

@@ -119,7 +119,8 @@ class CbfFilter {
   /// (the largest smallest normalised slack (a_i . u - b_i) / |a_i| over a 21 x 21 grid of
   /// U, the nearest to `u_nominal` among equals). Every constraint counts, so escaping one
   /// obstacle never drives into another (the limits cut the unbounded escape of
-  /// kSpeedLimitDropped to a direction that could). The shield's answer when nothing is safe.
+  /// kSpeedLimitDropped to a direction that could). The shield's answer when nothing is safe,
+  /// and the look-ahead guidance's (Guidance::step): the force then asks for it.
   Eigen::Vector2d least_violating_lookahead(const Eigen::Vector2d& u_nominal,
                                             double heading_rad) const;
 

@@ -14,6 +14,7 @@ Guidance::Guidance(const GuidanceParams& params, std::shared_ptr<const planning:
                    planning::NodeId first_node)
     : params_(params), goal_(goal.position()), cbf_(params.cbf, expected_obstacles) {
   validate(params_);
+  reserve_obstacles(expected_obstacles);
   CONAV_THROW_UNLESS(goal.is_finite(), "guidance: the goal must be finite");
   if (params_.mode != GuidanceMode::kDirect) {
     tracker_.emplace(std::move(tree), params_.lookahead_points, params_.d_max_m, first_node);
@@ -107,13 +108,51 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
                    lookahead ? cbf_.lookahead_barrier(x, o, p_velocity) : cbf_.barrier(x, o));
     }
   } else {
+    std::span<const MovingCircle> constrained = obstacles;
+    if (lookahead) {
+      // The obstacles as they are (their indices kept), then where the moving ones will be.
+      predicted_.assign(obstacles.begin(), obstacles.end());
+      predicted_of_.clear();
+      for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        const MovingCircle& o = obstacles[i];
+        if (o.velocity_mps.isZero(0.0)) continue;
+        for (std::size_t k = 1; k <= kPredictions; ++k) {
+          MovingCircle ahead = o;
+          ahead.center += (kPredictionStepS * static_cast<double>(k)) * o.velocity_mps;
+          predicted_.push_back(ahead);
+          predicted_of_.push_back(static_cast<std::uint32_t>(i));
+        }
+      }
+      constrained = predicted_;
+    }
     const CbfResult c = lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad,
-                                                          out.u_clf_mps, obstacles, p_velocity)
+                                                          out.u_clf_mps, constrained, p_velocity)
                                   : cbf_.filter(x, out.u_clf_mps, obstacles);
     out.u_cbf_mps = c.u;
+    if (lookahead && c.outcome != CbfOutcome::kSolved) {
+      // Nothing within the unicycle's limits keeps every barrier (a person pinning the robot
+      // to a wall): rather than a velocity it cannot reach (the limits dropped) or standing
+      // still while it closes (u = 0), the reachable one that violates the worst barrier
+      // least, all counted, as the shield answers: backing away or turning along the wall.
+      out.u_cbf_mps = cbf_.least_violating_lookahead(out.u_clf_mps, in.heading_rad);
+    }
     out.min_barrier_m2 = c.min_barrier;
     out.num_active = c.num_active;
     out.active = c.active;
+    if (constrained.size() > obstacles.size()) {
+      // The barriers now, not at the predicted positions; a prediction's constraint is its
+      // obstacle's.
+      out.min_barrier_m2 = std::numeric_limits<double>::infinity();
+      for (const MovingCircle& o : obstacles) {
+        out.min_barrier_m2 = std::min(out.min_barrier_m2, cbf_.lookahead_barrier(x, o, p_velocity));
+      }
+      for (std::uint8_t i = 0; i < out.num_active; ++i) {
+        const std::uint32_t a = out.active[i];
+        if (a != kSpeedLimitConstraint && a >= obstacles.size()) {
+          out.active[i] = predicted_of_[a - obstacles.size()];
+        }
+      }
+    }
     out.cbf_outcome = c.outcome;
     out.qp_infeasible = c.outcome != CbfOutcome::kSolved;
   }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -103,7 +104,11 @@ class Guidance {
 
   const GuidanceParams& params() const { return params_; }
   /// Sizes the CBF's buffers for up to `obstacles` obstacles, so step() allocates nothing.
-  void reserve_obstacles(std::size_t obstacles) { cbf_.reserve(obstacles); }
+  void reserve_obstacles(std::size_t obstacles) {
+    cbf_.reserve(obstacles * (1 + kPredictions));
+    predicted_.reserve(obstacles * (1 + kPredictions));
+    predicted_of_.reserve(obstacles * kPredictions);
+  }
   /// The path tracker; nullptr in kDirect.
   const PathTracker* tracker() const { return tracker_ ? &*tracker_ : nullptr; }
 
@@ -111,10 +116,18 @@ class Guidance {
   /// The point the CBF keeps safe and the CLF steers: the look-ahead point, or the centre.
   Eigen::Vector2d control_point(const Eigen::Vector2d& position_m, double heading_rad) const;
 
+  /// The look-ahead model's QP also keeps clear of where each moving obstacle will be
+  /// kPredictions x kPredictionStepS ahead, as the shield does: a unicycle cannot step aside,
+  /// so it must start giving way to what comes at it before it is near.
+  static constexpr std::size_t kPredictions = 1;
+  static constexpr double kPredictionStepS = 0.5;
+
   GuidanceParams params_;
   Eigen::Vector2d goal_;
   std::optional<PathTracker> tracker_;
   CbfFilter cbf_;
+  std::vector<MovingCircle> predicted_;      ///< The obstacles and their predicted positions.
+  std::vector<std::uint32_t> predicted_of_;  ///< Each prediction's obstacle index.
 };
 
 }  // namespace conav::guidance

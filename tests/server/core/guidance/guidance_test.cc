@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/core/guidance/lookahead.h"
 #include "server/core/planning/plan_tree.h"
 #include "tests/support/allocation_counter.h"
 
@@ -140,6 +141,46 @@ TEST(GuidanceTest, AStepAllocatesNothingWithAThousandObstacles) {
   testing::start_counting_allocations();
   small.step(at_start({0.2, 0}), obs);
   EXPECT_GT(testing::stop_counting_allocations(), 0);
+}
+
+// With the look-ahead model the QP also keeps clear of where each moving obstacle will be; its
+// buffers are sized for those too.
+TEST(GuidanceTest, ALookaheadStepWithMovingObstaclesAllocatesNothing) {
+  std::vector<MovingCircle> obs = world().obstacles;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x_of(0.0, 10.0);
+  for (int i = 0; i < 1000; ++i) obs.push_back({{x_of(rng), 11.0 + x_of(rng)}, 0.2, {0.2, 0}});
+  GuidanceParams p;
+  p.cbf_model = CbfModel::kLookahead;
+  Guidance g(p, world().tree, world().scenario.goal, obs.size());
+  g.step(at_start({0.2, 0}), obs);
+  testing::start_counting_allocations();
+  Eigen::Vector2d x = world().scenario.start.position();
+  for (int k = 0; k < 100; ++k) {
+    x += Eigen::Vector2d(0.004, 0.002 * std::sin(k * 0.01));
+    g.step(GuidanceInput{x, 0.0, {0.3, 0.1}}, obs);
+  }
+  EXPECT_EQ(testing::stop_counting_allocations(), 0);
+}
+
+// A unicycle squeezed between an obstacle coming at it and one behind it: no velocity of its
+// look-ahead point within its limits keeps both barriers. Breaking it looks like: the QP's
+// answer without the limits (a turn rate the base cannot reach), or u = 0 while it closes.
+TEST(GuidanceTest, PinnedTheLookaheadModelAsksForTheLeastUnsafeReachableCommand) {
+  GuidanceParams p;
+  p.cbf_model = CbfModel::kLookahead;
+  Guidance g(p, world().tree, world().scenario.goal);
+  const geometry::Pose2 s = world().scenario.start;
+  const Eigen::Vector2d e = s.heading();
+  const std::vector<MovingCircle> obs{{s.position() + 0.8 * e, 0.3, -0.5 * e},
+                                      {s.position() - 0.8 * e, 0.3, {0, 0}}};
+  const GuidanceOutput out = g.step(at_start(0.3 * e), obs);
+  ASSERT_TRUE(out.qp_infeasible);
+  const Twist t = lookahead_twist(out.u_cbf_mps, s.theta, p.cbf.lookahead_m);
+  EXPECT_LE(std::abs(t.speed_mps), p.cbf.max_speed_mps + 1e-9);
+  EXPECT_LE(std::abs(t.yaw_rate_radps), p.cbf.max_yaw_rate_radps + 1e-9);
+  EXPECT_GT(out.u_cbf_mps.norm(), 0.05) << "it moves: standing still lets the obstacle in";
+  EXPECT_LT(out.u_cbf_mps.dot(e), 0.0) << "away from the one closing in";
 }
 
 TEST(GuidanceTest, TheForwardTurnCuePointsAtTheSafeVelocity) {

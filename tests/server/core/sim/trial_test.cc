@@ -58,6 +58,22 @@ TEST_F(TrialTest, ADisagreeingPilotSteersRoundAnUnknownObstacleAndIsOfferedANewP
   EXPECT_GT(dis.metrics.peak_force_n, agree.metrics.mean_force_n) << "it worked against the force";
 }
 
+// The moving obstacle closing on a unicycle between static ones (`conav-sim study --robot
+// unicycle --seed 6`'s one collision before the look-ahead CBF counted where the obstacle will
+// be: trial seed 1340819867368418814, the QP infeasible for 1.23 s, a 2.3 mm graze; now at the
+// goal, 0.219 m clear). Breaking it looks like: the look-ahead CBF blind to where the obstacle
+// will be, with its old fallback (the speed limit dropped, then u = 0): the robot touches it.
+TEST_F(TrialTest, AUnicycleGivesWayToTheMovingObstacleBeforeItIsPinned) {
+  params.robot.kind = RobotKind::kUnicycle;
+  params.guidance.cbf_model = guidance::CbfModel::kLookahead;
+  const TrialEnvironment env =
+      make_environment(ScenarioKind::kRandom, 1340819867368418814ULL, params);
+  const TrialResult r = run_trial(env, GuidanceMode::kClfCbf, PilotKind::kAgreeable, params);
+  EXPECT_FALSE(r.metrics.collided);
+  EXPECT_GT(r.metrics.min_clearance_m, 0.0);
+  EXPECT_TRUE(r.metrics.reached_goal);
+}
+
 TEST_F(TrialTest, RejectsInvalidParams) {
   const TrialEnvironment env = make_environment(ScenarioKind::kRandom, 1, params);
   StudyParams bad = params;
