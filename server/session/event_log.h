@@ -29,7 +29,8 @@ struct SessionEvent {
 };
 
 /// A stable name for the kind ("ready", "failed", "new-path", "at-goal", "planning",
-/// "rejected", "qp-infeasible", "pilot-stale", "relocalized"): the operator page's classes, JSON's "kind".
+/// "rejected", "qp-infeasible", "pilot-stale", "relocalized"): the operator page's classes, JSON's
+/// "kind".
 const char* kind_name(SessionEvent::Kind kind);
 /// What Watch says about it: "ready", "new path 17", "failed: WHY", "pilot stale", ...
 std::string describe(const SessionEvent& e, const std::string& failure);
