@@ -110,19 +110,7 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   } else {
     std::span<const MovingCircle> constrained = obstacles;
     if (lookahead) {
-      // The obstacles as they are (their indices kept), then where the moving ones will be.
-      predicted_.assign(obstacles.begin(), obstacles.end());
-      predicted_of_.clear();
-      for (std::size_t i = 0; i < obstacles.size(); ++i) {
-        const MovingCircle& o = obstacles[i];
-        if (o.velocity_mps.isZero(0.0)) continue;
-        for (std::size_t k = 1; k <= kPredictions; ++k) {
-          MovingCircle ahead = o;
-          ahead.center += (kPredictionStepS * static_cast<double>(k)) * o.velocity_mps;
-          predicted_.push_back(ahead);
-          predicted_of_.push_back(static_cast<std::uint32_t>(i));
-        }
-      }
+      with_predictions(obstacles, kPredictions, kPredictionStepS, predicted_, &predicted_of_);
       constrained = predicted_;
     }
     const CbfResult c = lookahead ? cbf_.filter_lookahead(in.position_m, in.heading_rad,

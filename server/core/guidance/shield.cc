@@ -105,15 +105,7 @@ ShieldResult Shield::filter(const geometry::Pose2& pose, double v, double w,
         std::isfinite(now.speed_mps) && std::isfinite(now.yaw_rate_radps) ? now : Twist{};
     const Eigen::Vector2d p_velocity =
         lookahead_velocity(measured.speed_mps, measured.yaw_rate_radps, pose.theta, p.lookahead_m);
-    predicted_.assign(obstacles.begin(), obstacles.end());
-    for (const MovingCircle& o : obstacles) {
-      if (o.velocity_mps.isZero(0.0)) continue;
-      for (std::size_t k = 1; k <= kPredictions; ++k) {
-        MovingCircle ahead = o;
-        ahead.center += (kPredictionStepS * static_cast<double>(k)) * o.velocity_mps;
-        predicted_.push_back(ahead);
-      }
-    }
+    with_predictions(obstacles, kPredictions, kPredictionStepS, predicted_);
     const CbfResult c = cbf_.filter_lookahead(x, pose.theta, u_ref, predicted_, p_velocity);
     // Nothing safe within the robot's limits (an obstacle closing in faster than it can give
     // way): the least unsafe command within them, rather than standing in the way or
