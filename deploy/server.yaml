@@ -35,6 +35,10 @@ auth:
 
 server:
   planner_threads: 1             # Trees grow here, never on a stream's thread.
+  planner_priority: idle         # normal|batch|idle: the planner's threads yield to the
+                                 # streams (docs/threading.md measures each).
+  background_priority: batch     # The same for the recorder, the store writer and the
+                                 # operator page's thread.
   pilot_timeout_s: 0.2           # Pilot silent this long (since its last command arrived):
                                  # the robot is told zero twist. A command that arrives this
                                  # much later than its stream's fastest recent one (held up in

@@ -49,8 +49,9 @@ void visit_recording(R& r, F&& f) {
 ///   store (empty: sessions in memory only),
 ///   insecure (plaintext or open calls on a non-loopback address), tls: {cert, key,
 ///   client_ca}, auth: {api_keys_file, trusted_proxies},
-///   server: {planner_threads, pilot_timeout_s, max_sessions, max_tree_nodes, max_maps_per_key},
-///   planner: {...}, guidance: {...} (the keys of deploy/study.yaml's sections).
+///   server: {planner_threads, planner_priority, background_priority, pilot_timeout_s,
+///   max_sessions, max_tree_nodes, max_maps_per_key}, planner: {...}, guidance: {...} (the keys of
+///   deploy/study.yaml's sections).
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen = "127.0.0.1:9464";
@@ -70,6 +71,8 @@ struct ServerConfig {
 template <class P, class F>
 void visit_server_params(P& p, F&& f) {
   f("planner_threads", p.planner_threads);
+  f("planner_priority", p.planner_priority);
+  f("background_priority", p.background_priority);
   f("pilot_timeout_s", p.pilot_timeout_s);
   f("robot_timeout_s", p.robot_timeout_s);
   f("max_prediction_s", p.max_prediction_s);

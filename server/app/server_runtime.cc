@@ -55,6 +55,11 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
   } else {
     notes.push_back("no store: sessions live in this process only");
   }
+  notes.push_back(
+      fmt::format("threads: {} planner(s) at {} priority, recorder, store writer and "
+                  "page at {} (docs/threading.md)",
+                  config_.params.planner_threads, config_.params.planner_priority,
+                  config_.params.background_priority));
   service::ServiceHooks hooks = metrics_ ? metrics_->hooks() : service::ServiceHooks{};
   if (!config_.recording.dir.empty()) {
     recording::Recorder::Options o;
@@ -62,6 +67,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.all_sessions = config_.recording.all_sessions;
     o.snapshot_hz = config_.recording.snapshot_hz;
     o.max_file_bytes = static_cast<std::uint64_t>(config_.recording.max_file_mb * 1e6);
+    o.priority = *session::parse_thread_priority(config_.params.background_priority);
     recorder_ = std::make_unique<recording::Recorder>(o, *manager_, clock_, log_as("recording"));
     recorder_->start();
     recording::Recorder* r = recorder_.get();
@@ -94,6 +100,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     page.listen = config_.http_listen;
     page.trusted_proxies = config_.auth.trusted_proxies;
     page.throttle = throttle_;
+    page.priority = *session::parse_thread_priority(config_.params.background_priority);
     try {
       page_ = std::make_unique<http::OperatorHttp>(page, *manager_);
     } catch (const std::exception& e) {

@@ -431,7 +431,12 @@ OperatorHttp::OperatorHttp(Options options, session::SessionManager& manager)
   if (ec)
     throw std::runtime_error("cannot listen on " + impl_->options.listen + ": " + ec.message());
   impl_->accept();
-  impl_->thread = std::thread([this] { impl_->ioc.run(); });
+  impl_->thread = std::thread([this] {
+    session::name_this_thread("conav-http");
+    // Best effort: a thread that cannot lower itself serves as it is.
+    (void)session::set_this_thread_priority(impl_->options.priority);
+    impl_->ioc.run();
+  });
 }
 
 OperatorHttp::~OperatorHttp() {

@@ -7,6 +7,7 @@
 
 #include "server/session/auth_throttle.h"
 #include "server/session/session_manager.h"
+#include "server/session/thread_priority.h"
 
 namespace conav::http {
 
@@ -27,6 +28,8 @@ class OperatorHttp {
     /// Failed API keys (401/403 from /api/sessions) and failed WebSocket credentials are
     /// answered late by this throttle, shared with the gRPC service; one of its own if none.
     std::shared_ptr<session::AuthThrottle> throttle;
+    /// The serving thread's (streams first).
+    session::ThreadPriority priority = session::ThreadPriority::kNormal;
   };
 
   /// Listens at once. @throws std::runtime_error when it cannot.

@@ -162,7 +162,16 @@ void Recorder::turn() {
 }
 
 void Recorder::start() {
-  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+  if (!thread_.joinable()) {
+    thread_ = std::thread([this] {
+      session::name_this_thread("conav-recorder");
+      if (const std::string problem = session::set_this_thread_priority(options_.priority);
+          !problem.empty()) {
+        log_("its thread keeps its priority: " + problem, true);
+      }
+      run();
+    });
+  }
 }
 
 void Recorder::run() {

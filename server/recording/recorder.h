@@ -14,6 +14,7 @@
 #include "conav/v1/conav.pb.h"
 #include "server/session/clock.h"
 #include "server/session/session_manager.h"
+#include "server/session/thread_priority.h"
 
 namespace conav::recording {
 
@@ -38,6 +39,8 @@ class Recorder {
     std::size_t max_queued = 100'000;      ///< Messages waiting; past it new ones are dropped.
     std::uint64_t max_file_bytes = 0;      ///< A recording stops past this size; 0: no limit.
     std::chrono::milliseconds period{50};  ///< How often the thread writes.
+    /// The writing thread's (streams first: it never holds one up).
+    session::ThreadPriority priority = session::ThreadPriority::kNormal;
   };
   struct Stats {
     std::uint64_t messages = 0;  ///< Written.

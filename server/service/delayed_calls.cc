@@ -2,9 +2,15 @@
 
 #include <vector>
 
+#include "server/session/thread_priority.h"
+
 namespace conav::service {
 
-DelayedCalls::DelayedCalls() : thread_([this] { loop(); }) {}
+DelayedCalls::DelayedCalls()
+    : thread_([this] {
+        session::name_this_thread("conav-delayed");
+        loop();
+      }) {}
 
 DelayedCalls::~DelayedCalls() {
   {

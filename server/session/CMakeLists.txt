@@ -15,6 +15,7 @@ add_library(conav_session
   session_record.cc
   store_take_up.cc
   store_writer.cc
+  thread_priority.cc
   tree_cache.cc
 )
 add_library(conav::session ALIAS conav_session)

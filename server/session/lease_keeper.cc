@@ -3,6 +3,7 @@
 #include <set>
 
 #include "server/session/service_error.h"
+#include "server/session/thread_priority.h"
 
 namespace conav::session {
 namespace {
@@ -136,6 +137,7 @@ void LeaseKeeper::turn(TimePoint now) {
 
 void LeaseKeeper::start() {
   thread_ = std::thread([this] {
+    name_this_thread("conav-leases");  // At the streams' priority: a late renewal loses them.
     std::unique_lock lock(mutex_);
     while (!stop_) {
       wake_.wait_for(lock, period_, [&] { return stop_; });

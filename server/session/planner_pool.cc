@@ -1,13 +1,24 @@
 #include "server/session/planner_pool.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace conav::session {
 
-PlannerPool::PlannerPool(unsigned threads, std::size_t max_queued) : max_queued_(max_queued) {
+PlannerPool::PlannerPool(unsigned threads, std::size_t max_queued, ThreadPriority priority)
+    : max_queued_(max_queued) {
   if (threads == 0) throw std::invalid_argument("planner pool: needs at least one thread");
   if (max_queued == 0) throw std::invalid_argument("planner pool: needs room for one task");
-  for (unsigned i = 0; i < threads; ++i) threads_.emplace_back([this] { run(); });
+  for (unsigned i = 0; i < threads; ++i) {
+    threads_.emplace_back([this, priority] {
+      name_this_thread("conav-planner");
+      // Planning goes on at the thread's old priority: said once per thread, not fatal.
+      if (const std::string problem = set_this_thread_priority(priority); !problem.empty()) {
+        std::fprintf(stderr, "planner pool: a thread keeps its priority: %s\n", problem.c_str());
+      }
+      run();
+    });
+  }
 }
 
 PlannerPool::~PlannerPool() { stop(); }

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "server/session/thread_priority.h"
+
 namespace conav::session {
 
 /// Worker threads for planning, so that growing a tree never runs on a stream's thread and
@@ -18,8 +20,10 @@ namespace conav::session {
 /// the destructor) drops tasks not yet started and waits for the running ones.
 class PlannerPool {
  public:
+  /// The threads run at `priority` (set_this_thread_priority) so that guidance comes first.
   /// @throws std::invalid_argument for zero threads or a zero queue.
-  explicit PlannerPool(unsigned threads, std::size_t max_queued = 256);
+  explicit PlannerPool(unsigned threads, std::size_t max_queued = 256,
+                       ThreadPriority priority = ThreadPriority::kNormal);
   ~PlannerPool();
   PlannerPool(const PlannerPool&) = delete;
   PlannerPool& operator=(const PlannerPool&) = delete;

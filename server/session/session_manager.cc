@@ -24,6 +24,12 @@ void validate(const ServerParams& p) {
   guidance::validate(p.guidance);
   CONAV_THROW_UNLESS(p.planner_threads >= 1 && p.planner_threads <= 64,
                      "server: planner_threads must be in [1, 64], got " << p.planner_threads);
+  CONAV_THROW_UNLESS(
+      parse_thread_priority(p.planner_priority).has_value(),
+      "server: planner_priority must be normal, batch or idle, got '" << p.planner_priority << "'");
+  CONAV_THROW_UNLESS(parse_thread_priority(p.background_priority).has_value(),
+                     "server: background_priority must be normal, batch or idle, got '"
+                         << p.background_priority << "'");
   CONAV_THROW_UNLESS(std::isfinite(p.pilot_timeout_s) && p.pilot_timeout_s > 0.0,
                      "server: pilot_timeout_s must be > 0, got " << p.pilot_timeout_s);
   CONAV_THROW_UNLESS(p.max_sessions >= 1, "server: max_sessions must be >= 1");
@@ -61,7 +67,8 @@ SessionManager::SessionManager(const ServerParams& params, const Clock& clock, A
       keys_(std::move(keys)),
       clock_(clock),
       maps_(params.max_maps_per_key),
-      pool_((validate(params), params.planner_threads), params.max_queued_plans),
+      pool_((validate(params), params.planner_threads), params.max_queued_plans,
+            *parse_thread_priority(params.planner_priority)),
       cache_(pool_, params.tree_cache_mb * 1024 * 1024) {}
 
 SessionManager::~SessionManager() {
@@ -261,8 +268,8 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
     leases_->start();
   }
   writer_ = std::make_unique<StoreWriter>(
-      store, clock_, [this] { return writable(); }, std::move(report), period,
-      params_.replica_name);
+      store, clock_, [this] { return writable(); }, std::move(report), period, params_.replica_name,
+      *parse_thread_priority(params_.background_priority));
   maps_.set_listener({[w = writer_.get()](MapRecord m) { w->map_stored(std::move(m)); },
                       [w = writer_.get()](const std::string& id) { w->map_removed(id); }});
   return out;

@@ -26,6 +26,10 @@ struct ServerParams {
   planning::PlannerParams planner;
   guidance::GuidanceParams guidance;
   unsigned planner_threads = 1;
+  /// How the planner pool's threads run (normal|batch|idle, ThreadPriority), and the other
+  /// threads that are not streams (recorder, store writer, operator page): guidance first.
+  std::string planner_priority = "idle";
+  std::string background_priority = "batch";
   /// Silence since the last command's arrival after which the robot gets zero twist; also
   /// how late past its stream's fastest a command may arrive and still drive (Session::guide).
   double pilot_timeout_s = 0.2;

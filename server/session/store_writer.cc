@@ -16,14 +16,21 @@ constexpr std::chrono::milliseconds kMaxRetryWait{5000};
 }  // namespace
 
 StoreWriter::StoreWriter(SessionStore& store, const Clock& clock, Source sessions, Reporter report,
-                         std::chrono::milliseconds period, std::string replica)
+                         std::chrono::milliseconds period, std::string replica,
+                         ThreadPriority priority)
     : store_(store),
       clock_(clock),
       sessions_(std::move(sessions)),
       report_(std::move(report)),
       period_(period),
       replica_(std::move(replica)),
-      thread_([this] { run(); }) {}
+      thread_([this, priority] {
+        name_this_thread("conav-store");
+        if (const std::string problem = set_this_thread_priority(priority); !problem.empty()) {
+          report_("its thread keeps its priority: " + problem, true);
+        }
+        run();
+      }) {}
 
 StoreWriter::~StoreWriter() {
   {

@@ -15,6 +15,7 @@
 #include "server/session/clock.h"
 #include "server/session/session.h"
 #include "server/session/session_store.h"
+#include "server/session/thread_priority.h"
 
 namespace conav::session {
 
@@ -36,7 +37,7 @@ class StoreWriter {
   /// changes waiting (Stats::lag_s); the thread's period and its retry waits are real time.
   StoreWriter(SessionStore& store, const Clock& clock, Source sessions, Reporter report,
               std::chrono::milliseconds period = std::chrono::milliseconds(100),
-              std::string replica = "");
+              std::string replica = "", ThreadPriority priority = ThreadPriority::kNormal);
   /// Stops the thread after one last flush.
   ~StoreWriter();
   StoreWriter(const StoreWriter&) = delete;

@@ -52,6 +52,7 @@ class ChildProcess {
   /// The next line of its stdout, waiting up to `timeout_ms`; "" on timeout or end.
   std::string read_line(int timeout_ms = 10000);
   void signal(int sig);
+  int pid() const { return pid_; }
   /// Waits up to `timeout_ms` for it to exit; its exit code, or -1 (killed, or still running:
   /// then it is killed).
   int wait(int timeout_ms = 10000);

@@ -90,6 +90,10 @@ TEST(ServerConfigTest, RejectsWhatItDoesNotKnowOrAccept) {
   EXPECT_THAT(error_of("server:\n  threads: 2\n"), HasSubstr("unknown key 'threads' in server"));
   EXPECT_THAT(error_of("server:\n  planner_threads: 0\n"), HasSubstr("planner_threads"));
   EXPECT_THAT(error_of("server:\n  pilot_timeout_s: -1\n"), HasSubstr("pilot_timeout_s"));
+  EXPECT_THAT(error_of("server:\n  planner_priority: realtime\n"),
+              HasSubstr("planner_priority must be normal, batch or idle, got 'realtime'"));
+  EXPECT_THAT(error_of("server:\n  background_priority: 5\n"),
+              HasSubstr("background_priority must be normal, batch or idle"));
   EXPECT_THAT(error_of("log_level: loud\n"), HasSubstr("log_level"));
   EXPECT_THAT(error_of("guidance:\n  k_f: nope\n"), HasSubstr("guidance.k_f must be a number"));
   EXPECT_THAT(error_of("[1, 2]\n"), HasSubstr("not a server config"));

@@ -1,9 +1,15 @@
 // The server's resources are bounded: planner queue (fair between API keys), tree cache
 // (LRU under a byte budget), plans nobody waits for, sessions per key; and RSS under churn.
+#include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <fstream>
 #include <future>
 #include <thread>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -37,6 +43,40 @@ TEST(PlannerPoolTest, OneKeysBurstDoesNotStarveAnothersSession) {
   pool.stop();
   ASSERT_GE(order.size(), 2u);
   EXPECT_EQ(order.front(), "b") << "b's session is planned next, before a's 200";
+}
+
+/// The calling thread's scheduling policy, nice value and name, as the kernel has them.
+struct ThreadLook {
+  int policy = -1;
+  int nice = 0;
+  std::string name;
+};
+ThreadLook this_thread_look() {
+  ThreadLook look;
+  look.policy = sched_getscheduler(0);
+  errno = 0;
+  look.nice = getpriority(PRIO_PROCESS, static_cast<id_t>(gettid()));
+  std::ifstream("/proc/thread-self/comm") >> look.name;
+  return look;
+}
+
+TEST(PlannerPoolTest, ItsThreadsRunAtTheirPriorityUnderTheirName) {
+  for (const auto& [priority, policy, nice] :
+       {std::tuple{ThreadPriority::kIdle, SCHED_IDLE, 0},
+        std::tuple{ThreadPriority::kBatch, SCHED_BATCH, 10},
+        std::tuple{ThreadPriority::kNormal, SCHED_OTHER, 0}}) {
+    PlannerPool pool(2, 10, priority);
+    std::promise<ThreadLook> seen;
+    ASSERT_TRUE(pool.submit("a", [&] { seen.set_value(this_thread_look()); }));
+    const ThreadLook look = seen.get_future().get();
+    EXPECT_EQ(look.policy, policy) << to_string(priority);
+    EXPECT_EQ(look.nice, nice) << to_string(priority);
+    EXPECT_EQ(look.name, "conav-planner");
+  }
+  // The test's own thread is untouched.
+  EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
+  EXPECT_EQ(parse_thread_priority("idle"), ThreadPriority::kIdle);
+  EXPECT_EQ(parse_thread_priority("Idle"), std::nullopt);
 }
 
 TEST(PlannerPoolTest, TheQueueIsBounded) {
