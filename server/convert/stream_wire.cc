@@ -94,6 +94,28 @@ void fill(const session::PilotResult& r, v1::GuidanceReply* out) {
   }
 }
 
+void clear_for_reuse(v1::GuidanceReply* r) {
+  v1::Vector2* const kept[] = {r->release_force_n(), r->release_raw_force_n(),
+                               r->release_u_clf_mps(), r->release_u_cbf_mps(),
+                               r->release_temp_goal_m()};
+  r->Clear();
+  for (v1::Vector2* v : kept) {
+    if (v != nullptr) v->Clear();
+  }
+  r->set_allocated_force_n(kept[0]);
+  r->set_allocated_raw_force_n(kept[1]);
+  r->set_allocated_u_clf_mps(kept[2]);
+  r->set_allocated_u_cbf_mps(kept[3]);
+  r->set_allocated_temp_goal_m(kept[4]);
+}
+
+void clear_for_reuse(v1::DriveCommand* c) {
+  v1::Vector2* const kept = c->release_velocity_mps();
+  c->Clear();
+  if (kept != nullptr) kept->Clear();
+  c->set_allocated_velocity_mps(kept);
+}
+
 WireProblem robot_state_problem(const v1::RobotState& r) {
   const v1::Pose2D& p = r.pose();
   if (!finite_all({p.x_m(), p.y_m(), p.theta_rad(), r.speed_mps(), r.yaw_rate_radps()})) {

@@ -30,6 +30,12 @@ session::PilotInput from_proto(const v1::PilotCommand& command);
 /// included.
 void fill(const session::PilotResult& result, v1::GuidanceReply* out);
 
+/// Clear() that keeps the vectors' storage for the next reply: protobuf 3.21 deletes a proto3
+/// message field on Clear(), five allocations a command. The vectors are present (zero until
+/// filled) on every reply; a proto3 reader cannot tell zero from absent.
+void clear_for_reuse(v1::GuidanceReply* reply);
+void clear_for_reuse(v1::DriveCommand* command);
+
 /// Why the state cannot be used, if it cannot.
 WireProblem robot_state_problem(const v1::RobotState& state);
 /// For a state whose robot_state_problem() is empty.

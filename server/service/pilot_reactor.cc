@@ -37,7 +37,7 @@ class PilotReactor final : public grpc::ServerBidiReactor<v1::PilotCommand, v1::
       return;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    reply_.Clear();
+    convert::clear_for_reuse(&reply_);
     reply_.set_seq(command_.seq());
     reply_.set_command_stamp_s(command_.stamp_s());
     const convert::WireProblem problem = convert::pilot_command_problem(command_);

@@ -32,7 +32,7 @@ class RobotReactor final : public grpc::ServerBidiReactor<v1::RobotState, v1::Dr
       if (state_.claim_finish()) finish_with_zero_twist(closed_status(*session_));
       return;
     }
-    command_.Clear();
+    convert::clear_for_reuse(&command_);
     const convert::WireProblem problem = convert::robot_state_problem(state_in_);
     if (problem) {
       command_.set_rejected(true);

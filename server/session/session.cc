@@ -229,11 +229,10 @@ PilotResult Session::guide(const PilotInput& in) {
     pose =
         guidance::predict_pose(robot_pose_, robot_speed_mps_, robot_yaw_rate_radps_, r.predicted_s);
   }
+  command_model_.heading_rad = pose.theta;
   const Eigen::Vector2d u_ref =
-      in.planar
-          ? in.velocity_mps
-          : guidance::command_velocity(guidance::setpoint_of(settings_.guidance, {}, pose.theta),
-                                       in.speed_mps, in.yaw_rate_radps);
+      in.planar ? in.velocity_mps
+                : guidance::command_velocity(command_model_, in.speed_mps, in.yaw_rate_radps);
   last_u_ref_ = u_ref;
   if (!guidance_) {
     r.planning = true;
@@ -254,7 +253,7 @@ PilotResult Session::guide(const PilotInput& in) {
     r.out.raw_force_n.setZero();
     r.out.haptic = {};
   }
-  r.setpoint = guidance::setpoint_of(settings_.guidance, r.out.u_cbf_mps, pose.theta);
+  r.setpoint = r.out.setpoint;  // The step's, not derived again.
   r.setpoint.no_force = r.robot_lost || r.output_invalid || r.out.at_goal || r.out.invalid_input;
   last_output_ = r.out;
   if (r.out.qp_infeasible && !qp_infeasible_) event(SessionEvent::Kind::kQpInfeasible);

@@ -257,6 +257,9 @@ class Session {
   const std::string map_id_;
   const geometry::Scenario scenario_;
   const Settings settings_;
+  /// The CBF model's set-point constants, for turning a unicycle command into u_ref (the
+  /// heading is each command's).
+  guidance::ForceSetpoint command_model_ = guidance::setpoint_of(settings_.guidance, {}, 0.0);
   const Clock& clock_;
 
   mutable std::mutex mutex_;

@@ -59,6 +59,8 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
                               const std::optional<geometry::Pose2>& measured_pose) {
   GuidanceOutput out;
   out.min_barrier_m2 = std::numeric_limits<double>::infinity();
+  // The set-point's constants once per step; its target and no_force are line 8's.
+  out.setpoint = setpoint_of(params_, Eigen::Vector2d::Zero(), in.heading_rad);
   out.setpoint.no_force = true;  // Until line 8 is reached.
   bool finite = in.position_m.allFinite() && std::isfinite(in.heading_rad) &&
                 std::isfinite(in.speed_mps) && std::isfinite(in.yaw_rate_radps) &&
@@ -146,7 +148,8 @@ GuidanceOutput Guidance::step(const GuidanceInput& in, std::span<const MovingCir
   }
 
   // Lines 8-11: the force, none while the pilot commands zero.
-  out.setpoint = setpoint_of(params_, out.u_cbf_mps, in.heading_rad);
+  out.setpoint.u_target_mps = out.u_cbf_mps;
+  out.setpoint.no_force = false;
   const SetpointForce f = force_at(out.setpoint, in.u_ref_mps);
   out.raw_force_n = f.raw_force_n;
   out.force_n = f.force_n;
