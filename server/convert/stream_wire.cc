@@ -20,35 +20,40 @@ bool finite_all(std::initializer_list<double> values) {
 }  // namespace
 
 WireProblem pilot_command_problem(const v1::PilotCommand& c) {
-  std::ostringstream s;
-  std::string_view reason = "out_of_range";
+  // The message is built only for a problem: a stream per command cost as much as the
+  // guidance step (docs/threading.md, "What a command costs").
+  const auto problem = [](std::string_view reason, const auto&... parts) {
+    std::ostringstream s;
+    (s << ... << parts);
+    return WireProblem{reason, s.str()};
+  };
   if (c.has_velocity_mps()) {
     const double vx = c.velocity_mps().x(), vy = c.velocity_mps().y();
     if (!finite_all({vx, vy})) {
-      reason = "non_finite";
-      s << "velocity_mps must be finite, got (" << vx << ", " << vy << ")";
-    } else if (std::hypot(vx, vy) > kMaxCommandSpeedMps) {
-      s << "velocity_mps is " << std::hypot(vx, vy) << " m/s; at most " << kMaxCommandSpeedMps;
+      return problem("non_finite", "velocity_mps must be finite, got (", vx, ", ", vy, ")");
+    }
+    if (std::hypot(vx, vy) > kMaxCommandSpeedMps) {
+      return problem("out_of_range", "velocity_mps is ", std::hypot(vx, vy), " m/s; at most ",
+                     kMaxCommandSpeedMps);
     }
   } else if (!finite_all({c.speed_mps(), c.yaw_rate_radps()})) {
-    reason = "non_finite";
-    s << "speed_mps and yaw_rate_radps must be finite, got " << c.speed_mps() << " and "
-      << c.yaw_rate_radps();
+    return problem("non_finite", "speed_mps and yaw_rate_radps must be finite, got ", c.speed_mps(),
+                   " and ", c.yaw_rate_radps());
   } else if (std::abs(c.speed_mps()) > kMaxCommandSpeedMps) {
-    s << "speed_mps is " << c.speed_mps() << "; at most " << kMaxCommandSpeedMps << " in magnitude";
+    return problem("out_of_range", "speed_mps is ", c.speed_mps(), "; at most ",
+                   kMaxCommandSpeedMps, " in magnitude");
   } else if (std::abs(c.yaw_rate_radps()) > kMaxCommandYawRateRadps) {
-    s << "yaw_rate_radps is " << c.yaw_rate_radps() << "; at most " << kMaxCommandYawRateRadps;
+    return problem("out_of_range", "yaw_rate_radps is ", c.yaw_rate_radps(), "; at most ",
+                   kMaxCommandYawRateRadps);
   }
-  if (s.tellp() == 0 && !(std::isfinite(c.stamp_s()) && c.stamp_s() >= 0.0)) {
-    reason = "non_finite";
-    s << "stamp_s must be finite and >= 0, got " << c.stamp_s();
+  if (!(std::isfinite(c.stamp_s()) && c.stamp_s() >= 0.0)) {
+    return problem("non_finite", "stamp_s must be finite and >= 0, got ", c.stamp_s());
   }
-  if (s.tellp() == 0 && !(c.predict_s() >= 0.0 && c.predict_s() <= kMaxPredictS)) {
-    if (!std::isfinite(c.predict_s())) reason = "non_finite";
-    s << "predict_s must be in [0, " << kMaxPredictS << "] s, got " << c.predict_s();
+  if (!(c.predict_s() >= 0.0 && c.predict_s() <= kMaxPredictS)) {
+    return problem(std::isfinite(c.predict_s()) ? "out_of_range" : "non_finite",
+                   "predict_s must be in [0, ", kMaxPredictS, "] s, got ", c.predict_s());
   }
-  std::string message = s.str();
-  return message.empty() ? WireProblem{} : WireProblem{reason, std::move(message)};
+  return {};
 }
 
 session::PilotInput from_proto(const v1::PilotCommand& c) {

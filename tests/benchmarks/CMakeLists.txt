@@ -12,3 +12,7 @@ add_executable(conav_grid_map_bench grid_map_bench.cc)
 target_link_libraries(conav_grid_map_bench PRIVATE conav::config conav::guidance conav::planning
                       conav::ompl benchmark::benchmark benchmark::benchmark_main conav::warnings)
 target_compile_definitions(conav_grid_map_bench PRIVATE CONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(conav_command_path_bench command_path_bench.cc)
+target_link_libraries(conav_command_path_bench PRIVATE conav::session conav::server_convert
+                      conav::ompl benchmark::benchmark benchmark::benchmark_main conav::warnings)

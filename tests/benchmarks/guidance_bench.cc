@@ -1,6 +1,7 @@
 // Guidance benchmarks. Run: build/bin/conav_guidance_bench
 // One step of Algorithm 1 as the server runs it per pilot command, and Algorithm 3 on the
 // edge index against the seed's scan of every edge, in the same run.
+#include <limits>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -95,6 +96,52 @@ void BM_NewPathScan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_NewPathScan)->Unit(benchmark::kMicrosecond);
+
+// Algorithm 2's nearest point, from the robot near the path's start (so most of the path is
+// still ahead), with the scan that skips edges too far to matter against the plain scan of
+// every point (the baseline, as TreePath::nearest did before).
+std::pair<TreePath, std::vector<Eigen::Vector2d>> path_and_robots() {
+  TreePath path(tree_10k()->tree());
+  path.assign(tree_10k()->start_node());
+  std::vector<Eigen::Vector2d> robots;
+  for (std::size_t i = 0; i < 40 && i < path.size(); ++i) {
+    robots.push_back(path.point(i) + Eigen::Vector2d(0.0, 0.05));
+  }
+  return {std::move(path), std::move(robots)};
+}
+
+void BM_NearestSkippingEdges(benchmark::State& state) {
+  const auto [path, robots] = path_and_robots();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(path.nearest(robots[k], 0));
+    k = (k + 1) % robots.size();
+  }
+  state.counters["points"] = static_cast<double>(path.size());
+}
+BENCHMARK(BM_NearestSkippingEdges);
+
+void BM_NearestEveryPoint(benchmark::State& state) {
+  const auto [path, robots] = path_and_robots();
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t i = 0; i < path.size(); ++i) points.push_back(path.point(i));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double d = (points[i] - robots[k]).squaredNorm();
+      if (d < best) {
+        best = d;
+        at = i;
+      }
+    }
+    benchmark::DoNotOptimize(at);
+    k = (k + 1) % robots.size();
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+}
+BENCHMARK(BM_NearestEveryPoint);
 
 void BM_Qp2d(benchmark::State& state) {
   std::mt19937 rng(1);

@@ -11,22 +11,30 @@ namespace conav::guidance {
 TreePath::TreePath(const planning::Tree& tree) : tree_(&tree) {
   nodes_.reserve(tree.size());
   offsets_.reserve(tree.size() + 1);
+  edge_length_.reserve(tree.size());
 }
 
 void TreePath::assign(planning::NodeId node) {
   CONAV_THROW_UNLESS(node < tree_->size(), "path: unknown node " << node);
   nodes_.clear();
   offsets_.clear();
+  edge_length_.clear();
   offsets_.push_back(0);
   for (planning::NodeId n = node; n != planning::kNoNode; n = tree_->node(n).parent) {
     const auto& edge = tree_->node(n).edge;
     if (edge.empty()) break;  // The root: its pose closes the previous edge.
     offsets_.push_back(offsets_.back() + edge.size() - skip(nodes_.size()));
     nodes_.push_back(n);
+    double length = 0.0;
+    for (std::size_t j = 1; j < edge.size(); ++j) {
+      length += (edge[j].position() - edge[j - 1].position()).norm();
+    }
+    edge_length_.push_back(length);
   }
   if (nodes_.empty()) {  // The branch is the root alone: P is the goal point.
     nodes_.push_back(node);
     offsets_.push_back(1);
+    edge_length_.push_back(0.0);
   }
 }
 
@@ -61,6 +69,13 @@ TreePath::Nearest TreePath::nearest(const Eigen::Vector2d& x, std::size_t from) 
         best.index = offsets_[k];
       }
       continue;
+    }
+    if (k > first) {
+      // Every point of this edge is within its length of its first point (the previous
+      // edge's last): none can beat the best so far when that point is farther by more.
+      constexpr double kRoundOffM = 1e-9;
+      const double to_start = (edge.front().position() - x).norm();
+      if (to_start - edge_length_[k] > std::sqrt(best_sq) + kRoundOffM) continue;
     }
     std::size_t index = std::max(offsets_[k], from);
     for (std::size_t j = index - offsets_[k] + skip(k); j < edge.size(); ++j, ++index) {

@@ -34,8 +34,10 @@ class TreePath {
     double distance_m = 0.0;
   };
   /// argmin_{i >= from} |x - P_i| and its distance (Algorithm 2, lines 2 and 6); the path
-  /// must not be empty and `from` is clamped to it. A linear scan: exact, and a few hundred
-  /// points take well under a microsecond.
+  /// must not be empty and `from` is clamped to it. Exact: a scan that passes over every
+  /// edge none of whose points can be nearer than the best so far (its first point's distance
+  /// less the edge's polyline length: the triangle inequality), so a pilot on the path looks
+  /// at the edges near the robot, not at every point to the goal.
   Nearest nearest(const Eigen::Vector2d& x, std::size_t from = 0) const;
 
   /// The polyline as poses (allocates: for display and tests).
@@ -49,6 +51,8 @@ class TreePath {
   std::vector<planning::NodeId> nodes_;
   /// offsets_[k] = polyline points before nodes_[k]'s edge; one extra entry at the end.
   std::vector<std::size_t> offsets_;
+  /// edge_length_[k] = the polyline length of nodes_[k]'s edge (m).
+  std::vector<double> edge_length_;
 };
 
 }  // namespace conav::guidance

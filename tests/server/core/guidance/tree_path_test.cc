@@ -1,5 +1,9 @@
 #include "server/core/guidance/tree_path.h"
 
+#include <cmath>
+#include <limits>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "server/core/planning/plan_tree.h"
@@ -46,6 +50,38 @@ TEST(TreePathTest, NearestIsTheClosestPoint) {
     EXPECT_DOUBLE_EQ(near.distance_m, best);
     EXPECT_DOUBLE_EQ((path.point(near.index) - x).norm(), best);
   }
+}
+
+// The scan passes over edges that cannot hold a nearer point: it must still find exactly the
+// first nearest point a scan of every point finds, wherever the robot is and from wherever.
+TEST(TreePathTest, NearestIsTheFirstClosestPointFromAnyProgressAnywhere) {
+  const auto tree = planned();
+  TreePath path(tree->tree());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 11.0);
+  std::size_t checked = 0;
+  for (NodeId n = 1; n < tree->tree().size(); n += 37) {
+    path.assign(n);
+    const auto poses = path.poses();
+    for (int t = 0; t < 20; ++t) {
+      const Eigen::Vector2d x(u(rng), u(rng));
+      const std::size_t from = std::uniform_int_distribution<std::size_t>(0, poses.size())(rng);
+      std::size_t best_index = std::min(from, poses.size() - 1);
+      double best_sq = std::numeric_limits<double>::infinity();
+      for (std::size_t i = best_index; i < poses.size(); ++i) {
+        const double d = (poses[i].position() - x).squaredNorm();
+        if (d < best_sq) {
+          best_sq = d;
+          best_index = i;
+        }
+      }
+      const TreePath::Nearest near = path.nearest(x, from);
+      ASSERT_EQ(near.index, best_index) << "node " << n << " from " << from;
+      ASSERT_EQ(near.distance_m, std::sqrt(best_sq));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 300u);
 }
 
 TEST(TreePathTest, AssignNeverGrowsItsBuffers) {
