@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <string_view>
+
 namespace conav::app {
 namespace {
 
@@ -24,7 +26,11 @@ class ReplicaHeaderFactory final : public grpc::experimental::ServerInterceptorF
  public:
   explicit ReplicaHeaderFactory(std::string name) : name_(std::move(name)) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(
-      grpc::experimental::ServerRpcInfo*) override {
+      grpc::experimental::ServerRpcInfo* info) override {
+    // These streams add the header themselves (service::open_stream): an interceptor on a
+    // call runs on every message it sends or receives.
+    const std::string_view method = info->method();
+    if (method == "/conav.v1.CoNav/Pilot" || method == "/conav.v1.CoNav/Robot") return nullptr;
     return new ReplicaHeader(name_);
   }
 

@@ -83,8 +83,14 @@ session::Caller caller(CoNavService& svc, const grpc::CallbackServerContext* ctx
   return svc.manager().caller(metadata(ctx, "x-conav-api-key"));
 }
 
-Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
+Opened open_stream(CoNavService& svc, grpc::CallbackServerContext* ctx,
                    bool (session::Session::*attach)(), const char* kind) {
+  // The pilot's and the robot's streams name their replica themselves: an interceptor on
+  // them would run on every message, ~2 us of CPU a command (docs/threading.md), so
+  // conav-server's replica_header() leaves these two methods alone.
+  if (const std::string& name = svc.manager().params().replica_name; !name.empty()) {
+    ctx->AddInitialMetadata("x-conav-replica", name);
+  }
   std::shared_ptr<session::Session> s;
   try {
     s = authorize(svc, ctx, session::Need::kDrive);

@@ -61,7 +61,7 @@ using Opened = std::variant<std::shared_ptr<session::Session>, grpc::Status>;
 
 /// The checks every session stream makes before its first read: the session token, shutdown,
 /// and one stream of each kind per session (`attach` claims it; `kind` names it).
-Opened open_stream(CoNavService& svc, const grpc::CallbackServerContext* ctx,
+Opened open_stream(CoNavService& svc, grpc::CallbackServerContext* ctx,
                    bool (session::Session::*attach)(), const char* kind);
 
 /// The session of a closed session's stream ends with this.

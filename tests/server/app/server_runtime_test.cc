@@ -42,6 +42,37 @@ TEST(ServerRuntimeTest, ItListensServesTheApiAndNamesItsReplica) {
   const auto replica = ctx.GetServerInitialMetadata().find("x-conav-replica");
   ASSERT_NE(replica, ctx.GetServerInitialMetadata().end());
   EXPECT_EQ(std::string(replica->second.data(), replica->second.size()), "test-replica");
+  // The pilot's and the robot's streams name it once too, without the interceptor.
+  const auto streams_replica = [](const grpc::ClientContext& call) {
+    const auto& md = call.GetServerInitialMetadata();
+    const auto [first, last] = md.equal_range("x-conav-replica");
+    std::vector<std::string> names;
+    for (auto it = first; it != last; ++it)
+      names.emplace_back(it->second.data(), it->second.size());
+    return names;
+  };
+  {
+    grpc::ClientContext pilot_ctx;
+    pilot_ctx.AddMetadata("x-conav-session", resp.session_id());
+    pilot_ctx.AddMetadata("x-conav-token", resp.token());
+    auto pilot = stub->Pilot(&pilot_ctx);
+    v1::GuidanceReply reply;  // The initial metadata comes with the first reply.
+    ASSERT_TRUE(pilot->Write(v1::PilotCommand{}));
+    ASSERT_TRUE(pilot->Read(&reply));
+    EXPECT_EQ(streams_replica(pilot_ctx), std::vector<std::string>{"test-replica"});
+    grpc::ClientContext robot_ctx;
+    robot_ctx.AddMetadata("x-conav-session", resp.session_id());
+    robot_ctx.AddMetadata("x-conav-token", resp.token());
+    auto robot = stub->Robot(&robot_ctx);
+    v1::DriveCommand drive;
+    ASSERT_TRUE(robot->Write(v1::RobotState{}));
+    ASSERT_TRUE(robot->Read(&drive));
+    EXPECT_EQ(streams_replica(robot_ctx), std::vector<std::string>{"test-replica"});
+    pilot->WritesDone();
+    robot->WritesDone();
+    EXPECT_TRUE(pilot->Finish().ok());
+    EXPECT_TRUE(robot->Finish().ok());
+  }
   EXPECT_EQ(server.manager().all().size(), 1u);
   server.housekeeping();  // Nothing idle long enough: nothing expires.
   EXPECT_EQ(server.manager().all().size(), 1u);
