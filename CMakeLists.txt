@@ -45,6 +45,8 @@ find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
+# prometheus-cpp serves /metrics with civetweb; conav names and lowers its threads through it.
+find_library(CIVETWEB_CPP civetweb-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CycloneDDS CONFIG REQUIRED)

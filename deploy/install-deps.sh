@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libompl-dev libnanoflann-dev
   libyaml-cpp-dev libpng-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev
+  libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev libcivetweb-dev
   libboost-dev cyclonedds-dev cyclonedds-tools
   libssl-dev openssl
   clang-14 libfuzzer-14-dev

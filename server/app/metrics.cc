@@ -1,7 +1,9 @@
 #include "server/app/metrics.h"
 
+#include <atomic>
 #include <mutex>
 
+#include <CivetServer.h>
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
@@ -9,6 +11,29 @@
 #include <prometheus/registry.h>
 
 namespace conav::app {
+namespace {
+
+// civetweb calls init_thread with no user pointer of ours, so the priority goes through a
+// static: one Metrics per process, set before its threads start.
+std::atomic<session::ThreadPriority> metrics_priority{session::ThreadPriority::kNormal};
+
+void* init_metrics_thread(const mg_context*, int /*thread_type*/) {
+  session::name_this_thread("conav-metrics");
+  (void)session::set_this_thread_priority(metrics_priority.load());  // Best effort, as the page.
+  return nullptr;
+}
+
+const CivetCallbacks* metrics_thread_callbacks(session::ThreadPriority priority) {
+  metrics_priority.store(priority);
+  static const CivetCallbacks callbacks = [] {
+    CivetCallbacks c;
+    c.init_thread = init_metrics_thread;
+    return c;
+  }();
+  return &callbacks;
+}
+
+}  // namespace
 
 struct Metrics::Impl {
   std::shared_ptr<prometheus::Registry> registry = std::make_shared<prometheus::Registry>();
@@ -24,8 +49,8 @@ struct Metrics::Impl {
   prometheus::Family<prometheus::Gauge>& store;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
-  explicit Impl(const std::string& listen)
-      : exposer(listen),
+  Impl(const std::string& listen, session::ThreadPriority priority)
+      : exposer(listen, 2, metrics_thread_callbacks(priority)),
         sessions(prometheus::BuildGauge()
                      .Name("conav_sessions")
                      .Help("Sessions open")
@@ -103,7 +128,8 @@ void Metrics::update_store(const session::StoreWriter::Stats& s) {
   for (const auto& [kind, value] : kinds) impl_->store.Add({{"kind", kind}}).Set(value);
 }
 
-Metrics::Metrics(const std::string& listen) : impl_(std::make_unique<Impl>(listen)) {}
+Metrics::Metrics(const std::string& listen, session::ThreadPriority priority)
+    : impl_(std::make_unique<Impl>(listen, priority)) {}
 Metrics::~Metrics() = default;
 
 service::ServiceHooks Metrics::hooks() {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "server/service/conav_service.h"
+#include "server/session/thread_priority.h"
 
 namespace conav::app {
 
@@ -14,9 +15,11 @@ namespace conav::app {
 /// (see update_store()).
 class Metrics {
  public:
-  /// Serves /metrics on `listen` (host:port).
+  /// Serves /metrics on `listen` (host:port) from threads named conav-metrics at `priority`
+  /// (a scrape yields to the streams: docs/threading.md).
   /// @throws std::exception when the address cannot be bound.
-  explicit Metrics(const std::string& listen);
+  explicit Metrics(const std::string& listen,
+                   session::ThreadPriority priority = session::ThreadPriority::kNormal);
   ~Metrics();
 
   /// Hooks that feed the metrics from the service.

@@ -1,5 +1,9 @@
 #include "server/app/server_runtime.h"
 
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 
@@ -31,7 +35,11 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
                               ? session::ApiKeys::open()
                               : session::ApiKeys::load(config_.auth.api_keys_file);
   const std::shared_ptr<grpc::ServerCredentials> credentials = server_credentials(config_.tls);
-  if (!config_.metrics_listen.empty()) metrics_ = std::make_unique<Metrics>(config_.metrics_listen);
+  if (!config_.metrics_listen.empty()) {
+    metrics_ = std::make_unique<Metrics>(
+        config_.metrics_listen,
+        *session::parse_thread_priority(config_.params.background_priority));
+  }
   if (!config_.store.empty()) {
     try {
       store_ = store::open_store(config_.store);
@@ -134,12 +142,34 @@ void ServerRuntime::housekeeping() {
   if (const std::size_t n = service_->expire_idle_sessions()) {
     spdlog::info("{} idle session(s) expired", n);
   }
-  if (metrics_) metrics_->update(manager_->usage());
+  manager_->trim_trees();
+  const session::SessionManager::Usage usage = manager_->usage();
+  give_back_memory(usage.trees.bytes);
+  if (metrics_) metrics_->update(usage);
   if (const auto stats = manager_->store_stats()) {
     if (metrics_) metrics_->update_store(*stats);
     // Once a second at most: the writer's own line says when it fails and recovers.
     if (stats->lag_s > 1.0) spdlog::warn("store: changes {:.1f} s behind", stats->lag_s);
   }
+}
+
+void ServerRuntime::give_back_memory(std::size_t tree_bytes) {
+  // Trees are grown on the planner threads' malloc arenas and freed when evicted; glibc keeps
+  // what it freed (600 MB after 200 sessions of 2,000-node trees closed, measured by
+  // tests/benchmarks/soak.sh), so once the cache has shrunk by a lot the free pages go back.
+  constexpr std::size_t kWorthIt = 16u << 20;
+  if (tree_bytes + kWorthIt > tree_bytes_high_) {
+    tree_bytes_high_ = std::max(tree_bytes_high_, tree_bytes);
+    return;
+  }
+  tree_bytes_high_ = tree_bytes;
+#ifdef __GLIBC__
+  const auto start = std::chrono::steady_clock::now();
+  malloc_trim(0);
+  spdlog::info(
+      "memory of dropped trees given back to the system in {:.1f} ms",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+#endif
 }
 
 void ServerRuntime::stop() {

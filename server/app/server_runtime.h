@@ -38,8 +38,9 @@ class ServerRuntime {
   /// The operator page's port; 0 without a page.
   int page_port() const { return page_ ? page_->port() : 0; }
   session::SessionManager& manager() { return *manager_; }
-  /// Once a second: expires the sessions idle past their time, updates the metrics, and
-  /// warns when the store is more than a second behind.
+  /// Once a second: expires the sessions idle past their time, drops cached trees over
+  /// tree_cache_mb that closed sessions let go of (and gives their memory back), updates the
+  /// metrics, and warns when the store is more than a second behind.
   void housekeeping();
   /// The answer to a signal: not serving (health), the page closed, robots stopped and
   /// streams ended, the server shut down within 2 s.
@@ -60,7 +61,9 @@ class ServerRuntime {
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<http::OperatorHttp> page_;
   int port_ = 0;
+  void give_back_memory(std::size_t tree_bytes);  // malloc_trim once the cache shrank a lot.
   bool stopped_ = false;
+  std::size_t tree_bytes_high_ = 0;  // The cache's bytes since memory was last given back.
 };
 
 }  // namespace conav::app

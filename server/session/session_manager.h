@@ -150,6 +150,9 @@ class SessionManager {
     std::size_t planning_queue = 0;
   };
   Usage usage() const;
+  /// Drops cached trees over tree_cache_mb that closed sessions let go of; returns their
+  /// bytes (TreeCache::trim). Once a second, from housekeeping.
+  std::size_t trim_trees() { return cache_.trim(); }
   /// Closes and forgets every session that has had no stream attached for
   /// session_idle_ttl_s; returns them (their streams, watchers' included, are to be ended).
   /// With a store they are deleted from it; with a shared store only once the store's record

@@ -86,6 +86,7 @@ void TreeCache::cancel_wait(const std::string& key, Ticket ticket) {
 
 void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome> outcome) {
   std::vector<std::pair<Ticket, Callback>> waiting;
+  std::vector<std::shared_ptr<const TreeOutcome>> dropped;  // Freed after the lock.
   {
     const std::lock_guard lock(mutex_);
     Entry& e = entries_[key];
@@ -94,7 +95,7 @@ void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome
       e.outcome = outcome;
       e.bytes = outcome->tree ? outcome->tree->memory_bytes() : 0;
       e.last_used = ++tick_;
-      evict_over_budget();
+      evict_over_budget(dropped);
     } else {
       entries_.erase(key);
     }
@@ -102,8 +103,15 @@ void TreeCache::finish(const std::string& key, std::shared_ptr<const TreeOutcome
   for (std::size_t i = 0; i < waiting.size(); ++i) waiting[i].second(outcome, i > 0);
 }
 
-void TreeCache::evict_over_budget() {
+std::size_t TreeCache::trim() {
+  std::vector<std::shared_ptr<const TreeOutcome>> dropped;  // Freed after the lock.
+  const std::lock_guard lock(mutex_);
+  return evict_over_budget(dropped);
+}
+
+std::size_t TreeCache::evict_over_budget(std::vector<std::shared_ptr<const TreeOutcome>>& dropped) {
   std::size_t bytes = 0;
+  std::size_t dropped_bytes = 0;
   for (const auto& [k, e] : entries_) bytes += e.bytes;
   while (bytes > budget_) {
     auto oldest = entries_.end();
@@ -115,10 +123,13 @@ void TreeCache::evict_over_budget() {
         oldest = it;
       }
     }
-    if (oldest == entries_.end()) return;  // Everything left is in use.
+    if (oldest == entries_.end()) break;  // Everything left is in use.
     bytes -= oldest->second.bytes;
+    dropped_bytes += oldest->second.bytes;
+    dropped.push_back(std::move(oldest->second.outcome));
     entries_.erase(oldest);
   }
+  return dropped_bytes;
 }
 
 TreeCache::Usage TreeCache::usage() const {

@@ -63,6 +63,10 @@ class TreeCache {
     std::size_t planning = 0;  ///< Plans queued or running.
   };
   Usage usage() const;
+  /// Drops ready trees over the budget that no session holds any more, and returns their
+  /// bytes. A session lets go of its tree when it closes, which the cache does not see: a
+  /// flood of sessions that closes leaves its trees here until this runs (housekeeping).
+  std::size_t trim();
   /// Makes plans under way stop at once (at shutdown); they finish as failures.
   void cancel();
 
@@ -75,7 +79,9 @@ class TreeCache {
     std::size_t bytes = 0;
   };
   void finish(const std::string& key, std::shared_ptr<const TreeOutcome> outcome);
-  void evict_over_budget();  // Requires mutex_.
+  // Requires mutex_; returns the bytes dropped, whose trees go to `dropped` (to be freed
+  // after the lock: freeing hundreds of MB takes a while).
+  std::size_t evict_over_budget(std::vector<std::shared_ptr<const TreeOutcome>>& dropped);
 
   PlannerPool& pool_;
   const std::size_t budget_;

@@ -4,6 +4,7 @@ conav_add_test(conav_integration_test
           conav_failover_test.cc conav_laser_test.cc conav_operator_page_test.cc conav_restart_test.cc
           conav_slow_link_test.cc
           conav_stale_state_test.cc
+          conav_memory_test.cc
           conav_threads_test.cc
           conav_station_force_test.cc
           conav_tls_test.cc

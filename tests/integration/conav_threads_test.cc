@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <gmock/gmock.h>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
+#include "tests/support/free_port.h"
 
 namespace conav::testing {
 namespace {
@@ -56,8 +58,8 @@ TEST(ServerThreadsTest, WhatIsNotAStreamYieldsToThemAndAPlanUnderLoadStillFinish
   std::ofstream(config) << "http_listen: 127.0.0.1:0\nrecording:\n  dir: " << dir
                         << "/recordings\n  all_sessions: true\nstore: sqlite://" << dir
                         << "/s.db\nserver:\n  max_tree_nodes: 20000\n";
-  ChildProcess server(
-      {kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  ChildProcess server({kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen",
+                       "127.0.0.1:" + std::to_string(free_loopback_port())});
   const std::string address = start_server(server);
 
   const auto threads = threads_of(server.pid());
@@ -67,17 +69,16 @@ TEST(ServerThreadsTest, WhatIsNotAStreamYieldsToThemAndAPlanUnderLoadStillFinish
     return it == threads.end() ? ThreadLook{} : it->second;
   };
   EXPECT_EQ(look("conav-planner").policy, SCHED_IDLE);
-  for (const char* name : {"conav-store", "conav-recorder", "conav-http"}) {
+  const std::set<std::string> background = {"conav-store", "conav-recorder", "conav-http",
+                                            "conav-metrics"};
+  for (const std::string& name : background) {
     EXPECT_EQ(look(name).policy, SCHED_BATCH) << name;
     EXPECT_EQ(look(name).nice, 10) << name;
   }
   // Everything else, gRPC's threads among them, runs as the streams do.
   std::size_t normal = 0;
   for (const auto& [name, t] : threads) {
-    if (name == "conav-planner" || name == "conav-store" || name == "conav-recorder" ||
-        name == "conav-http") {
-      continue;
-    }
+    if (name == "conav-planner" || background.count(name) > 0) continue;
     EXPECT_EQ(t.policy, SCHED_OTHER) << name;
     EXPECT_EQ(t.nice, 0) << name;
     ++normal;

@@ -124,6 +124,31 @@ TEST(TreeCacheTest, ReadyTreesStayUnderTheBudgetAndTreesInUseAreKept) {
   pool.stop();
 }
 
+TEST(TreeCacheTest, TreesSessionsLetGoOfAreDroppedByTrimOnceOverTheBudget) {
+  planning::silence_planner_info_logs();
+  PlannerPool pool(1);
+  const auto first = plan(*std::make_unique<TreeCache>(pool, 1u << 30), 1);
+  const std::size_t tree_bytes = first->tree->memory_bytes();
+  TreeCache cache(pool, 2 * tree_bytes + tree_bytes / 2);  // Room for two.
+  // Five sessions hold five trees: all are kept, over the budget (pinned).
+  std::vector<std::shared_ptr<const TreeOutcome>> held;
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) held.push_back(plan(cache, seed));
+  EXPECT_EQ(cache.usage().trees, 5u);
+  EXPECT_EQ(cache.trim(), 0u);  // Nothing to drop while they are held.
+  // They close; nothing else is planned, so only trim() can see it.
+  held.erase(held.begin(), held.begin() + 4);
+  const TreeCache::Usage before = cache.usage();
+  EXPECT_EQ(before.trees, 5u);
+  const std::size_t dropped = cache.trim();
+  const TreeCache::Usage after = cache.usage();
+  EXPECT_LE(after.bytes, 2 * tree_bytes + tree_bytes / 2);
+  EXPECT_EQ(after.bytes, before.bytes - dropped);  // What it says it dropped, it dropped.
+  EXPECT_LE(after.trees, 2u);               // At most the newest let-go one and the held one.
+  EXPECT_EQ(plan(cache, 5), held.front());  // The held tree is still the cache's.
+  EXPECT_EQ(cache.trim(), 0u);
+  pool.stop();
+}
+
 TEST(TreeCacheTest, APlanNobodyWaitsForIsCancelled) {
   planning::silence_planner_info_logs();
   PlannerPool pool(1);
