@@ -113,13 +113,20 @@ std::uint64_t Recorder::log_ns() const {
 void Recorder::queue(const session::Session& s, Channel channel,
                      const google::protobuf::Message& m) {
   const std::uint64_t now = log_ns();
-  std::string data = m.SerializeAsString();
+  // Serialized outside the lock (the streams share it) into this thread's own buffer.
+  thread_local std::string data;
+  m.SerializeToString(&data);
   const std::lock_guard lock(queue_mutex_);
-  if (queue_.size() >= options_.max_queued) {
+  if (queued_ >= options_.max_queued) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  queue_.push_back({s.id(), channel, now, std::move(data)});
+  if (queued_ == queue_.size()) queue_.emplace_back();
+  Queued& q = queue_[queued_++];
+  q.session_id.assign(s.id());
+  q.channel = channel;
+  q.log_ns = now;
+  q.data.assign(data);
 }
 
 void Recorder::on_pilot(const session::Session& s, const v1::PilotCommand& command,
@@ -288,16 +295,19 @@ void Recorder::close_file(File& f, const std::string& why) {
 }
 
 void Recorder::tick(bool snapshots) {
-  std::vector<Queued> batch;
+  std::size_t count = 0;
   {
     const std::lock_guard lock(queue_mutex_);
-    batch.swap(queue_);
+    batch_.swap(queue_);
+    count = queued_;
+    queued_ = 0;
   }
   std::map<std::string, std::shared_ptr<session::Session>> live;
   for (std::shared_ptr<session::Session>& s : manager_.all()) {
     if (!s->closed() && wants(*s)) live.emplace(s->id(), std::move(s));
   }
-  for (Queued& q : batch) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const Queued& q = batch_[i];
     auto it = live.find(q.session_id);
     File* f = nullptr;
     if (it != live.end()) {

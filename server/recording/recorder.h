@@ -88,10 +88,12 @@ class Recorder {
     kMap,
     kChannelCount
   };
+  /// Reused: its strings keep their capacity from one pass to the next, so handing a message
+  /// over allocates nothing once the queue has been as long before.
   struct Queued {
     std::string session_id;
-    Channel channel;
-    std::uint64_t log_ns;
+    Channel channel = kPilotCommand;
+    std::uint64_t log_ns = 0;
     std::string data;
   };
   struct File;  // One session's recording.
@@ -115,7 +117,11 @@ class Recorder {
   bool first_turn_ = true;
 
   mutable std::mutex queue_mutex_;
+  // The first queued_ of queue_ wait; tick() swaps it with batch_ (the recorder thread's),
+  // so the two vectors and their strings go back and forth and are never freed.
   std::vector<Queued> queue_;
+  std::size_t queued_ = 0;
+  std::vector<Queued> batch_;
   std::atomic<std::uint64_t> dropped_{0};
 
   // The recorder thread's own (stats_mutex_ guards what stats()/files() read).

@@ -36,14 +36,19 @@ ctl() { "$bin/conav-ctl" --server "$address" "$@"; }
 create() {  # seed -> "id token"
   ctl create-session --nodes 2000 --seed "$1" | awk '/^(session|token)/ {printf "%s ", $2}'
 }
-wait_planned() {
-  for _ in $(seq 1200); do ctl list | grep -q planning || return 0; sleep 0.5; done
+wait_planned() {  # file of "id token" lines: each session's tree ready
+  while read -r id token; do
+    for _ in $(seq 600); do
+      ctl get "$id" --token "$token" | grep -q planning || break
+      sleep 0.1
+    done
+  done < "$1"
 }
 
 echo "soak: RSS at start $(rss) MB"
 : > "$dir/flood"
 for i in $(seq "$flood"); do echo "$(create "$i")" >> "$dir/flood"; done
-wait_planned
+wait_planned "$dir/flood"
 echo "soak: with $flood sessions on trees of their own: $(rss) MB"
 while read -r id token; do ctl close "$id" --token "$token" > /dev/null; done < "$dir/flood"
 sleep 10

@@ -2,7 +2,11 @@
 // whole stream on a real gRPC server over loopback, against a bare echo service on the same
 // server answering the same commands with a reply of the same size (gRPC's own allocations,
 // which conav cannot remove).
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <thread>
 
 #include <grpcpp/grpcpp.h>
@@ -10,6 +14,7 @@
 
 #include "conav/v1/echo.grpc.pb.h"
 #include "server/core/planning/plan_tree.h"
+#include "server/recording/recorder.h"
 #include "server/service/conav_service.h"
 #include "tests/support/allocation_counter.h"
 
@@ -78,93 +83,160 @@ long allocations_over(Stream& stream, int warm_up, int count, v1::GuidanceReply&
   return testing::stop_counting_allocations();
 }
 
-TEST(CommandCostTest, APilotCommandAllocatesNothingBeyondWhatGrpcItselfDoes) {
-  planning::silence_planner_info_logs();
+/// One conav session on a real gRPC server over loopback, its robot streaming (so the pilot's
+/// commands are guided and drive), and the echo service on the same server.
+struct Rig {
   session::ManualClock clock;
-  session::ServerParams p;
-  p.planner.max_nodes = 800;
-  session::SessionManager manager(p, clock, session::ApiKeys::open());
-  CoNavService service(manager);
+  session::SessionManager manager;
+  CoNavService service;
   EchoService echo;
-  int port = 0;
-  grpc::ServerBuilder b;
-  b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
-  b.RegisterService(&service);
-  b.RegisterService(&echo);
-  const std::unique_ptr<grpc::Server> server = b.BuildAndStart();
-  ASSERT_NE(port, 0);
-  const auto channel =
-      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials());
-  const auto stub = v1::CoNav::NewStub(channel);
-
-  v1::CreateSessionRequest req;
-  req.set_map_id("default");
-  req.mutable_start()->set_x_m(1.0);
-  req.mutable_start()->set_y_m(5.0);
-  req.mutable_goal()->set_x_m(9.0);
-  req.mutable_goal()->set_y_m(5.0);
+  std::unique_ptr<grpc::Server> server;
+  std::unique_ptr<v1::CoNav::Stub> stub;
+  std::unique_ptr<v1::Echo::Stub> echo_stub;
   v1::CreateSessionResponse made;
-  {
-    grpc::ClientContext ctx;
-    ASSERT_TRUE(stub->CreateSession(&ctx, req, &made).ok());
+  grpc::ClientContext robot_ctx;
+  std::unique_ptr<grpc::ClientReaderWriter<v1::RobotState, v1::DriveCommand>> robot;
+
+  static session::ServerParams params() {
+    session::ServerParams p;
+    p.planner.max_nodes = 800;
+    return p;
   }
-  for (int i = 0; i < 600; ++i) {  // Waiting for the planner thread, not for timing.
-    grpc::ClientContext ctx;
+
+  explicit Rig(ServiceHooks hooks = {})
+      : manager(params(), clock, session::ApiKeys::open()), service(manager, std::move(hooks)) {
+    int port = 0;
+    grpc::ServerBuilder b;
+    b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+    b.RegisterService(&service);
+    b.RegisterService(&echo);
+    server = b.BuildAndStart();
+    EXPECT_NE(port, 0);
+    const auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
+                                             grpc::InsecureChannelCredentials());
+    stub = v1::CoNav::NewStub(channel);
+    echo_stub = v1::Echo::NewStub(channel);
+
+    v1::CreateSessionRequest req;
+    req.set_map_id("default");
+    req.mutable_start()->set_x_m(1.0);
+    req.mutable_start()->set_y_m(5.0);
+    req.mutable_goal()->set_x_m(9.0);
+    req.mutable_goal()->set_y_m(5.0);
+    {
+      grpc::ClientContext ctx;
+      EXPECT_TRUE(stub->CreateSession(&ctx, req, &made).ok());
+    }
+    for (int i = 0; i < 600; ++i) {  // Waiting for the planner thread, not for timing.
+      grpc::ClientContext ctx;
+      credentials(ctx);
+      v1::SessionInfo info;
+      EXPECT_TRUE(stub->GetSession(&ctx, {}, &info).ok());
+      if (info.state() != v1::SESSION_STATE_PLANNING) break;
+      std::this_thread::sleep_for(10ms);
+    }
+    credentials(robot_ctx);
+    robot = stub->Robot(&robot_ctx);
+    v1::RobotState state;
+    state.mutable_pose()->set_x_m(1.0);
+    state.mutable_pose()->set_y_m(5.0);
+    v1::DriveCommand drive;
+    EXPECT_TRUE(robot->Write(state));
+    EXPECT_TRUE(robot->Read(&drive));
+  }
+
+  void credentials(grpc::ClientContext& ctx) const {
     ctx.AddMetadata("x-conav-session", made.session_id());
     ctx.AddMetadata("x-conav-token", made.token());
-    v1::SessionInfo info;
-    ASSERT_TRUE(stub->GetSession(&ctx, {}, &info).ok());
-    if (info.state() != v1::SESSION_STATE_PLANNING) break;
-    std::this_thread::sleep_for(10ms);
   }
 
-  // A robot streams its state, so the pilot's commands are guided and drive.
-  grpc::ClientContext robot_ctx;
-  robot_ctx.AddMetadata("x-conav-session", made.session_id());
-  robot_ctx.AddMetadata("x-conav-token", made.token());
-  auto robot = stub->Robot(&robot_ctx);
-  v1::RobotState state;
-  state.mutable_pose()->set_x_m(1.0);
-  state.mutable_pose()->set_y_m(5.0);
-  v1::DriveCommand drive;
-  ASSERT_TRUE(robot->Write(state));
-  ASSERT_TRUE(robot->Read(&drive));
+  ~Rig() {
+    robot->WritesDone();
+    robot->Finish();
+    service.begin_shutdown();
+    server->Shutdown(std::chrono::system_clock::now() + 2s);
+  }
+};
 
+constexpr int kWarmUp = 200, kCommands = 2000;
+
+/// conav's allocations over kCommands pilot commands, less the echo's over as many messages
+/// on the same server; `between` runs after each of the pilot's two warm-ups, each as long
+/// as the measured run.
+long allocations_beyond_grpc(Rig& rig, const std::function<void()>& between = {}) {
   grpc::ClientContext pilot_ctx;
-  pilot_ctx.AddMetadata("x-conav-session", made.session_id());
-  pilot_ctx.AddMetadata("x-conav-token", made.token());
-  auto pilot = stub->Pilot(&pilot_ctx);
+  rig.credentials(pilot_ctx);
+  auto pilot = rig.stub->Pilot(&pilot_ctx);
   v1::GuidanceReply reply;
-  constexpr int kWarmUp = 200, kCommands = 2000;
+  if (between) {
+    for (int i = 0; i < 2; ++i) {
+      allocations_over(*pilot, 0, kWarmUp + kCommands, reply);
+      between();
+    }
+  }
   const long conav = allocations_over(*pilot, kWarmUp, kCommands, reply);
-  ASSERT_FALSE(reply.planning());
-  ASSERT_FALSE(reply.rejected());
-  ASSERT_FALSE(reply.no_force()) << "a guided command, with a force";
+  EXPECT_FALSE(reply.planning());
+  EXPECT_FALSE(reply.rejected());
+  EXPECT_FALSE(reply.no_force()) << "a guided command, with a force";
 
-  echo.like = reply;  // The echo's reply is conav's, byte for byte but the seq.
-  const auto echo_stub = v1::Echo::NewStub(channel);
+  rig.echo.like = reply;  // The echo's reply is conav's, byte for byte but the seq.
   grpc::ClientContext echo_ctx;
-  auto echoed = echo_stub->Echo(&echo_ctx);
+  auto echoed = rig.echo_stub->Echo(&echo_ctx);
   v1::GuidanceReply echo_reply;
   const long baseline = allocations_over(*echoed, kWarmUp, kCommands, echo_reply);
-
-  RecordProperty("allocations_per_command", std::to_string(double(conav) / kCommands));
-  RecordProperty("echo_allocations_per_message", std::to_string(double(baseline) / kCommands));
-  // gRPC's own per message vary a little from run to run (its timers, its slice buffers):
-  // conav's own would add at least one per command, kCommands in all.
-  EXPECT_LT(conav - baseline, kCommands / 10)
-      << conav << " allocations for " << kCommands << " commands, the echo " << baseline;
-
   for (auto* s :
        {static_cast<grpc::ClientReaderWriter<v1::PilotCommand, v1::GuidanceReply>*>(pilot.get()),
         echoed.get()}) {
     s->WritesDone();
     EXPECT_TRUE(s->Finish().ok());
   }
-  robot->WritesDone();
-  robot->Finish();
-  service.begin_shutdown();
-  server->Shutdown(std::chrono::system_clock::now() + 2s);
+  ::testing::Test::RecordProperty("allocations_per_command",
+                                  std::to_string(double(conav) / kCommands));
+  ::testing::Test::RecordProperty("echo_allocations_per_message",
+                                  std::to_string(double(baseline) / kCommands));
+  std::printf("%.2f allocations a command, the echo %.2f a message\n", double(conav) / kCommands,
+              double(baseline) / kCommands);
+  return conav - baseline;
+}
+
+TEST(CommandCostTest, APilotCommandAllocatesNothingBeyondWhatGrpcItselfDoes) {
+  planning::silence_planner_info_logs();
+  Rig rig;
+  // gRPC's own per message vary a little from run to run (its timers, its slice buffers):
+  // conav's own would add at least one per command, kCommands in all.
+  EXPECT_LT(allocations_beyond_grpc(rig), kCommands / 10);
+}
+
+TEST(CommandCostTest, ARecordedCommandAllocatesNothingEitherOnceTheQueueHasBeenAsLong) {
+  planning::silence_planner_info_logs();
+  const std::string dir = ::testing::TempDir() + "conav-command-cost-recording";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  session::ManualClock recorder_clock;
+  recording::Recorder::Options o;
+  o.dir = dir;
+  o.all_sessions = true;
+  // Made once the rig's manager is there; until then (the robot's first state) nothing is
+  // recorded.
+  std::atomic<recording::Recorder*> recorder{nullptr};
+  ServiceHooks hooks;
+  hooks.on_pilot_exchange = [&](const auto& s, const auto& c, const auto& g) {
+    if (recording::Recorder* r = recorder.load()) r->on_pilot(s, c, g);
+  };
+  hooks.on_robot_exchange = [&](const auto& s, const auto& st, const auto& d) {
+    if (recording::Recorder* r = recorder.load()) r->on_robot(s, st, d);
+  };
+  Rig rig(hooks);
+  recording::Recorder recording(o, rig.manager, recorder_clock, [](const std::string&, bool) {});
+  recorder = &recording;
+  // Its passes run here, between the counted runs (no thread of its own to count): each
+  // writes what the last run queued, and leaves both queues as long as a run.
+  EXPECT_LT(allocations_beyond_grpc(rig, [&] { recording.turn(); }), kCommands / 10);
+  recording.turn();
+  EXPECT_EQ(recording.stats().dropped, 0u);
+  // Every command and reply of the counted runs went to the file.
+  EXPECT_GE(recording.stats().messages, 2u * 3 * (kWarmUp + kCommands));
+  recorder = nullptr;
 }
 
 }  // namespace
