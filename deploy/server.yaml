@@ -37,8 +37,8 @@ server:
   planner_threads: 1             # Trees grow here, never on a stream's thread.
   planner_priority: idle         # normal|batch|idle: the planner's threads yield to the
                                  # streams (docs/threading.md measures each).
-  background_priority: batch     # The same for the recorder, the store writer and the
-                                 # operator page's thread.
+  background_priority: batch     # The same for the recorder, the store writer, the
+                                 # operator page's thread and the metrics endpoint's.
   pilot_timeout_s: 0.2           # Pilot silent this long (since its last command arrived):
                                  # the robot is told zero twist. A command that arrives this
                                  # much later than its stream's fastest recent one (held up in
@@ -53,7 +53,8 @@ server:
   max_maps_per_key: 100          # Uploaded maps one API key may hold (DeleteMap frees them).
   session_idle_ttl_s: 3600       # A session with no stream attached this long expires.
   tree_cache_mb: 256             # Ready trees past this are dropped, least recently used
-                                 # first; trees a session holds are never dropped.
+                                 # first (checked once a second); trees a session holds
+                                 # are never dropped.
   max_queued_plans: 256          # Plans waiting for a planner thread (fair between API keys);
                                  # past it, CreateSession is RESOURCE_EXHAUSTED.
   max_sessions_per_key: 64       # Sessions one API key may hold open.

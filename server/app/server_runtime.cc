@@ -64,8 +64,8 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     notes.push_back("no store: sessions live in this process only");
   }
   notes.push_back(
-      fmt::format("threads: {} planner(s) at {} priority, recorder, store writer and "
-                  "page at {} (docs/threading.md)",
+      fmt::format("threads: {} planner(s) at {} priority, recorder, store writer, page and "
+                  "metrics at {} (docs/threading.md)",
                   config_.params.planner_threads, config_.params.planner_priority,
                   config_.params.background_priority));
   service::ServiceHooks hooks = metrics_ ? metrics_->hooks() : service::ServiceHooks{};

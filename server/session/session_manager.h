@@ -27,7 +27,8 @@ struct ServerParams {
   guidance::GuidanceParams guidance;
   unsigned planner_threads = 1;
   /// How the planner pool's threads run (normal|batch|idle, ThreadPriority), and the other
-  /// threads that are not streams (recorder, store writer, operator page): guidance first.
+  /// threads that are not streams (recorder, store writer, operator page, metrics): guidance
+  /// first.
   std::string planner_priority = "idle";
   std::string background_priority = "batch";
   /// Silence since the last command's arrival after which the robot gets zero twist; also
