@@ -3,6 +3,7 @@
 // SCHED_BATCH; and a plan asked for under 16 pilot streams at 1 kHz still finishes.
 #include <sched.h>
 
+#include <chrono>
 #include <csignal>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -62,15 +64,24 @@ TEST(ServerThreadsTest, WhatIsNotAStreamYieldsToThemAndAPlanUnderLoadStillFinish
                        "127.0.0.1:" + std::to_string(free_loopback_port())});
   const std::string address = start_server(server);
 
-  const auto threads = threads_of(server.pid());
+  // Each thread names and lowers itself when it starts, and the page's starts after the
+  // "listening on" line: wait (on the names, up to 10 s) for all of them to be there.
+  const std::set<std::string> background = {"conav-store", "conav-recorder", "conav-http",
+                                            "conav-metrics"};
+  auto threads = threads_of(server.pid());
+  for (int i = 0; i < 200; ++i) {
+    bool all = threads.count("conav-planner") > 0;
+    for (const std::string& name : background) all = all && threads.count(name) > 0;
+    if (all) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    threads = threads_of(server.pid());
+  }
   const auto look = [&](const std::string& name) {
     const auto it = threads.find(name);
     EXPECT_NE(it, threads.end()) << "no thread named " << name;
     return it == threads.end() ? ThreadLook{} : it->second;
   };
   EXPECT_EQ(look("conav-planner").policy, SCHED_IDLE);
-  const std::set<std::string> background = {"conav-store", "conav-recorder", "conav-http",
-                                            "conav-metrics"};
   for (const std::string& name : background) {
     EXPECT_EQ(look(name).policy, SCHED_BATCH) << name;
     EXPECT_EQ(look(name).nice, 10) << name;
