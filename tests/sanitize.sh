@@ -33,7 +33,9 @@ cmake --build "$build" --target $unit_tests "${fuzzers[@]}"
 # shorter studies (disagreeing pilots, the trap) still run under the sanitizers.
 long_studies='^StudyTest\.(ClfCollidesSometimesClfCbfNever|TheLookaheadCbfKeepsTheUnicycleSafeWhereThePointModelDoesNot|TheShieldStopsAnAdversarialPilotFromDrivingIntoObstacles|SameSeedSameResultsWhateverTheThreads)$|^BuildingTest\.TheCbfKeepsTheRobotOffWallsAndPeopleWhereTheClfAloneHitsThem$'
 # RSS under churn means nothing under ASan (its quarantine keeps freed memory): gcc and TSan run it.
-not_under_asan="$long_studies|^SessionManagerLimitsTest\.ChurnWithADistinctTreePerSessionStaysUnderTheCacheBudget$"
+# The allocation-counting tests replace operator new, which ASan's own new[] and nothrow new
+# then mismatch (alloc-dealloc-mismatch in gRPC): gcc runs them.
+not_under_asan="$long_studies|^SessionManagerLimitsTest\.ChurnWithADistinctTreePerSessionStaysUnderTheCacheBudget$|^CommandCostTest\."
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir "$build" -L unit -E "$not_under_asan" -j2 --output-on-failure
 
