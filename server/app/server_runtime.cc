@@ -35,10 +35,11 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
                               ? session::ApiKeys::open()
                               : session::ApiKeys::load(config_.auth.api_keys_file);
   const std::shared_ptr<grpc::ServerCredentials> credentials = server_credentials(config_.tls);
+  // Validated with the config: what is not a stream runs at this (docs/threading.md).
+  const session::ThreadPriority background =
+      *session::parse_thread_priority(config_.params.background_priority);
   if (!config_.metrics_listen.empty()) {
-    metrics_ = std::make_unique<Metrics>(
-        config_.metrics_listen,
-        *session::parse_thread_priority(config_.params.background_priority));
+    metrics_ = std::make_unique<Metrics>(config_.metrics_listen, background);
   }
   if (!config_.store.empty()) {
     try {
@@ -75,7 +76,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.all_sessions = config_.recording.all_sessions;
     o.snapshot_hz = config_.recording.snapshot_hz;
     o.max_file_bytes = static_cast<std::uint64_t>(config_.recording.max_file_mb * 1e6);
-    o.priority = *session::parse_thread_priority(config_.params.background_priority);
+    o.priority = background;
     recorder_ = std::make_unique<recording::Recorder>(o, *manager_, clock_, log_as("recording"));
     recorder_->start();
     recording::Recorder* r = recorder_.get();
@@ -108,7 +109,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     page.listen = config_.http_listen;
     page.trusted_proxies = config_.auth.trusted_proxies;
     page.throttle = throttle_;
-    page.priority = *session::parse_thread_priority(config_.params.background_priority);
+    page.priority = background;
     try {
       page_ = std::make_unique<http::OperatorHttp>(page, *manager_);
     } catch (const std::exception& e) {
@@ -155,8 +156,9 @@ void ServerRuntime::housekeeping() {
 
 void ServerRuntime::give_back_memory(std::size_t tree_bytes) {
   // Trees are grown on the planner threads' malloc arenas and freed when evicted; glibc keeps
-  // what it freed (600 MB after 200 sessions of 2,000-node trees closed, measured by
-  // tests/benchmarks/soak.sh), so once the cache has shrunk by a lot the free pages go back.
+  // much of what it freed (165 MB after 200 sessions of 2,000-node trees closed and the cache
+  // fell to its 256 MB: 462 MB resident, 300 MB once trimmed), so once the cache has shrunk by
+  // a lot the free pages go back.
   constexpr std::size_t kWorthIt = 16u << 20;
   if (tree_bytes + kWorthIt > tree_bytes_high_) {
     tree_bytes_high_ = std::max(tree_bytes_high_, tree_bytes);
