@@ -1,9 +1,16 @@
-# MCAP files (writer, reader) and conav's recordings in them: their topics, and reading one
-# back (conav-ctl replay). Free of the session layer: a client reads recordings with it.
+# MCAP files (writer, reader) and conav's recordings in them, in either profile (conav's
+# protobuf, or ROS 2's CDR as rosbag2 writes it): their topics, and reading one back
+# (conav-ctl replay, convert). Free of the session layer: a client reads recordings with it.
 add_library(conav_mcap
+  conav_profile_writer.cc
   mcap_reader.cc
   mcap_writer.cc
+  recording_writer.cc
   replay.cc
+  ros2_messages.cc
+  ros2_profile_writer.cc
+  ros2_reading.cc
+  ros2_schemas.cc
 )
 add_library(conav::mcap ALIAS conav_mcap)
 target_include_directories(conav_mcap PUBLIC ${PROJECT_SOURCE_DIR})

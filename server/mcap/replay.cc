@@ -10,6 +10,8 @@
 #include "proto/convert/geometry_wire.h"
 #include "server/core/guidance/obstacle.h"
 #include "server/mcap/recording_topics.h"
+#include "server/mcap/ros2_profile_writer.h"
+#include "server/mcap/ros2_reading.h"
 
 namespace conav::mcap {
 namespace {
@@ -67,6 +69,7 @@ std::vector<geometry::Pose2> poses(const google::protobuf::RepeatedPtrField<v1::
 
 nlohmann::json ReplaySummary::to_json() const {
   return {{"session_id", session_id},
+          {"profile", profile},
           {"complete", complete},
           {"duration_s", duration_s},
           {"time_to_goal_s", time_to_goal_s ? nlohmann::json(*time_to_goal_s) : nlohmann::json()},
@@ -83,6 +86,21 @@ nlohmann::json ReplaySummary::to_json() const {
 }
 
 Replay replay(const McapFile& f) {
+  if (f.profile == "ros2") {
+    Replay r = replay(conav_messages_of_ros2(f));
+    ReplaySummary& s = r.summary;
+    s.profile = "ros2";
+    s.messages.clear();
+    for (const McapFile::Message& m : f.messages) {
+      if (const auto ch = f.channels.find(m.channel_id); ch != f.channels.end()) {
+        ++s.messages[ch->second.topic];
+      }
+    }
+    const std::size_t paths = s.messages.count(kRos2PathTopic) ? s.messages[kRos2PathTopic] : 0;
+    s.new_paths = paths > 0 ? paths - 1 : 0;
+    s.compute_us = {};  // Not in the file: the replies' zeros are no measurement.
+    return r;
+  }
   std::map<std::uint16_t, std::string> topics;
   for (const auto& [id, ch] : f.channels) topics[id] = ch.topic;
   std::uint16_t any = 0;

@@ -21,14 +21,17 @@ struct Spread {
 /// What conav-ctl replay says about a recording (README, "Recordings").
 struct ReplaySummary {
   std::string session_id;
-  bool complete = false;  ///< The recorder closed the file (a summary section is there).
-  double duration_s = 0;  ///< First to last message.
+  std::string profile = "conav";  ///< The recording's: conav or ros2.
+  bool complete = false;          ///< The recorder closed the file (a summary section is there).
+  double duration_s = 0;          ///< First to last message.
   /// From the first pilot command to the first reply at the goal; none if it never got there.
   std::optional<double> time_to_goal_s;
   /// The robot's centre to the nearest obstacle's edge (map, given and sensed), over every
   /// robot state; infinite without states.
   double min_clearance_m = 0;
-  std::size_t new_paths = 0;  ///< "new path" events (Algorithm 3's and reroutes).
+  /// "new path" events (Algorithm 3's and reroutes); in a ros2 recording, which has no
+  /// events, the path's changes.
+  std::size_t new_paths = 0;
   std::size_t rejected = 0, qp_infeasible = 0, force_limited = 0;  ///< Guidance replies so.
   Spread force_n;                                                  ///< |F| of every guidance reply.
   Spread round_trip_ms;  ///< The station's round trip, as its commands said (predict_s).
@@ -46,6 +49,8 @@ struct Replay {
   std::vector<report::TimeSeries> plots;  ///< |F|, speed, clearance, round trip.
 };
 
+/// Either profile (ros2_reading.h says what a ros2 recording gives back); `messages` counts
+/// the file's own topics.
 /// @throws std::runtime_error for a file that is not a conav recording (no schemas it knows,
 ///   a message that does not decode).
 Replay replay(const McapFile& file);
