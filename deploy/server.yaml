@@ -21,6 +21,9 @@ recording:                       # MCAP files of sessions (README "Recordings").
   all_sessions: false            # Record every session; false: those created with `record`.
   snapshot_hz: 20                # Session snapshots per second in the file (0 < hz <= 1000).
   max_file_mb: 0                 # A recording stops past this size (a log line); 0: no limit.
+  profile: conav                 # conav: conav's protobuf messages; ros2: what `ros2 bag` reads
+                                 # (CDR, ros2msg schemas; docs/operator-page-and-recordings.md).
+  cmd_vel_type: twist            # ros2: /cmd_vel as twist or twist-stamped (the robot's type).
 
 tls:                             # PEM files; all empty: plaintext (loopback only, see above).
   cert: ""                       # The server's certificate chain.

@@ -88,6 +88,13 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
     fail(source, "recording.snapshot_hz must be in (0, 1000]");
   }
   if (!(c.recording.max_file_mb >= 0.0)) fail(source, "recording.max_file_mb must be >= 0");
+  if (c.recording.profile != "conav" && c.recording.profile != "ros2") {
+    fail(source, "recording.profile must be conav or ros2, not '" + c.recording.profile + "'");
+  }
+  if (c.recording.cmd_vel_type != "twist" && c.recording.cmd_vel_type != "twist-stamped") {
+    fail(source, "recording.cmd_vel_type must be twist or twist-stamped, not '" +
+                     c.recording.cmd_vel_type + "'");
+  }
   session::ServerParams& p = c.params;
   config::detail::read_section(
       root["server"], "server", [&](auto&& f) { visit_server_params(p, f); }, source);

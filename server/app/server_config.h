@@ -31,7 +31,9 @@ struct RecordingConfig {
   std::string dir;
   bool all_sessions = false;  ///< Else only sessions created with `record`.
   double snapshot_hz = 20.0;
-  double max_file_mb = 0.0;  ///< A recording stops past this size; 0: no limit.
+  double max_file_mb = 0.0;            ///< A recording stops past this size; 0: no limit.
+  std::string profile = "conav";       ///< conav (protobuf) or ros2 (what rosbag2 writes).
+  std::string cmd_vel_type = "twist";  ///< ros2: /cmd_vel as twist or twist-stamped.
 };
 
 template <class R, class F>
@@ -40,6 +42,8 @@ void visit_recording(R& r, F&& f) {
   f("all_sessions", r.all_sessions);
   f("snapshot_hz", r.snapshot_hz);
   f("max_file_mb", r.max_file_mb);
+  f("profile", r.profile);
+  f("cmd_vel_type", r.cmd_vel_type);
 }
 
 /// conav-server's settings (deploy/server.yaml documents each):

@@ -77,6 +77,8 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.snapshot_hz = config_.recording.snapshot_hz;
     o.max_file_bytes = static_cast<std::uint64_t>(config_.recording.max_file_mb * 1e6);
     o.priority = background;
+    o.format.profile = mcap::profile_named(config_.recording.profile);
+    o.format.cmd_vel_stamped = config_.recording.cmd_vel_type == "twist-stamped";
     recorder_ = std::make_unique<recording::Recorder>(o, *manager_, clock_, log_as("recording"));
     recorder_->start();
     recording::Recorder* r = recorder_.get();

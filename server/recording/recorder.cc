@@ -9,22 +9,14 @@
 #include <set>
 #include <stdexcept>
 
-#include <google/protobuf/descriptor.h>
-#include <google/protobuf/descriptor.pb.h>
-
 #include "proto/convert/geometry_wire.h"
 #include "proto/convert/tree_wire.h"
 #include "server/convert/session_wire.h"
-#include "server/mcap/mcap_writer.h"
-#include "server/mcap/recording_topics.h"
 
 namespace conav::recording {
 namespace {
 
-using mcap::kDriveTopic, mcap::kGuidanceTopic, mcap::kMapTopic, mcap::kObstaclesTopic,
-    mcap::kPathTopic, mcap::kPilotCommandTopic, mcap::kRobotStateTopic, mcap::kSnapshotTopic,
-    mcap::kTreeTopic;
-using mcap::McapWriter;
+using Channel = mcap::Topic;
 
 std::uint64_t unix_ns_now() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -40,21 +32,6 @@ std::chrono::nanoseconds period_of(double hz) {
       std::chrono::duration<double>(1.0 / hz));
 }
 
-/// A google.protobuf.FileDescriptorSet with the message's file and every file it imports,
-/// imports first: what MCAP's "protobuf" schema encoding asks for.
-std::string descriptor_set(const google::protobuf::Descriptor* d) {
-  google::protobuf::FileDescriptorSet set;
-  std::set<std::string> seen;
-  std::function<void(const google::protobuf::FileDescriptor*)> add =
-      [&](const google::protobuf::FileDescriptor* f) {
-        if (!seen.insert(f->name()).second) return;
-        for (int i = 0; i < f->dependency_count(); ++i) add(f->dependency(i));
-        f->CopyTo(set.add_file());
-      };
-  add(d->file());
-  return set.SerializeAsString();
-}
-
 bool exists(const std::string& path) {
   struct stat st {};
   return ::lstat(path.c_str(), &st) == 0;
@@ -65,8 +42,7 @@ bool exists(const std::string& path) {
 struct Recorder::File {
   std::string session_id;  ///< Not the session itself: a finished file must not keep it alive.
   std::string path;
-  std::unique_ptr<McapWriter> writer;
-  std::uint16_t channels[kChannelCount] = {};
+  std::unique_ptr<mcap::RecordingWriter> writer;
   std::uint64_t event_cursor = 0;
   planning::NodeId path_id = planning::kNoNode;
   bool tree_written = false;
@@ -132,15 +108,15 @@ void Recorder::queue(const session::Session& s, Channel channel,
 void Recorder::on_pilot(const session::Session& s, const v1::PilotCommand& command,
                         const v1::GuidanceReply& reply) {
   if (!wants(s)) return;
-  queue(s, kPilotCommand, command);
-  queue(s, kGuidance, reply);
+  queue(s, Channel::kPilotCommand, command);
+  queue(s, Channel::kGuidance, reply);
 }
 
 void Recorder::on_robot(const session::Session& s, const v1::RobotState& state,
                         const v1::DriveCommand& drive) {
   if (!wants(s)) return;
-  queue(s, kRobotState, state);
-  queue(s, kDrive, drive);
+  queue(s, Channel::kRobotState, state);
+  queue(s, Channel::kDrive, drive);
 }
 
 Recorder::Stats Recorder::stats() const {
@@ -204,37 +180,22 @@ Recorder::File* Recorder::file_for(const std::shared_ptr<session::Session>& s) {
     f->path = options_.dir + "/" + s->id() + "." + std::to_string(n) + ".mcap";
   }
   try {
-    f->writer = std::make_unique<McapWriter>(f->path);
-    const std::pair<Channel, std::pair<const char*, const google::protobuf::Descriptor*>> topics[] =
-        {{kPilotCommand, {kPilotCommandTopic, v1::PilotCommand::descriptor()}},
-         {kGuidance, {kGuidanceTopic, v1::GuidanceReply::descriptor()}},
-         {kRobotState, {kRobotStateTopic, v1::RobotState::descriptor()}},
-         {kDrive, {kDriveTopic, v1::DriveCommand::descriptor()}},
-         {kSnapshot, {kSnapshotTopic, v1::SessionSnapshot::descriptor()}},
-         {kObstacles, {kObstaclesTopic, v1::UpdateObstaclesRequest::descriptor()}},
-         {kTree, {kTreeTopic, v1::TreeResponse::descriptor()}},
-         {kPath, {kPathTopic, v1::TreeResponse::descriptor()}},
-         {kMap, {kMapTopic, v1::Map::descriptor()}}};
-    std::map<std::string, std::uint16_t> schemas;
-    for (const auto& [channel, topic] : topics) {
-      const std::string name = topic.second->full_name();
-      if (!schemas.contains(name)) {
-        schemas[name] = f->writer->add_schema(name, "protobuf", descriptor_set(topic.second));
-      }
-      f->channels[channel] = f->writer->add_channel(schemas[name], topic.first, "protobuf");
-    }
     const geometry::Scenario& sc = s->scenario();
-    f->writer->add_metadata(
-        "conav.session", {{"session_id", s->id()},
-                          {"map_id", s->map_id()},
-                          {"start", std::to_string(sc.start.x) + " " + std::to_string(sc.start.y) +
-                                        " " + std::to_string(sc.start.theta)},
-                          {"goal", std::to_string(sc.goal.x) + " " + std::to_string(sc.goal.y) +
-                                       " " + std::to_string(sc.goal.theta)},
-                          {"d_safe_m2", std::to_string(s->settings().guidance.cbf.d_safe_m2)},
-                          {"replica", manager_.replica_name()}});
+    const auto pose = [](const geometry::Pose2& p) {
+      return std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.theta);
+    };
+    f->writer = mcap::open_recording(
+        f->path, options_.format,
+        {{"session_id", s->id()},
+         {"map_id", s->map_id()},
+         {"start", pose(sc.start)},
+         {"goal", pose(sc.goal)},
+         {"d_safe_m2", std::to_string(s->settings().guidance.cbf.d_safe_m2)},
+         {"goal_tolerance_m", std::to_string(s->settings().guidance.goal_tolerance_m)},
+         {"unknown_free", sc.map.grid && sc.map.grid->grid().unknown_free ? "true" : "false"},
+         {"replica", manager_.replica_name()}});
     // With a grid, its cells: a recording holds all it takes to replay the session.
-    write(*f, kMap, log_ns(),
+    write(*f, Channel::kMap, log_ns(),
           convert::to_proto_with_cells(sc.map, s->map_id()).SerializeAsString());
   } catch (const std::exception& e) {
     log_("recording of session " + s->id() + " stopped: " + e.what(), true);
@@ -255,7 +216,7 @@ void Recorder::write(File& f, Channel channel, std::uint64_t log_ns, const std::
   if (!f.writer) return;  // Stopped.
   try {
     const std::uint64_t before = f.writer->bytes_written();
-    f.writer->write(f.channels[channel], log_ns, log_ns, data);
+    f.writer->write(channel, log_ns, data);
     const std::uint64_t after = f.writer->bytes_written();
     {
       const std::lock_guard lock(stats_mutex_);
@@ -328,13 +289,13 @@ void Recorder::tick(bool snapshots) {
           new_path ? s->current_path() : std::vector<geometry::Pose2>{};
       v1::SessionSnapshot out;
       convert::fill(snap, path, &out);
-      write(f, kSnapshot, now, out.SerializeAsString());
+      write(f, Channel::kSnapshot, now, out.SerializeAsString());
       if (new_path) {
         f.path_id = snap.info.path_id;
         v1::TreeResponse p;
         *p.mutable_path() = out.path();
         if (snap.info.path_id != planning::kNoNode) p.set_start_node(snap.info.path_id);
-        write(f, kPath, now, p.SerializeAsString());
+        write(f, Channel::kPath, now, p.SerializeAsString());
       }
       v1::UpdateObstaclesRequest given, sensed;
       *given.mutable_obstacles() = out.obstacles();
@@ -343,7 +304,7 @@ void Recorder::tick(bool snapshots) {
       for (auto [msg, last] : {std::pair{&given, &f.obstacles}, std::pair{&sensed, &f.sensed}}) {
         std::string bytes = msg->SerializeAsString();
         if (bytes != *last) {
-          write(f, kObstacles, now, bytes);
+          write(f, Channel::kObstacles, now, bytes);
           *last = std::move(bytes);
         }
       }
@@ -351,7 +312,7 @@ void Recorder::tick(bool snapshots) {
         if (const auto tree = s->tree()) {
           v1::TreeResponse t;
           convert::fill(*tree, s->current_path(), &t);
-          write(f, kTree, now, t.SerializeAsString());
+          write(f, Channel::kTree, now, t.SerializeAsString());
           f.tree_written = true;
         }
       }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "conav/v1/conav.pb.h"
+#include "server/mcap/recording_writer.h"
 #include "server/session/clock.h"
 #include "server/session/session_manager.h"
 #include "server/session/thread_priority.h"
@@ -41,6 +42,8 @@ class Recorder {
     std::chrono::milliseconds period{50};  ///< How often the thread writes.
     /// The writing thread's (streams first: it never holds one up).
     session::ThreadPriority priority = session::ThreadPriority::kNormal;
+    /// The files' profile (recording.profile) and its choices.
+    mcap::RecordingOptions format;
   };
   struct Stats {
     std::uint64_t messages = 0;  ///< Written.
@@ -76,23 +79,12 @@ class Recorder {
   std::map<std::string, std::string> files() const;
 
  private:
-  enum Channel : std::uint16_t {
-    kPilotCommand,
-    kGuidance,
-    kRobotState,
-    kDrive,
-    kSnapshot,
-    kObstacles,
-    kTree,
-    kPath,
-    kMap,
-    kChannelCount
-  };
+  using Channel = mcap::Topic;
   /// Reused: its strings keep their capacity from one pass to the next, so handing a message
   /// over allocates nothing once the queue has been as long before.
   struct Queued {
     std::string session_id;
-    Channel channel = kPilotCommand;
+    Channel channel = Channel::kPilotCommand;
     std::uint64_t log_ns = 0;
     std::string data;
   };

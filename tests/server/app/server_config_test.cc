@@ -65,6 +65,17 @@ TEST(ServerConfigTest, ThePageAndRecordingsAreOffUnlessNamed) {
   EXPECT_THAT(error_of("recording:\n  path: /tmp\n"), HasSubstr("unknown key 'path' in recording"));
   EXPECT_THAT(error_of("recording:\n  snapshot_hz: 0\n"), HasSubstr("snapshot_hz"));
   EXPECT_THAT(error_of("recording:\n  max_file_mb: -1\n"), HasSubstr("max_file_mb"));
+  // Recordings in conav's profile unless the ROS 2 one is asked for.
+  EXPECT_EQ(d.recording.profile, "conav");
+  EXPECT_EQ(d.recording.cmd_vel_type, "twist");
+  const ServerConfig ros2 =
+      parse_server_config("recording:\n  profile: ros2\n  cmd_vel_type: twist-stamped\n", "s.yaml");
+  EXPECT_EQ(ros2.recording.profile, "ros2");
+  EXPECT_EQ(ros2.recording.cmd_vel_type, "twist-stamped");
+  EXPECT_THAT(error_of("recording:\n  profile: rosbag\n"),
+              HasSubstr("recording.profile must be conav or ros2, not 'rosbag'"));
+  EXPECT_THAT(error_of("recording:\n  cmd_vel_type: stamped\n"),
+              HasSubstr("recording.cmd_vel_type must be twist or twist-stamped"));
   // The page has no TLS: off loopback only when said so.
   ServerConfig open_page = parse_server_config("http_listen: 0.0.0.0:8080\n", "s.yaml");
   EXPECT_THAT(insecure_reason(open_page), HasSubstr("operator page in plaintext"));
