@@ -1,6 +1,7 @@
 # conav-ctl: sessions and maps from a shell, for people and scripts; a file per subcommand.
 add_executable(conav-ctl
   close_session.cc
+  convert.cc
   create_session.cc
   ctl_output.cc
   get_map.cc

@@ -47,6 +47,7 @@ Command add_close_session(CLI::App& app);
 Command add_watch(CLI::App& app);
 Command add_health(CLI::App& app);
 Command add_replay(CLI::App& app);
+Command add_convert(CLI::App& app);
 Command add_upload_map(CLI::App& app);
 Command add_get_map(CLI::App& app);
 

@@ -17,10 +17,11 @@ int main(int argc, char** argv) {
   app.add_flag("--json", ctl.json, "Print JSON");
   app.require_subcommand(1);
   std::map<const CLI::App*, conav::ctl::Run> runs;
-  for (auto* add : {conav::ctl::add_create_session, conav::ctl::add_list_sessions,
-                    conav::ctl::add_get_session, conav::ctl::add_close_session,
-                    conav::ctl::add_watch, conav::ctl::add_health, conav::ctl::add_list_maps,
-                    conav::ctl::add_upload_map, conav::ctl::add_get_map, conav::ctl::add_replay}) {
+  for (auto* add :
+       {conav::ctl::add_create_session, conav::ctl::add_list_sessions, conav::ctl::add_get_session,
+        conav::ctl::add_close_session, conav::ctl::add_watch, conav::ctl::add_health,
+        conav::ctl::add_list_maps, conav::ctl::add_upload_map, conav::ctl::add_get_map,
+        conav::ctl::add_replay, conav::ctl::add_convert}) {
     conav::ctl::Command c = add(app);
     runs[c.app] = std::move(c.run);
   }
@@ -28,8 +29,9 @@ int main(int argc, char** argv) {
     return *code;
   }
   try {
-    // replay reads a file: it has no server to reach.
-    if (app.get_subcommands().front()->get_name() == "replay") {
+    // replay and convert read files: they have no server to reach.
+    if (const std::string name = app.get_subcommands().front()->get_name();
+        name == "replay" || name == "convert") {
       return runs.at(app.get_subcommands().front())(ctl);
     }
     ctl.channel = conav::clients::connect(connection);
