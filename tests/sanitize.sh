@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${CONAV_FUZZ_SECONDS:-10}
 build=${CONAV_SANITIZE_BUILD:-build-asan}
-fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz mcap_reader_fuzz)
+fuzzers=(map_yaml_fuzz server_config_fuzz study_config_fuzz udp_datagram_fuzz stream_fuzz mcap_reader_fuzz
+         ros2_cdr_fuzz)
 
 # -O1 with line tables only: what the sanitizers' reports need, at half the compile time of
 # a full debug build on this 2-core machine.

@@ -3,23 +3,11 @@
 // with the protobuf schema embedded in the file (protobufjs, from the FileDescriptorSet),
 // then prints what it found as JSON for the test to check.
 // Usage: node read_mcap.mjs FILE.mcap
-import { open } from "node:fs/promises";
-import { McapIndexedReader } from "@mcap/core";
+import { openIndexed } from "./mcap_file.mjs";
 import protobuf from "protobufjs";
 import descriptor from "protobufjs/ext/descriptor/index.js";
 
-const file = process.argv[2];
-const handle = await open(file, "r");
-const size = (await handle.stat()).size;
-const readable = {
-  size: async () => BigInt(size),
-  read: async (offset, length) => {
-    const buf = Buffer.alloc(Number(length));
-    await handle.read(buf, 0, Number(length), Number(offset));
-    return new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
-  },
-};
-const reader = await McapIndexedReader.Initialize({ readable });
+const { reader, close } = await openIndexed(process.argv[2]);
 
 const types = new Map();
 const schemas = [];
@@ -72,5 +60,5 @@ for await (const m of reader.readMessages()) {
       break;
   }
 }
-await handle.close();
+await close();
 console.log(JSON.stringify(out));

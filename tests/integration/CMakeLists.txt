@@ -8,6 +8,8 @@ conav_add_test(conav_integration_test
           conav_threads_test.cc
           conav_station_force_test.cc
           conav_tls_test.cc
+          conav_ros2_recording_test.cc
+          recording_readers.cc
           process.cc
           whole_system.cc
   LIBS conav::test_support conav::config conav::devices_dds conav::devices_udp conav::store nlohmann_json::nlohmann_json

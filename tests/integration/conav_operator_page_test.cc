@@ -2,7 +2,9 @@
 // conav-server with its page and recordings on, a recorded session driven by conav-robot and
 // conav-station (simulated devices; the simulated pilot disagrees for a while), Debian's
 // headless Chromium on the page (tests/browser/operator_page.mjs), npm's @mcap/core on the
-// file (tests/browser/read_mcap.mjs), and conav-ctl replay on it too.
+// file (tests/browser/read_mcap.mjs), and conav-ctl replay on it too; then the file converted
+// to the ros2 profile (conav-ctl convert) and read as ROS 2's tools read it
+// (tests/browser/read_ros2_bag.mjs).
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
+#include "tests/integration/recording_readers.h"
 
 namespace conav::testing {
 namespace {
@@ -25,25 +28,6 @@ const std::string kServer = CONAV_SERVER_PATH;
 const std::string kCtl = CONAV_CTL_PATH;
 const std::string kRobot = CONAV_ROBOT_PATH;
 const std::string kStation = CONAV_STATION_PATH;
-const std::string kBrowserDir = std::string(CONAV_SOURCE_DIR) + "/tests/browser";
-
-/// Where `node` is (ChildProcess runs a path, not a shell's command).
-std::string node_path() {
-  std::string p = run_process("command -v node").out;
-  while (!p.empty() && (p.back() == '\n' || p.back() == ' ')) p.pop_back();
-  return p;
-}
-
-/// `node SCRIPT ARGS` in tests/browser (where its node_modules are), its stdout as JSON.
-json node(const std::string& script, const std::string& args) {
-  const ProcessResult r = run_process("cd " + kBrowserDir + " && node " + script + " " + args);
-  if (r.exit_code != 0) {
-    ADD_FAILURE() << script << " exited " << r.exit_code << ": " << r.err << r.out;
-    return json::object();
-  }
-  return json::parse(r.out);
-}
-
 TEST(OperatorPageTest, TheLivePageFollowsADisagreementRunAndItsRecordingReadsBackInAnotherReader) {
   ASSERT_TRUE(std::filesystem::exists(kBrowserDir + "/node_modules/puppeteer-core"))
       << "npm packages missing: run deploy/install-deps.sh";
@@ -130,13 +114,7 @@ TEST(OperatorPageTest, TheLivePageFollowsADisagreementRunAndItsRecordingReadsBac
       run_process(kCtl + " --server " + address + " close " + id + " --token " + token).exit_code,
       0);
   const std::string file = recordings + "/" + id + ".mcap";
-  json replayed;
-  for (int i = 0; i < 50; ++i) {
-    const ProcessResult r = run_process(kCtl + " --json replay " + file);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    if ((replayed = json::parse(r.out))["complete"].get<bool>()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  const json replayed = replay_when_complete(kCtl, file);
   ASSERT_TRUE(replayed.value("complete", false)) << replayed.dump();
 
   // The independent reader: every message back through the indexes, each decoded with the
@@ -176,6 +154,39 @@ TEST(OperatorPageTest, TheLivePageFollowsADisagreementRunAndItsRecordingReadsBac
   EXPECT_NE(read_text(svg).find("id=\"tree\""), std::string::npos);
   EXPECT_NE(read_text(svg).find("id=\"trail\""), std::string::npos);
   EXPECT_NE(read_text(plots).find("|F| (N)"), std::string::npos);
+
+  // Converted to the ros2 profile: every message that has a ROS counterpart, each decoded
+  // and written again byte for byte by ROS 2's own (npm) serializer.
+  const std::string ros2 = dir + "/ros2.mcap";
+  const ProcessResult converted = run_process(kCtl + " convert " + file + " " + ros2 +
+                                              " --profile ros2 --cmd-vel-type twist-stamped");
+  ASSERT_EQ(converted.exit_code, 0) << converted.err;
+  const json bag = node("read_ros2_bag.mjs", ros2);
+  ASSERT_TRUE(bag.contains("counts")) << bag.dump();
+  EXPECT_EQ(bag["profile"], "ros2");
+  EXPECT_EQ(bag["roundtrip_mismatches"], 0) << bag["first_mismatch"].dump();
+  const json& counts = read["counts"];
+  EXPECT_EQ(bag["counts"]["/odom"], counts["/robot/state"]);
+  EXPECT_EQ(bag["counts"]["/tf"], counts["/robot/state"]);
+  EXPECT_EQ(bag["counts"]["/cmd_vel"], counts["/robot/drive"]);
+  EXPECT_EQ(bag["counts"]["/conav/pilot"], counts["/pilot/command"]);
+  EXPECT_EQ(bag["counts"]["/conav/force"], counts["/pilot/guidance"]);
+  EXPECT_EQ(bag["counts"]["/conav/path"], counts["/session/path"]);
+  EXPECT_EQ(bag["counts"]["/conav/tree"], counts["/session/tree"]);
+  EXPECT_EQ(bag["counts"]["/conav/obstacles"].get<int>(),
+            counts["/session/obstacles"].get<int>() + counts["/session/map"].get<int>());
+  for (const json& c : bag["channels"]) {
+    if (c["topic"] == "/cmd_vel") {
+      EXPECT_EQ(c["schema"], "geometry_msgs/msg/TwistStamped");
+    }
+  }
+  EXPECT_GT(bag["odom_last"]["x"].get<double>(), goal_x - 0.5) << "decoded /odom reaches the goal";
+  EXPECT_GT(bag["tree_points"].get<int>(), 200);
+  const json back = json::parse(run_process(kCtl + " --json replay " + ros2).out);
+  EXPECT_EQ(back["profile"], "ros2");
+  EXPECT_EQ(back["messages"], bag["counts"]) << "conav-ctl replay reads the ros2 file too";
+  EXPECT_NEAR(back["min_clearance_m"].get<double>(), replayed["min_clearance_m"].get<double>(),
+              1e-6);
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(10'000), 0);
 }
