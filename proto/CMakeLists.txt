@@ -1,5 +1,27 @@
-# The gRPC API: generated protobuf and gRPC code, in exactly one target, without our warnings.
-add_library(conav_proto conav/v1/conav.proto conav/v1/echo.proto grpc/health/v1/health.proto)
+# The gRPC API and the schemas conav serves: generated protobuf and gRPC code, in exactly one
+# target, without our warnings.
+# foxglove/: Foxglove's own schemas (github.com/foxglove/schemas), for its WebSocket endpoint.
+add_library(conav_proto conav/v1/conav.proto conav/v1/echo.proto grpc/health/v1/health.proto
+  foxglove/ArrowPrimitive.proto
+  foxglove/Color.proto
+  foxglove/CubePrimitive.proto
+  foxglove/CylinderPrimitive.proto
+  foxglove/FrameTransform.proto
+  foxglove/FrameTransforms.proto
+  foxglove/KeyValuePair.proto
+  foxglove/LinePrimitive.proto
+  foxglove/ModelPrimitive.proto
+  foxglove/Point3.proto
+  foxglove/Pose.proto
+  foxglove/PoseInFrame.proto
+  foxglove/Quaternion.proto
+  foxglove/SceneEntity.proto
+  foxglove/SceneEntityDeletion.proto
+  foxglove/SceneUpdate.proto
+  foxglove/SpherePrimitive.proto
+  foxglove/TextPrimitive.proto
+  foxglove/TriangleListPrimitive.proto
+  foxglove/Vector3.proto)
 add_library(conav::proto ALIAS conav_proto)
 target_link_libraries(conav_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(conav_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -3,6 +3,7 @@
 # (conav-ctl replay, convert). Free of the session layer: a client reads recordings with it.
 add_library(conav_mcap
   conav_profile_writer.cc
+  descriptor_set.cc
   mcap_reader.cc
   mcap_writer.cc
   recording_writer.cc

@@ -1,31 +1,12 @@
 #include "server/mcap/conav_profile_writer.h"
 
-#include <functional>
 #include <map>
-#include <set>
-
-#include <google/protobuf/descriptor.h>
-#include <google/protobuf/descriptor.pb.h>
 
 #include "conav/v1/conav.pb.h"
+#include "server/mcap/descriptor_set.h"
 
 namespace conav::mcap {
 namespace {
-
-/// A google.protobuf.FileDescriptorSet with the message's file and every file it imports,
-/// imports first: what MCAP's "protobuf" schema encoding asks for.
-std::string descriptor_set(const google::protobuf::Descriptor* d) {
-  google::protobuf::FileDescriptorSet set;
-  std::set<std::string> seen;
-  std::function<void(const google::protobuf::FileDescriptor*)> add =
-      [&](const google::protobuf::FileDescriptor* f) {
-        if (!seen.insert(f->name()).second) return;
-        for (int i = 0; i < f->dependency_count(); ++i) add(f->dependency(i));
-        f->CopyTo(set.add_file());
-      };
-  add(d->file());
-  return set.SerializeAsString();
-}
 
 const google::protobuf::Descriptor* message_of(Topic t) {
   switch (t) {
