@@ -16,6 +16,12 @@ store: ""
 # of its own: off loopback only with insecure: true (put a TLS proxy in front instead).
 http_listen: ""
 
+# The live Foxglove WebSocket endpoint (README "Open it in Foxglove"): sessions as Foxglove's
+# 3-D and plot panels draw them. Port 0 picks a free port (printed at start). Empty: none. Its
+# protocol has no credentials: every session is visible to whoever connects, so it is served
+# on loopback only (reach it through an SSH tunnel) unless insecure: true.
+foxglove_listen: ""
+
 recording:                       # MCAP files of sessions (README "Recordings").
   dir: ""                        # Where they go (an existing, writable folder); empty: none.
   all_sessions: false            # Record every session; false: those created with `record`.

@@ -115,6 +115,12 @@ void Metrics::update(const session::SessionManager::Usage& u) {
   }
 }
 
+void Metrics::update_foxglove(std::size_t clients, std::uint64_t dropped) {
+  const std::lock_guard lock(impl_->mutex);
+  impl_->resources.Add({{"kind", "foxglove_clients"}}).Set(static_cast<double>(clients));
+  impl_->resources.Add({{"kind", "foxglove_dropped"}}).Set(static_cast<double>(dropped));
+}
+
 void Metrics::update_store(const session::StoreWriter::Stats& s) {
   const std::lock_guard lock(impl_->mutex);
   const std::pair<const char*, double> kinds[] = {{"lag_seconds", s.lag_s},

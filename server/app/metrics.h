@@ -28,6 +28,9 @@ class Metrics {
   /// conav_tree_cache_trees, conav_tree_cache_bytes, conav_plans_in_progress,
   /// conav_planner_queue.
   void update(const session::SessionManager::Usage& usage);
+  /// Sets conav_resource{kind="foxglove_clients"} and {kind="foxglove_dropped"}: the
+  /// Foxglove endpoint's clients and the messages its slow clients' queues dropped.
+  void update_foxglove(std::size_t clients, std::uint64_t dropped);
   /// Sets conav_store{kind} from the store writer's figures.
   void update_store(const session::StoreWriter::Stats& stats);
 

@@ -21,9 +21,10 @@ ServerConfig default_server_config() {
 ServerConfig parse_server_config(const std::string& text, const std::string& source) {
   const YAML::Node root = config::detail::load_mapping(text, source, "a server config");
   ServerConfig c = default_server_config();
-  const std::set<std::string> known{"listen",   "metrics_listen", "http_listen", "log_level",
-                                    "insecure", "store",          "tls",         "auth",
-                                    "server",   "planner",        "guidance",    "recording"};
+  const std::set<std::string> known{"listen",    "metrics_listen", "http_listen", "foxglove_listen",
+                                    "log_level", "insecure",       "store",       "tls",
+                                    "auth",      "server",         "planner",     "guidance",
+                                    "recording"};
   for (const auto& kv : root) {
     const std::string key = config::detail::key_of(kv.first, source, "the server config");
     if (!known.contains(key)) fail(source, "unknown key '" + key + "'");
@@ -31,7 +32,8 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
   for (auto [key, field] :
        {std::pair{"listen", &c.listen}, std::pair{"metrics_listen", &c.metrics_listen},
         std::pair{"log_level", &c.log_level}, std::pair{"store", &c.store},
-        std::pair{"http_listen", &c.http_listen}}) {
+        std::pair{"http_listen", &c.http_listen},
+        std::pair{"foxglove_listen", &c.foxglove_listen}}) {
     if (const YAML::Node v = root[key]) {
       if (!v.IsScalar()) fail(source, std::string(key) + " must be a string");
       *field = v.Scalar();
@@ -127,6 +129,13 @@ std::string insecure_reason(const ServerConfig& c) {
   if (!c.http_listen.empty() && !is_loopback_address(c.http_listen)) {
     return "refusing to serve the operator page in plaintext on " + c.http_listen +
            ", which is not a loopback address: serve it on loopback behind a TLS proxy, or "
+           "insecure: true";
+  }
+  // Foxglove's protocol has no credentials at all: every session would be open to anyone.
+  if (!c.foxglove_listen.empty() && !is_loopback_address(c.foxglove_listen)) {
+    return "refusing to serve the Foxglove endpoint on " + c.foxglove_listen +
+           ", which is not a loopback address: its protocol has no credentials, so anyone "
+           "reaching it would see every session; reach it through an SSH tunnel, or "
            "insecure: true";
   }
   if (is_loopback_address(c.listen)) return "";

@@ -48,6 +48,7 @@ void visit_recording(R& r, F&& f) {
 
 /// conav-server's settings (deploy/server.yaml documents each):
 ///   listen, metrics_listen (empty: no metrics), http_listen (empty: no operator page),
+///   foxglove_listen (empty: no Foxglove endpoint),
 ///   log_level (trace|debug|info|warn|error), recording: {dir, all_sessions, snapshot_hz,
 ///   max_file_mb},
 ///   store (empty: sessions in memory only),
@@ -60,6 +61,9 @@ struct ServerConfig {
   std::string listen = "127.0.0.1:50051";
   std::string metrics_listen = "127.0.0.1:9464";
   std::string http_listen;  ///< The operator page; off unless set.
+  /// The live Foxglove WebSocket endpoint; off unless set. Loopback unless insecure: the
+  /// protocol has no credentials.
+  std::string foxglove_listen;
   RecordingConfig recording;
   std::string log_level = "info";
   bool insecure = false;

@@ -10,7 +10,7 @@ namespace conav::app {
 
 /// conav-server's command line: a config file and what overrides it.
 struct ServerFlags {
-  std::string config_file, listen, metrics_listen, store_url, http_listen;
+  std::string config_file, listen, metrics_listen, store_url, http_listen, foxglove_listen;
 };
 
 void add_server_flags(CLI::App& app, ServerFlags& flags);

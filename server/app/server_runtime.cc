@@ -81,10 +81,28 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.format.cmd_vel_stamped = config_.recording.cmd_vel_type == "twist-stamped";
     recorder_ = std::make_unique<recording::Recorder>(o, *manager_, clock_, log_as("recording"));
     recorder_->start();
-    recording::Recorder* r = recorder_.get();
-    hooks.on_pilot_exchange = [r](const auto& s, const auto& c, const auto& g) {
-      r->on_pilot(s, c, g);
+  }
+  if (!config_.foxglove_listen.empty()) {
+    foxglove_ws::FoxgloveServer::Options f;
+    f.listen = config_.foxglove_listen;
+    f.priority = background;
+    f.name = "conav-server " + config_.params.replica_name;
+    try {
+      foxglove_ = std::make_unique<foxglove_ws::FoxgloveServer>(f, *manager_);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("Foxglove endpoint: " + std::string(e.what()));
+    }
+  }
+  // The streams' exchanges go to the recorder and the Foxglove endpoint, when they are on.
+  recording::Recorder* r = recorder_.get();
+  foxglove_ws::FoxgloveServer* fox = foxglove_.get();
+  if (r || fox) {
+    hooks.on_pilot_exchange = [r, fox](const auto& s, const auto& c, const auto& g) {
+      if (r) r->on_pilot(s, c, g);
+      if (fox) fox->on_pilot(s, c, g);
     };
+  }
+  if (r) {
     hooks.on_robot_exchange = [r](const auto& s, const auto& st, const auto& d) {
       r->on_robot(s, st, d);
     };
@@ -122,6 +140,13 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     // The second line, only with a page: where to point a browser.
     std::printf("conav-server: operator page on http://%s:%d/\n", page_host.c_str(), page_->port());
   }
+  if (foxglove_) {
+    const std::string fox_host =
+        config_.foxglove_listen.substr(0, config_.foxglove_listen.rfind(':'));
+    // Then, only with the endpoint: the connection string for Foxglove.
+    std::printf("conav-server: Foxglove WebSocket on ws://%s:%d\n", fox_host.c_str(),
+                foxglove_->port());
+  }
   std::fflush(stdout);
   spdlog::info("replica {} serving gRPC on {}:{} ({}{}); metrics on {}",
                config_.params.replica_name, host, port_,
@@ -149,6 +174,7 @@ void ServerRuntime::housekeeping() {
   const session::SessionManager::Usage usage = manager_->usage();
   give_back_memory(usage.trees.bytes);
   if (metrics_) metrics_->update(usage);
+  if (metrics_ && foxglove_) metrics_->update_foxglove(foxglove_->clients(), foxglove_->dropped());
   if (const auto stats = manager_->store_stats()) {
     if (metrics_) metrics_->update_store(*stats);
     // Once a second at most: the writer's own line says when it fails and recovers.

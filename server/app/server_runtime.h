@@ -8,6 +8,7 @@
 
 #include "server/app/metrics.h"
 #include "server/app/server_config.h"
+#include "server/foxglove/foxglove_server.h"
 #include "server/http/operator_http.h"
 #include "server/recording/recorder.h"
 #include "server/service/conav_service.h"
@@ -55,6 +56,8 @@ class ServerRuntime {
   std::unique_ptr<session::SessionManager> manager_;
   /// Before the service: the service's streams use it until they end.
   std::unique_ptr<recording::Recorder> recorder_;
+  /// Before the service too: the streams hand it their exchanges.
+  std::unique_ptr<foxglove_ws::FoxgloveServer> foxglove_;
   /// One for every door: a client guessing over gRPC is slow on the page too.
   std::shared_ptr<session::AuthThrottle> throttle_ = std::make_shared<session::AuthThrottle>();
   std::unique_ptr<service::CoNavService> service_;

@@ -14,7 +14,8 @@ std::string fields(const ServerConfig& c) {
   std::ostringstream s;
   s << c.listen << '|' << c.metrics_listen << '|' << c.log_level << '|' << c.insecure << '|'
     << c.store << '|' << c.tls.cert << '|' << c.tls.key << '|' << c.tls.client_ca << '|'
-    << c.auth.api_keys_file << '|' << c.auth.trusted_proxies.size() << '|' << c.http_listen;
+    << c.auth.api_keys_file << '|' << c.auth.trusted_proxies.size() << '|' << c.http_listen << '|'
+    << c.foxglove_listen;
   visit_recording(c.recording, [&](const char* k, auto v) { s << '|' << k << v; });
   visit_server_params(c.params, [&](const char* k, auto v) { s << '|' << k << v; });
   config::visit_planner_params(c.params.planner,
@@ -81,6 +82,15 @@ TEST(ServerConfigTest, ThePageAndRecordingsAreOffUnlessNamed) {
   EXPECT_THAT(insecure_reason(open_page), HasSubstr("operator page in plaintext"));
   open_page.insecure = true;
   EXPECT_EQ(insecure_reason(open_page), "");
+  // Foxglove's protocol has no credentials: loopback only, unless said so.
+  EXPECT_EQ(d.foxglove_listen, "");
+  EXPECT_EQ(parse_server_config("foxglove_listen: 127.0.0.1:0\n", "s").foxglove_listen,
+            "127.0.0.1:0");
+  ServerConfig open_foxglove = parse_server_config("foxglove_listen: 0.0.0.0:8765\n", "s.yaml");
+  EXPECT_THAT(insecure_reason(open_foxglove), HasSubstr("no credentials"));
+  EXPECT_THAT(insecure_reason(open_foxglove), HasSubstr("SSH tunnel"));
+  open_foxglove.insecure = true;
+  EXPECT_EQ(insecure_reason(open_foxglove), "");
   const ServerConfig site =
       load_server_config(std::string(CONAV_SOURCE_DIR) + "/deploy/site/server.yaml");
   EXPECT_EQ(insecure_reason(site), "") << "the site's page is on loopback";
