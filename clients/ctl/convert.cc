@@ -41,10 +41,10 @@ int run(const Options& o) {
     ++written;
   }
   writer->close();
-  std::printf(
-      "%s: %zu messages from %s (%s profile)%s\n", o.out.c_str(), written, o.in.c_str(),
-      read.profile.empty() ? "conav" : read.profile.c_str(),
-      skipped ? (", " + std::to_string(skipped) + " on other topics left out").c_str() : "");
+  std::printf("%s: %zu messages from %s (%s profile)", o.out.c_str(), written, o.in.c_str(),
+              read.profile.empty() ? "conav" : read.profile.c_str());
+  if (skipped > 0) std::printf(", %zu on other topics left out", skipped);
+  std::printf("\n");
   return 0;
 }
 

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/foxglove/foxglove_scene.h"
+#include "server/http/listen_endpoint.h"
 #include "server/mcap/descriptor_set.h"
 
 namespace conav::foxglove_ws {
@@ -92,7 +93,7 @@ struct Slot {
 
 class Client;
 
-struct FoxgloveServer::Impl : std::enable_shared_from_this<Impl> {
+struct FoxgloveServer::Impl {
   struct SessionChannels {
     std::weak_ptr<session::Session> session;
     std::uint32_t ids[kKinds] = {};
@@ -197,10 +198,6 @@ class Client : public std::enable_shared_from_this<Client> {
       subs_.erase(it->second);
       by_channel_.erase(it);
     }
-  }
-  void close() {
-    beast::error_code ec;
-    if (ws_) ws_->next_layer().socket().shutdown(tcp::socket::shutdown_both, ec);
   }
 
  private:
@@ -531,20 +528,8 @@ FoxgloveServer::FoxgloveServer(Options options, session::SessionManager& manager
   if (!(i.options.rate_hz > 0 && i.options.rate_hz <= 1000)) {
     throw std::runtime_error("foxglove rate must be in (0, 1000] Hz");
   }
-  const auto colon = i.options.listen.rfind(':');
-  if (colon == std::string::npos) {
-    throw std::runtime_error("foxglove_listen must be HOST:PORT, got '" + i.options.listen + "'");
-  }
+  const tcp::endpoint endpoint = http::listen_endpoint(i.options.listen, "foxglove_listen");
   beast::error_code ec;
-  const auto address = net::ip::make_address(i.options.listen.substr(0, colon), ec);
-  if (ec) throw std::runtime_error("foxglove_listen: bad address in '" + i.options.listen + "'");
-  int port = 0;
-  try {
-    port = std::stoi(i.options.listen.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw std::runtime_error("foxglove_listen: bad port in '" + i.options.listen + "'");
-  }
-  const tcp::endpoint endpoint(address, static_cast<unsigned short>(port));
   i.acceptor.open(endpoint.protocol(), ec);
   if (!ec) i.acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) i.acceptor.bind(endpoint, ec);

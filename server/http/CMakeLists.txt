@@ -11,6 +11,7 @@ add_custom_command(
   DEPENDS ${CONAV_PAGE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   COMMENT "Embedding the operator page" VERBATIM)
 add_library(conav_http
+  listen_endpoint.cc
   live_feed.cc
   operator_http.cc
   ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cc

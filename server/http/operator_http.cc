@@ -10,6 +10,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include "server/http/listen_endpoint.h"
 #include "server/http/live_feed.h"
 #include "server/http/page_assets.h"
 #include "server/session/service_error.h"
@@ -380,25 +381,6 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
 };
 
-tcp::endpoint endpoint_of(const std::string& listen) {
-  const auto colon = listen.rfind(':');
-  if (colon == std::string::npos) throw std::runtime_error("http_listen must be host:port");
-  std::string host = listen.substr(0, colon);
-  if (host == "localhost") host = "127.0.0.1";
-  if (host.size() > 2 && host.front() == '[') host = host.substr(1, host.size() - 2);
-  beast::error_code ec;
-  const auto address = net::ip::make_address(host, ec);
-  if (ec) throw std::runtime_error("http_listen: '" + host + "' is not an IP address");
-  int port = 0;
-  try {
-    port = std::stoi(listen.substr(colon + 1));
-  } catch (const std::exception&) {
-    port = -1;
-  }
-  if (port < 0 || port > 65535) throw std::runtime_error("http_listen: bad port in " + listen);
-  return {address, static_cast<unsigned short>(port)};
-}
-
 }  // namespace
 
 void OperatorHttp::Impl::accept() {
@@ -422,7 +404,7 @@ OperatorHttp::OperatorHttp(Options options, session::SessionManager& manager)
   if (!(impl_->options.frame_hz > 0.0 && impl_->options.frame_hz <= 100.0)) {
     throw std::runtime_error("operator page frame rate must be in (0, 100] Hz");
   }
-  const tcp::endpoint at = endpoint_of(impl_->options.listen);
+  const tcp::endpoint at = listen_endpoint(impl_->options.listen, "http_listen");
   beast::error_code ec;
   impl_->acceptor.open(at.protocol(), ec);
   if (!ec) impl_->acceptor.set_option(net::socket_base::reuse_address(true), ec);

@@ -120,6 +120,15 @@ TEST(FoxgloveServerTest, EitherSubprotocolGetsServerInfoThenTheChannelsAdvertise
     EXPECT_EQ(ad["channels"][0]["encoding"], "protobuf");
   }
   EXPECT_THROW(Client(f.server.port(), "foxglove.websocket.v2"), boost::system::system_error);
+  // A setting it cannot listen on is one clear error, naming the key.
+  for (const char* bad : {"127.0.0.1:99999", "127.0.0.1", "nowhere:8765"}) {
+    try {
+      FoxgloveServer other({bad}, f.manager);
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("foxglove_listen"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene) {
