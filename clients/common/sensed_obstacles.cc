@@ -17,7 +17,7 @@ SensedObstacles::SensedObstacles(const geometry::Pose2& laser_on_base,
 v1::UpdateObstaclesRequest SensedObstacles::update(const sensing::LaserScan& scan,
                                                    const geometry::Pose2& robot_in_map,
                                                    double stamp_s) {
-  const geometry::Pose2 laser = geometry::compose(robot_in_map, laser_on_base_);
+  const geometry::Pose2 laser = laser_in_map(robot_in_map);
   std::vector<geometry::Circle> circles;
   if (field_) {
     sensing::LaserScan masked = scan;

@@ -28,6 +28,10 @@ class SensedObstacles {
   /// The map the robot drives in: with a grid, the returns on its walls are masked
   /// (sensing::mask_map_returns) before the scan becomes circles.
   void set_map(std::shared_ptr<const geometry::DistanceField> field) { field_ = std::move(field); }
+  /// Where the laser is when the robot is at `robot_in_map`.
+  geometry::Pose2 laser_in_map(const geometry::Pose2& robot_in_map) const {
+    return geometry::compose(robot_in_map, laser_on_base_);
+  }
   /// Returns masked as the map's walls so far.
   std::uint64_t masked() const { return masked_; }
   /// The robot's pose jumped (a relocalization): the obstacles seen since are followed afresh,

@@ -6,17 +6,27 @@
 
 #include "clients/common/connection.h"
 #include "clients/common/map_transfer.h"
+#include "devices/dds/ros2_conversions.h"
+#include "proto/convert/scan_wire.h"
+#include "proto/convert/wire_error.h"
+#include "proto/convert/wire_limits.h"
 
 namespace conav::clients {
+
+// Every scan the laser takes fits the wire: a scan never costs its update its sensed set.
+static_assert(devices::dds::kMaxScanBeams <= convert::kMaxScanRanges);
 
 LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacles& sensed,
                             const std::function<std::optional<geometry::Pose2>()>& robot_in_map,
                             v1::CoNav::Stub& stub, const std::string& session,
-                            const std::string& token, const std::atomic<bool>& stop) {
+                            const std::string& token, double scan_hz,
+                            const std::atomic<bool>& stop) {
   using namespace std::chrono_literals;
   LaserLinkCounts counts;
   std::uint64_t seq = 0;
   bool failing = false;
+  std::optional<devices::DeviceTime> scan_shown;  // When a scan last went with its update.
+  bool scan_refused = false;
   while (!stop) {
     const auto scan = laser.wait_newer(seq, 200ms);
     if (!scan) continue;
@@ -28,7 +38,25 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
     }
     ++counts.scans;
     const double stamp_s = std::chrono::duration<double>(scan->received.time_since_epoch()).count();
-    const v1::UpdateObstaclesRequest req = sensed.update(scan->scan, *pose, stamp_s);
+    v1::UpdateObstaclesRequest req = sensed.update(scan->scan, *pose, stamp_s);
+    if (scan_hz > 0 &&
+        (!scan_shown ||
+         std::chrono::duration<double>(scan->received - *scan_shown).count() >= 1.0 / scan_hz)) {
+      const double unix_s =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      v1::LaserScan shown = convert::to_proto(scan->scan, sensed.laser_in_map(*pose), unix_s);
+      try {
+        // The server's own check: a scan it would refuse would take the sensed set with it.
+        convert::check(shown);
+        *req.mutable_scan() = std::move(shown);
+      } catch (const convert::WireError& e) {
+        if (!scan_refused)
+          std::printf("conav-robot: laser: scans not shown to the server: %s\n", e.what());
+        scan_refused = true;
+      }
+      scan_shown = scan->received;
+    }
     grpc::ClientContext ctx;
     authorize(ctx, session, token);
     // A sensed set is stale one scan later: no point waiting longer than a scan or two.
@@ -39,6 +67,7 @@ LaserLinkCounts relay_scans(devices::dds::DdsLaserScanner& laser, SensedObstacle
       ++counts.sent;
       counts.circles += static_cast<std::uint64_t>(req.obstacles_size());
       counts.as_map += resp.dropped_as_map();
+      counts.scans_shown += req.has_scan();
       if (failing) std::printf("conav-robot: laser: sensed obstacles reach the server again\n");
       failing = false;
     } else {
@@ -91,7 +120,7 @@ LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry
                             devices::RobotBase& base, const BaseHold& hold,
                             const geometry::Pose2& origin,
                             const std::shared_ptr<grpc::Channel>& channel,
-                            const std::string& session, const std::string& token,
+                            const std::string& session, const std::string& token, double scan_hz,
                             const std::atomic<bool>& stop) {
   SensedObstacles sensed(laser_pose);
   auto stub = v1::CoNav::NewStub(channel);
@@ -109,18 +138,20 @@ LaserLinkCounts relay_laser(devices::dds::DdsLaserScanner& laser, const geometry
         }
         return odom_to_map(origin, odom->pose);
       },
-      *stub, session, token, stop);
+      *stub, session, token, scan_hz, stop);
 }
 
 void print_laser_counts(const LaserLinkCounts& c, devices::dds::DdsLaserScanner& laser) {
   std::printf(
       "conav-robot: laser: %llu scans sent as sensed obstacles (%llu accepted, %llu "
       "failed), %llu skipped for stale odometry, %llu refused as malformed; %llu circles, "
-      "%llu of them the map's own; %llu returns on the map's walls\n",
+      "%llu of them the map's own; %llu returns on the map's walls; %llu scans shown to the "
+      "server\n",
       static_cast<unsigned long long>(c.scans), static_cast<unsigned long long>(c.sent),
       static_cast<unsigned long long>(c.failed), static_cast<unsigned long long>(c.skipped),
       static_cast<unsigned long long>(laser.rejected()), static_cast<unsigned long long>(c.circles),
-      static_cast<unsigned long long>(c.as_map), static_cast<unsigned long long>(c.masked));
+      static_cast<unsigned long long>(c.as_map), static_cast<unsigned long long>(c.masked),
+      static_cast<unsigned long long>(c.scans_shown));
 }
 
 }  // namespace conav::clients

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   if (d.laser)
     laser_loop = std::thread([&] {
       laser_counts = relay_laser(*d.laser, laser_pose, *d.base, hold, origin, channel, o.session,
-                                 o.token, g_stop);
+                                 o.token, o.scan_to_server_hz, g_stop);
     });
   OdometryStream stream(*d.base, hold, origin, o.rate_hz, drive_log.get(), g_stop);
   const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {

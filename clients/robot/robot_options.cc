@@ -55,6 +55,11 @@ void add_robot_flags(CLI::App& app, RobotOptions& o) {
   app.add_option("--laser-pose", o.laser_pose_text,
                  "The laser's mounting pose x,y,theta on the base (m, m, rad)")
       ->capture_default_str();
+  app.add_option("--scan-to-server-hz", o.scan_to_server_hz,
+                 "With --scan-topic: at most this many scans a second go to the server with "
+                 "their sensed obstacles, for Foxglove and recordings to show (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--map-topic", o.map_topic,
                  "Upload each nav_msgs/OccupancyGrid on this topic (map_server's or SLAM's /map) "
                  "as a map, with --api-key; empty: none");

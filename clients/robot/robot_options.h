@@ -22,6 +22,7 @@ struct RobotOptions {
   int map_tf_timeout_ms = 1000;
   std::string origin_text;  ///< The odom frame's pose in the map; "": the start.
   std::string laser_pose_text = "0,0,0";
+  double scan_to_server_hz = 10.0;  ///< Scans shown to the server a second; 0: none.
   int deadman_ms = 200, odom_timeout_ms = 200, rate_hz = 50;
   std::string drive_log_path;
   std::string map_topic;  ///< nav_msgs/OccupancyGrid to upload ("": none).

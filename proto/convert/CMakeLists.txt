@@ -6,9 +6,11 @@ add_library(conav_proto_convert
   geometry_wire.cc
   obstacles_wire.cc
   reply_wire.cc
+  scan_wire.cc
   tree_wire.cc
 )
 add_library(conav::proto_convert ALIAS conav_proto_convert)
 target_include_directories(conav_proto_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_proto_convert PUBLIC conav::proto conav::guidance conav::planning
+                      conav::sensing
                       PRIVATE conav::warnings)

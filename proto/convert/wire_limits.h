@@ -24,6 +24,10 @@ inline constexpr std::size_t kMaxMapObstacles = 10'000;
 inline constexpr std::size_t kMaxMapPartCells = 1024 * 1024;
 /// Dynamic obstacles in one UpdateObstacles.
 inline constexpr std::size_t kMaxDynamicObstacles = 1'000;
+/// Beams in one LaserScan (UpdateObstacles.scan): what conav-robot takes from a lidar
+/// (devices/dds kMaxScanBeams), past any planar lidar's 0.1 degree; 80 KB.
+inline constexpr std::size_t kMaxScanRanges = 20'000;
+inline constexpr double kMaxScanRangeM = 1'000.0;  ///< LaserScan.range_max_m.
 /// Watch snapshots per second: (0, kMaxWatchRateHz]; 0 asks for kDefaultWatchRateHz.
 inline constexpr double kMaxWatchRateHz = 50.0;
 inline constexpr double kDefaultWatchRateHz = 10.0;

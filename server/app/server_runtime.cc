@@ -107,6 +107,12 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
       r->on_robot(s, st, d);
     };
   }
+  if (r || fox) {
+    hooks.on_scan = [r, fox](const auto& s, const auto& scan) {
+      if (r) r->on_scan(s, scan);
+      if (fox) fox->on_scan(s, scan);
+    };
+  }
   service_ = std::make_unique<service::CoNavService>(
       *manager_, hooks, service::ServiceOptions{config_.auth.trusted_proxies, throttle_});
   grpc::EnableDefaultHealthCheckService(true);

@@ -1,6 +1,8 @@
 #include "server/foxglove/foxglove_scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace conav::foxglove_ws {
 namespace {
@@ -220,6 +222,23 @@ foxglove::SceneUpdate force_arrow(const session::Session& s, const session::Snap
     set_color(a->mutable_color(), 0.6, 0.1, 0.8, 1);
   }
   return u;
+}
+
+foxglove::LaserScan laser_scan(const v1::LaserScan& scan, std::uint64_t ns) {
+  foxglove::LaserScan out;
+  set_time(out.mutable_timestamp(), ns);
+  out.set_frame_id("map");
+  const v1::Pose2D& p = scan.laser_pose();
+  set_pose(out.mutable_pose(), p.x_m(), p.y_m(), 0, p.theta_rad());
+  const int n = scan.ranges_m_size();
+  out.set_start_angle(scan.angle_min_rad());
+  out.set_end_angle(scan.angle_min_rad() + scan.angle_increment_rad() * std::max(0, n - 1));
+  out.mutable_ranges()->Reserve(n);
+  for (const float r : scan.ranges_m()) {
+    const bool hit = std::isfinite(r) && r >= scan.range_min_m() && r <= scan.range_max_m();
+    out.add_ranges(hit ? r : std::numeric_limits<double>::infinity());
+  }
+  return out;
 }
 
 }  // namespace conav::foxglove_ws

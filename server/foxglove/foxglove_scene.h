@@ -3,7 +3,9 @@
 #include <cstdint>
 #include <string>
 
+#include "conav/v1/conav.pb.h"
 #include "foxglove/FrameTransforms.pb.h"
+#include "foxglove/LaserScan.pb.h"
 #include "foxglove/PoseInFrame.pb.h"
 #include "foxglove/SceneUpdate.pb.h"
 #include "server/session/session.h"
@@ -40,5 +42,11 @@ foxglove::FrameTransforms robot_transform(const session::Session& s, const sessi
 /// "SESSION/force"; no arrow while it is zero.
 foxglove::SceneUpdate force_arrow(const session::Session& s, const session::Snapshot& snap,
                                   std::uint64_t stamp_ns);
+
+/// A robot's scan in "map", from the laser's pose when the robot had it (so it needs no
+/// transform), stamped `stamp_ns` as the endpoint's other messages; a range that is no
+/// return (outside the scan's range limits, not finite) is sent as +inf, which Foxglove
+/// leaves undrawn.
+foxglove::LaserScan laser_scan(const v1::LaserScan& scan, std::uint64_t stamp_ns);
 
 }  // namespace conav::foxglove_ws

@@ -35,8 +35,9 @@ namespace {
 /// The names clients ask for: the spec's, and the one Foxglove's SDK-based bridges use.
 constexpr const char* kSubprotocols[] = {"foxglove.websocket.v1", "foxglove.sdk.v1"};
 
-enum Kind { kScene, kRobot, kForce, kGuidance, kCommand, kKinds };
-constexpr const char* kKindNames[kKinds] = {"scene", "robot", "force", "guidance", "command"};
+enum Kind { kScene, kRobot, kForce, kGuidance, kCommand, kScan, kKinds };
+constexpr const char* kKindNames[kKinds] = {"scene",    "robot",   "force",
+                                            "guidance", "command", "scan"};
 const google::protobuf::Descriptor* descriptor_of(Kind k) {
   switch (k) {
     case kScene:
@@ -48,6 +49,8 @@ const google::protobuf::Descriptor* descriptor_of(Kind k) {
       return v1::GuidanceReply::descriptor();
     case kCommand:
       return v1::PilotCommand::descriptor();
+    case kScan:
+      return foxglove::LaserScan::descriptor();
     case kKinds:
       break;
   }
@@ -120,6 +123,7 @@ struct FoxgloveServer::Impl {
   const std::string session_id = std::to_string(unix_ns());
 
   std::atomic<int> exchange_subscribers{0};
+  std::atomic<int> scan_subscribers{0};
   std::atomic<std::uint64_t> dropped{0};
   std::atomic<std::size_t> client_count{0};
   std::mutex slots_mutex;
@@ -422,10 +426,13 @@ bool FoxgloveServer::Impl::subscribed(std::uint32_t channel) const {
 }
 
 void FoxgloveServer::Impl::count_exchange_subscribers() {
-  int n = 0;
-  for (const auto& c : clients)
+  int n = 0, scans = 0;
+  for (const auto& c : clients) {
     n += c->subscribes_to_kind(kGuidance) || c->subscribes_to_kind(kCommand);
+    scans += c->subscribes_to_kind(kScan);
+  }
   exchange_subscribers = n;
+  scan_subscribers = scans;
 }
 
 void FoxgloveServer::Impl::send_to_subscribers(std::uint32_t channel, std::uint64_t ns,
@@ -581,6 +588,22 @@ void FoxgloveServer::on_pilot(const session::Session& s, const v1::PilotCommand&
   slot.reply.assign(r);
   slot.ns = ns;
   slot.fresh = true;
+}
+
+void FoxgloveServer::on_scan(const session::Session& s, const v1::LaserScan& scan) {
+  if (impl_->scan_subscribers.load(std::memory_order_relaxed) == 0) return;
+  // Scans come at the laser's rate (tens a second) from unary calls, not the streams: each
+  // goes to the endpoint's thread as it is, for its subscribers' bounded queues.
+  const std::uint64_t ns = unix_ns();
+  std::string payload = laser_scan(scan, ns).SerializeAsString();
+  net::post(impl_->ioc,
+            [impl = std::weak_ptr<Impl>(impl_), id = s.id(), ns, payload = std::move(payload)] {
+              const auto i = impl.lock();
+              if (!i) return;
+              const auto sc = i->sessions.find(id);
+              if (sc != i->sessions.end())
+                i->send_to_subscribers(sc->second.ids[kScan], ns, payload);
+            });
 }
 
 }  // namespace conav::foxglove_ws

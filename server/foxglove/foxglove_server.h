@@ -17,7 +17,8 @@ namespace conav::foxglove_ws {
 /// then `advertise` for every session's channels (and `advertise` / `unadvertise` as sessions
 /// come and go), subscribes to what it wants, and gets binary message-data frames; problems
 /// are `status` messages. Channels per session, topics under /conav/SESSION_ID/ (README,
-/// "Open it in Foxglove"): `scene`, `robot`, `force` and `/tf` in Foxglove's own schemas,
+/// "Open it in Foxglove"): `scene`, `robot`, `force`, `scan` (when the robot sends scans) and
+/// `/tf` in Foxglove's own schemas,
 /// `guidance` and `command` as conav.v1's GuidanceReply and PilotCommand; every channel
 /// `protobuf` with its FileDescriptorSet.
 ///
@@ -50,6 +51,9 @@ class FoxgloveServer {
   /// returns at once while no client subscribes to either.
   void on_pilot(const session::Session& s, const v1::PilotCommand& command,
                 const v1::GuidanceReply& reply);
+  /// From UpdateObstacles: a robot's scan, for the session's scan channel (foxglove.LaserScan);
+  /// returns at once while no client subscribes to one.
+  void on_scan(const session::Session& s, const v1::LaserScan& scan);
   /// Messages dropped from slow clients' queues so far.
   std::uint64_t dropped() const;
   /// Clients connected now.

@@ -27,6 +27,8 @@ const google::protobuf::Descriptor* message_of(Topic t) {
       return v1::TreeResponse::descriptor();
     case Topic::kMap:
       return v1::Map::descriptor();
+    case Topic::kScan:
+      return v1::LaserScan::descriptor();
   }
   return nullptr;
 }

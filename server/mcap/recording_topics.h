@@ -18,10 +18,11 @@ inline constexpr const char* kObstaclesTopic = "/session/obstacles";
 inline constexpr const char* kTreeTopic = "/session/tree";
 inline constexpr const char* kPathTopic = "/session/path";
 inline constexpr const char* kMapTopic = "/session/map";
+inline constexpr const char* kScanTopic = "/robot/scan";
 
 /// The same topics as a recording's writer takes them; each carries one conav.v1 message,
 /// serialized: PilotCommand, GuidanceReply, RobotState, DriveCommand, SessionSnapshot,
-/// UpdateObstaclesRequest, TreeResponse (the tree), TreeResponse (the path), Map.
+/// UpdateObstaclesRequest, TreeResponse (the tree), TreeResponse (the path), Map, LaserScan.
 enum class Topic : std::uint8_t {
   kPilotCommand,
   kGuidance,
@@ -32,11 +33,12 @@ enum class Topic : std::uint8_t {
   kTree,
   kPath,
   kMap,
+  kScan,
 };
-inline constexpr std::size_t kTopicCount = 9;
+inline constexpr std::size_t kTopicCount = 10;
 inline constexpr const char* kTopicNames[kTopicCount] = {
     kPilotCommandTopic, kGuidanceTopic, kRobotStateTopic, kDriveTopic, kSnapshotTopic,
-    kObstaclesTopic,    kTreeTopic,     kPathTopic,       kMapTopic};
+    kObstaclesTopic,    kTreeTopic,     kPathTopic,       kMapTopic,   kScanTopic};
 
 inline constexpr const char* topic_name(Topic t) { return kTopicNames[static_cast<int>(t)]; }
 inline std::optional<Topic> topic_named(std::string_view name) {

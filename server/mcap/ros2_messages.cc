@@ -291,4 +291,32 @@ OccupancyGrid decode_occupancy_grid(std::string_view cdr) {
   return m;
 }
 
+std::string encode(const LaserScan& m) {
+  Writer w;
+  put(w, m.header);
+  for (float v :
+       {m.angle_min, m.angle_max, m.angle_increment, 0.0f, 0.0f, m.range_min, m.range_max}) {
+    w.put(v);  // time_increment and scan_time: 0, unknown.
+  }
+  w.count(m.ranges.size());
+  for (float r : m.ranges) w.put(r);
+  w.count(0);  // intensities
+  return w.bytes();
+}
+LaserScan decode_laser_scan(std::string_view cdr) {
+  Reader r(cdr);
+  LaserScan m;
+  m.header = get_header(r);
+  m.angle_min = r.get<float>();
+  m.angle_max = r.get<float>();
+  m.angle_increment = r.get<float>();
+  (void)r.get<float>();
+  (void)r.get<float>();
+  m.range_min = r.get<float>();
+  m.range_max = r.get<float>();
+  m.ranges.resize(r.count(4));
+  for (float& v : m.ranges) v = r.get<float>();
+  return m;
+}
+
 }  // namespace conav::mcap::ros2

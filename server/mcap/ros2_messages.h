@@ -78,6 +78,14 @@ struct OccupancyGrid {
   Pose origin;
   std::string data;
 };
+/// sensor_msgs/msg/LaserScan: beams from angle_min by angle_increment about the laser
+/// frame's z; no intensities, no timing within the scan (conav's scans carry neither).
+struct LaserScan {
+  Header header;
+  float angle_min = 0, angle_max = 0, angle_increment = 0;
+  float range_min = 0, range_max = 0;
+  std::vector<float> ranges;
+};
 
 std::string encode(const Odometry& m);
 std::string encode(const Twist& m);
@@ -87,6 +95,7 @@ std::string encode_tf(const std::vector<Transform>& transforms);  ///< A TFMessa
 std::string encode(const Path& m);
 std::string encode_markers(const std::vector<Marker>& markers);  ///< A MarkerArray.
 std::string encode(const OccupancyGrid& m);
+std::string encode(const LaserScan& m);
 
 /// @throws std::runtime_error when `cdr` is not one (too short, a count past its end).
 Odometry decode_odometry(std::string_view cdr);
@@ -97,5 +106,6 @@ std::vector<Transform> decode_tf(std::string_view cdr);
 Path decode_path(std::string_view cdr);
 std::vector<Marker> decode_markers(std::string_view cdr);
 OccupancyGrid decode_occupancy_grid(std::string_view cdr);
+LaserScan decode_laser_scan(std::string_view cdr);
 
 }  // namespace conav::mcap::ros2

@@ -173,6 +173,24 @@ void Ros2ProfileWriter::write(Topic topic, std::uint64_t ns, std::string_view da
       write_obstacles(ns);
       break;
     }
+    case Topic::kScan: {
+      // The scan in a frame of its own, placed in the map where the robot had the laser
+      // then: exact, where base_link -> laser would leave the pose to TF's interpolation.
+      const auto v = parse<v1::LaserScan>(topic, data);
+      out(kRos2TfTopic, "tf2_msgs/msg/TFMessage", ns,
+          encode_tf({{header(ns, kRos2MapFrame), kRos2LaserFrame, pose_of(v.laser_pose())}}));
+      LaserScan scan;
+      scan.header = header(ns, kRos2LaserFrame);
+      scan.angle_min = static_cast<float>(v.angle_min_rad());
+      scan.angle_increment = static_cast<float>(v.angle_increment_rad());
+      scan.angle_max = static_cast<float>(
+          v.angle_min_rad() + v.angle_increment_rad() * std::max(0, v.ranges_m_size() - 1));
+      scan.range_min = static_cast<float>(v.range_min_m());
+      scan.range_max = static_cast<float>(v.range_max_m());
+      scan.ranges.assign(v.ranges_m().begin(), v.ranges_m().end());
+      out(kRos2ScanTopic, "sensor_msgs/msg/LaserScan", ns, encode(scan));
+      break;
+    }
     case Topic::kSnapshot:
       break;  // No ROS counterpart (the operator page's).
   }

@@ -10,18 +10,21 @@
 namespace conav::mcap {
 
 /// The ROS 2 topics of a `ros2`-profile recording and where each comes from.
-inline constexpr const char* kRos2OdomTopic = "/odom";          ///< RobotState
-inline constexpr const char* kRos2TfTopic = "/tf";              ///< RobotState: map -> base_link
-inline constexpr const char* kRos2CmdVelTopic = "/cmd_vel";     ///< DriveCommand
-inline constexpr const char* kRos2ForceTopic = "/conav/force";  ///< GuidanceReply.force_n
-inline constexpr const char* kRos2PilotTopic = "/conav/pilot";  ///< PilotCommand: u_ref
-inline constexpr const char* kRos2PathTopic = "/conav/path";    ///< the suggested path
-inline constexpr const char* kRos2TreeTopic = "/conav/tree";    ///< the tree, LINE_LIST
+inline constexpr const char* kRos2OdomTopic = "/odom";  ///< RobotState
+inline constexpr const char* kRos2TfTopic = "/tf";      ///< RobotState: map -> base_link; scans'
+inline constexpr const char* kRos2CmdVelTopic = "/cmd_vel";             ///< DriveCommand
+inline constexpr const char* kRos2ForceTopic = "/conav/force";          ///< GuidanceReply.force_n
+inline constexpr const char* kRos2PilotTopic = "/conav/pilot";          ///< PilotCommand: u_ref
+inline constexpr const char* kRos2PathTopic = "/conav/path";            ///< the suggested path
+inline constexpr const char* kRos2TreeTopic = "/conav/tree";            ///< the tree, LINE_LIST
 inline constexpr const char* kRos2ObstaclesTopic = "/conav/obstacles";  ///< map, given, sensed
 inline constexpr const char* kRos2MapTopic = "/map";  ///< the grid, when there is one
+/// LaserScan, when the robot sends scans; each with map -> laser on /tf at its stamp.
+inline constexpr const char* kRos2ScanTopic = "/scan";
 /// The frames: the map's, and the robot's (base_link, as REP 105 names it).
 inline constexpr const char* kRos2MapFrame = "map";
 inline constexpr const char* kRos2BaseFrame = "base_link";
+inline constexpr const char* kRos2LaserFrame = "laser";  ///< A scan's: map -> laser.
 /// /conav/obstacles' namespaces: the map's bounds (LINE_STRIP) and its circles, the
 /// obstacles given to the session and those its robot senses (CYLINDERs).
 inline constexpr const char* kBoundsNs = "bounds";
@@ -34,7 +37,8 @@ inline constexpr const char* kSensedNs = "sensed";
 /// `message_encoding: cdr` with a `ros2msg` schema (ros2_schemas.h) and rosbag2's
 /// `offered_qos_profiles` and `topic_type_hash` metadata; at close the `rosbag2` metadata
 /// record (`serialized_metadata`: the bag's metadata as rosbag2's YAML, version 9, and
-/// `ROS_DISTRO`). Channels appear with their first message (/map only with a grid map).
+/// `ROS_DISTRO`). Channels appear with their first message (/map only with a grid map, /scan
+/// only when the robot sends scans).
 /// Session snapshots have no ROS counterpart and are left out; replay() reads the rest back.
 class Ros2ProfileWriter final : public RecordingWriter {
  public:

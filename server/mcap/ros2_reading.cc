@@ -59,6 +59,7 @@ McapFile conav_messages_of_ros2(const McapFile& in) {
   v1::Map map;
   std::string map_sent;
   bool at_goal = false;
+  Pose laser;  // The latest map -> laser on /tf: where the next /scan was taken.
   for (const McapFile::Message& m : in.messages) {
     const auto ch = in.channels.find(m.channel_id);
     if (ch == in.channels.end()) continue;
@@ -116,6 +117,21 @@ McapFile conav_messages_of_ros2(const McapFile& in) {
           }
         }
         emit(Topic::kTree, m, t);
+      } else if (topic == kRos2TfTopic) {
+        for (const Transform& t : decode_tf(m.data)) {
+          if (t.child_frame_id == kRos2LaserFrame) laser = t.pose;
+        }
+      } else if (topic == kRos2ScanTopic) {
+        const LaserScan l = decode_laser_scan(m.data);
+        v1::LaserScan scan;
+        scan.set_stamp_s(static_cast<double>(l.header.stamp_ns) * 1e-9);
+        set(scan.mutable_laser_pose(), laser);
+        scan.set_angle_min_rad(l.angle_min);
+        scan.set_angle_increment_rad(l.angle_increment);
+        scan.set_range_min_m(l.range_min);
+        scan.set_range_max_m(l.range_max);
+        scan.mutable_ranges_m()->Assign(l.ranges.begin(), l.ranges.end());
+        emit(Topic::kScan, m, scan);
       } else if (topic == kRos2MapTopic) {
         const OccupancyGrid g = decode_occupancy_grid(m.data);
         v1::OccupancyGrid* grid = map.mutable_grid();

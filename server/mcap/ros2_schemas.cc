@@ -68,6 +68,11 @@ const std::map<std::string_view, Definition>& definitions() {
       {"nav_msgs/msg/OccupancyGrid",
        {"std_msgs/Header header\nMapMetaData info\nint8[] data\n",
         {"std_msgs/msg/Header", "nav_msgs/msg/MapMetaData"}}},
+      {"sensor_msgs/msg/LaserScan",
+       {"std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n"
+        "float32 time_increment\nfloat32 scan_time\nfloat32 range_min\nfloat32 range_max\n"
+        "float32[] ranges\nfloat32[] intensities\n",
+        {"std_msgs/msg/Header"}}},
       {"sensor_msgs/msg/CompressedImage",
        {"std_msgs/Header header\nstring format\nuint8[] data\n", {"std_msgs/msg/Header"}}},
       {"visualization_msgs/msg/UVCoordinate", {"float32 u\nfloat32 v\n", {}}},

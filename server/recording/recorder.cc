@@ -119,6 +119,10 @@ void Recorder::on_robot(const session::Session& s, const v1::RobotState& state,
   queue(s, Channel::kDrive, drive);
 }
 
+void Recorder::on_scan(const session::Session& s, const v1::LaserScan& scan) {
+  if (wants(s)) queue(s, Channel::kScan, scan);
+}
+
 Recorder::Stats Recorder::stats() const {
   const std::lock_guard lock(stats_mutex_);
   Stats s = stats_;

@@ -21,7 +21,7 @@ namespace conav::recording {
 
 /// Records sessions to MCAP files, one per session (DIR/SESSION_ID.mcap; .1.mcap, .2.mcap, ...
 /// when a restarted server records it again). Stream threads only hand their messages over
-/// (on_pilot, on_robot: serialize and queue, never wait); one recorder thread writes them,
+/// (on_pilot, on_robot, on_scan: serialize and queue, never wait); one recorder thread writes them,
 /// takes the session's snapshots (and from them the obstacles and the path when they change)
 /// at `snapshot_hz`, the tree once it is there, and closes a session's file when the session
 /// ends. A file that cannot be written (a full disk) stops that session's recording with one
@@ -68,6 +68,8 @@ class Recorder {
                 const v1::GuidanceReply& reply);
   void on_robot(const session::Session& s, const v1::RobotState& state,
                 const v1::DriveCommand& drive);
+  /// A robot's scan, as UpdateObstacles took it (the service's thread: queued only).
+  void on_scan(const session::Session& s, const v1::LaserScan& scan);
   Stats stats() const;
   /// One pass at the clock's now: the queue written, the snapshots taken when one is due
   /// (the first pass takes them), ended sessions' files closed.

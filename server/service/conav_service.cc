@@ -1,6 +1,7 @@
 #include "server/service/conav_service.h"
 
 #include "proto/convert/geometry_wire.h"
+#include "proto/convert/scan_wire.h"
 #include "proto/convert/tree_wire.h"
 #include "proto/convert/wire_error.h"
 #include "server/convert/session_wire.h"
@@ -242,11 +243,16 @@ grpc::ServerUnaryReactor* CoNavService::UpdateObstacles(grpc::CallbackServerCont
   return unary(*this, ctx, [&] {
     const auto s = authorize(*this, ctx, session::Need::kDrive);
     convert::DynamicObstacles obs = convert::from_proto(*req);
+    if (req->has_scan()) {
+      if (!req->sensed()) throw convert::WireError("a scan comes with a sensed set only");
+      convert::check(req->scan());
+    }
     const std::size_t n = obs.size();
     if (req->sensed()) {
       const std::size_t dropped = s->set_sensed_obstacles(std::move(obs));
       resp->set_count(static_cast<std::uint32_t>(n - dropped));
       resp->set_dropped_as_map(static_cast<std::uint32_t>(dropped));
+      if (req->has_scan() && hooks_.on_scan) hooks_.on_scan(*s, req->scan());
     } else {
       resp->set_count(static_cast<std::uint32_t>(n));
       s->set_obstacles(std::move(obs));

@@ -33,6 +33,9 @@ struct ServiceHooks {
       on_pilot_exchange;
   std::function<void(const session::Session&, const v1::RobotState&, const v1::DriveCommand&)>
       on_robot_exchange;
+  /// A robot's laser scan, checked, as its UpdateObstacles is accepted (on gRPC's thread, as
+  /// above: copy and hand over only).
+  std::function<void(const session::Session&, const v1::LaserScan&)> on_scan;
 };
 
 /// How the service treats its callers.

@@ -105,6 +105,11 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     if (msg.at_goal) out.guidance_at_goal += 1;
   } else if (kind === "command") {
     out.command_seq_max = Math.max(out.command_seq_max, msg.seq);
+  } else if (kind === "scan") {
+    const s = (out.scan ??= { n: 0, frame: msg.frame_id, beams: 0, hits: 0 });
+    s.n += 1;
+    s.beams = msg.ranges.length;
+    s.hits = msg.ranges.filter((r) => Number.isFinite(r)).length;
   }
 });
 

@@ -65,7 +65,7 @@ const out = {
   roundtrip_mismatches: 0, first_mismatch: null,
   odom_last: null, odom_frames: null, odom_stamp_matches_log_time: true,
   force_max: 0, path_poses: 0, tree_points: 0, obstacle_namespaces: [], tf_children: [],
-  map: null,
+  map: null, scan: null,
 };
 const namespaces = new Set(), tfChildren = new Set();
 for await (const m of reader.readMessages()) {
@@ -104,6 +104,13 @@ for await (const m of reader.readMessages()) {
     case "/conav/obstacles":
       for (const k of msg.markers) namespaces.add(k.ns);
       break;
+    case "/scan": {
+      const stamp = BigInt(msg.header.stamp.sec) * 1000000000n + BigInt(msg.header.stamp.nanosec);
+      const s = (out.scan ??= { frame: msg.header.frame_id, beams: 0, stamp_matches_log_time: true });
+      s.beams = msg.ranges.length;
+      if (stamp !== m.logTime) s.stamp_matches_log_time = false;
+      break;
+    }
     case "/map": {
       const data = msg.data;
       out.map = { width: msg.info.width, height: msg.info.height, resolution: msg.info.resolution,

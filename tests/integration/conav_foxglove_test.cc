@@ -100,6 +100,10 @@ TEST(FoxgloveTest, EachSubprotocolSeesASessionDriveToItsGoalAndGoAway) {
       EXPECT_GT(seen["counts"].value(base + kind, 0), 0) << kind << ": messages came";
     }
     EXPECT_EQ(seen["channels"]["/tf"]["schemaName"], "foxglove.FrameTransforms");
+    // Advertised with the session; this robot has no laser, so no scan comes on it
+    // (LaserTest drives one that has).
+    EXPECT_EQ(seen["channels"][base + "scan"]["schemaName"], "foxglove.LaserScan");
+    EXPECT_EQ(seen["counts"].value(base + "scan", 0), 0);
     const json& robot = seen["robot"][base + "robot"];
     ASSERT_TRUE(robot.is_object()) << seen.dump();
     EXPECT_EQ(robot["frame"], "map");
@@ -122,7 +126,7 @@ TEST(FoxgloveTest, EachSubprotocolSeesASessionDriveToItsGoalAndGoAway) {
         << seen["tf_children"].dump();
     EXPECT_GT(seen["guidance_at_goal"].get<int>(), 0);
     EXPECT_GT(seen["command_seq_max"].get<int>(), 100);
-    EXPECT_EQ(seen["unadvertised"].size(), 5u) << seen["unadvertised"].dump();
+    EXPECT_EQ(seen["unadvertised"].size(), 6u) << seen["unadvertised"].dump();
   }
   slow.signal(SIGTERM);
   server.signal(SIGTERM);

@@ -2,7 +2,9 @@
 // simulates a LIMO and its lidar in a world that holds an obstacle the planning map lacks,
 // conav-robot reads /scan over Cyclone DDS and sends what it sees to the session, conav-station
 // steers with the agreeable stylus pilot. With the laser the robot goes round and reaches the
-// goal; with it off (the control) the same drive runs into the obstacle.
+// goal; with it off (the control) the same drive runs into the obstacle. The first drive
+// with the laser is also watched by a Foxglove client and recorded as a ros2 bag: its scans
+// are on both.
 #include <time.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -19,6 +22,7 @@
 
 #include "server/core/sensing/shuttling_circle.h"
 #include "tests/integration/process.h"
+#include "tests/integration/recording_readers.h"
 
 namespace conav::testing {
 namespace {
@@ -63,14 +67,23 @@ struct LaserRun {
   std::vector<double> speed_errors_mps;  ///< Its velocity's error, per snapshot.
   int new_paths = 0;
   std::vector<std::string> robot_lines;
+  json foxglove;  ///< What a Foxglove client saw (an observed drive's).
+  json bag;       ///< The ros2 recording read with ROS 2's decoder (an observed drive's).
+  json replayed;  ///< conav-ctl replay of it.
 };
 
 /// One drive in a world with `hidden` (at rest or shuttling), the laser on or off.
 /// `stop_below_m`: a run without the laser ends once its clearance falls below this (what it
-/// shows is shown; the rest of the drive is not needed).
-LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser, double stop_below_m = -1e9) {
+/// shows is shown; the rest of the drive is not needed). `observed`: the server records the
+/// session in the ros2 profile and a Foxglove client watches it live (its scans included).
+LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser, double stop_below_m = -1e9,
+               bool observed = false) {
   LaserRun run;
   const std::string map = write_file("room.yaml", std::string(kRoom) + kStart);
+  const std::string recordings = temp_path("laser_recordings");
+  std::filesystem::create_directories(recordings);
+  const std::string config =
+      write_file("laser_server.yaml", "recording:\n  dir: " + recordings + "\n  profile: ros2\n");
   char hidden_yaml[256];
   std::snprintf(hidden_yaml, sizeof(hidden_yaml),
                 "moving_obstacles:\n  - {x: %.3f, y: %.3f, r: %.3f, vx: %.3f, vy: %.3f, "
@@ -80,12 +93,26 @@ LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser, double stop_b
   const std::string world =
       write_file("world.yaml", std::string(kRoom) + hidden_yaml + "start: [1, 3, 0]\n");
 
-  ChildProcess server(
-      {kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off", "--store", test_store()});
+  std::vector<std::string> server_args{kServer, "--listen", "127.0.0.1:0", "--metrics-listen",
+                                       "off",   "--store",  test_store()};
+  if (observed) {
+    server_args.insert(server_args.end(), {"--config", config, "--foxglove-listen", "127.0.0.1:0"});
+  }
+  ChildProcess server(server_args);
   const std::string address = start_server(server);
-  const ProcessResult made =
-      run_process(kCtl + " --server " + address +
-                  " --json create-session --turn-toward-safe-velocity --map " + map);
+  std::unique_ptr<ChildProcess> foxglove;
+  if (observed) {
+    const std::string said = server.read_line();
+    const std::string prefix = "conav-server: Foxglove WebSocket on ";
+    EXPECT_EQ(said.rfind(prefix, 0), 0u) << said;
+    foxglove = std::make_unique<ChildProcess>(
+        std::vector<std::string>{node_path(), kBrowserDir + "/foxglove_client.mjs",
+                                 said.substr(prefix.size()), "foxglove.websocket.v1", "120"});
+    EXPECT_EQ(foxglove->read_line(30'000), "ready");
+  }
+  const ProcessResult made = run_process(
+      kCtl + " --server " + address + " --json create-session --turn-toward-safe-velocity --map " +
+      map + (observed ? " --record" : ""));
   EXPECT_EQ(made.exit_code, 0) << made.err;
   const json j = json::parse(made.out);
   const std::string id = j["session_id"], token = j["token"], watch_token = j["watch_token"];
@@ -145,6 +172,16 @@ LaserRun drive(const sensing::ShuttlingCircle& hidden, bool laser, double stop_b
   EXPECT_EQ(sim_robot.wait(5000), 0);
   watch.signal(SIGTERM);
   watch.wait(2000);
+  if (observed) {
+    // Closed: the Foxglove client sees it go and says what it saw; the recording ends.
+    EXPECT_EQ(
+        run_process(kCtl + " --server " + address + " close " + id + " --token " + token).exit_code,
+        0);
+    run.foxglove = json::parse(foxglove->read_line(30'000));
+    const std::string file = recordings + "/" + id + ".mcap";
+    run.replayed = replay_when_complete(kCtl, file);
+    run.bag = node("read_ros2_bag.mjs", file);
+  }
   server.signal(SIGTERM);
   EXPECT_EQ(server.wait(5000), 0);
   EXPECT_TRUE(world_start.has_value()) << "conav-sim-robot said when its world started";
@@ -176,9 +213,34 @@ TEST_F(LaserTest, TheRobotGoesRoundAnObstacleOnlyTheLaserSees) {
   EXPECT_LT(off.min_clearance_m, 0.0) << "without the laser the drive runs into it";
   EXPECT_TRUE(off.centre_errors_m.empty()) << "and nothing was sensed";
 
-  const LaserRun on = drive(hidden, true);
+  const LaserRun on = drive(hidden, true, -1e9, true);
   EXPECT_TRUE(on.at_goal);
   EXPECT_GT(on.min_clearance_m, 0.0) << "no collision";
+  // Watched live in Foxglove and recorded as a ros2 bag, the scans came with it: the laser's
+  // returns as it saw them, placed in the map where the robot had it.
+  const std::string scan_topic =
+      "/conav/" + on.foxglove["sessions_seen"][0].get<std::string>() + "/scan";
+  EXPECT_TRUE(on.foxglove["decode_errors"].empty()) << on.foxglove["decode_errors"].dump();
+  EXPECT_EQ(on.foxglove["channels"][scan_topic]["schemaName"], "foxglove.LaserScan");
+  const json& live = on.foxglove["scan"];
+  ASSERT_TRUE(live.is_object()) << on.foxglove.dump();
+  EXPECT_GE(live["n"].get<int>(), 20) << "scan after scan";
+  EXPECT_EQ(live["frame"], "map");
+  EXPECT_GT(live["beams"].get<int>(), 100);
+  EXPECT_GT(live["hits"].get<int>(), 0) << "walls and the hidden obstacle return";
+  EXPECT_EQ(on.bag["roundtrip_mismatches"], 0) << on.bag["first_mismatch"].dump();
+  EXPECT_EQ(on.bag["counts"].value("/scan", 0), on.replayed["messages"].value("/scan", -1));
+  EXPECT_GE(on.bag["counts"].value("/scan", 0), 20);
+  EXPECT_EQ(on.bag["tf_children"], json::array({"map->base_link", "map->laser"}));
+  const json& recorded = on.bag["scan"];
+  ASSERT_TRUE(recorded.is_object()) << on.bag.dump();
+  EXPECT_EQ(recorded["frame"], "laser");
+  EXPECT_EQ(recorded["beams"], live["beams"]);
+  EXPECT_TRUE(recorded["stamp_matches_log_time"].get<bool>());
+  std::fprintf(stderr,
+               "scans: %d live in Foxglove (%d beams, %d returns in the last), %d in the bag\n",
+               live["n"].get<int>(), live["beams"].get<int>(), live["hits"].get<int>(),
+               on.bag["counts"].value("/scan", 0));
   ASSERT_GE(on.centre_errors_m.size(), 20u) << "the sensed set showed it, scan after scan";
   const double err = median(on.centre_errors_m);
   std::fprintf(stderr, "sensed centre error: median %.3f m, largest %.3f m\n", err,

@@ -4,6 +4,8 @@
 #include "server/foxglove/foxglove_server.h"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -12,6 +14,7 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
+#include "foxglove/LaserScan.pb.h"
 #include "foxglove/PoseInFrame.pb.h"
 #include "foxglove/SceneUpdate.pb.h"
 #include "server/core/planning/plan_tree.h"
@@ -140,7 +143,7 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   const json ad = c.next_json("advertise");
   std::map<std::string, std::uint32_t> ids;
   for (const json& ch : ad["channels"]) ids[ch["topic"]] = ch["id"];
-  ASSERT_EQ(ids.size(), 5u) << ad.dump();
+  ASSERT_EQ(ids.size(), 6u) << ad.dump();
   const std::string base = "/conav/" + id + "/";
   ASSERT_TRUE(ids.contains(base + "robot") && ids.contains(base + "scene"));
 
@@ -160,12 +163,39 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
             static_cast<int>(created.session->scenario().map.obstacles.size()));
   EXPECT_EQ(map.frame_id(), "map");
 
-  c.send(
-      {{"op", "subscribe"}, {"subscriptions", {{{"id", 8}, {"channelId", ids[base + "robot"]}}}}});
+  c.send({{"op", "subscribe"},
+          {"subscriptions",
+           {{{"id", 8}, {"channelId", ids[base + "robot"]}},
+            {{"id", 9}, {"channelId", ids[base + "scan"]}}}}});
   foxglove::PoseInFrame pose;
   ASSERT_TRUE(pose.ParseFromString(c.next_frame(8).first));
   EXPECT_EQ(pose.frame_id(), "map");
   EXPECT_NEAR(pose.pose().position().x(), created.session->scenario().start.x, 1e-9);
+
+  // Subscribed (the pose came after it): a robot's scan comes on the session's scan channel,
+  // in the map from where the laser was, a beam that is no return as +inf.
+  v1::LaserScan sent;
+  sent.set_stamp_s(1.7e9);
+  sent.mutable_laser_pose()->set_x_m(2.0);
+  sent.mutable_laser_pose()->set_theta_rad(0.5);
+  sent.set_angle_min_rad(-1.0);
+  sent.set_angle_increment_rad(0.5);
+  sent.set_range_min_m(0.1);
+  sent.set_range_max_m(8.0);
+  for (float r : {1.0f, 9.0f, 0.05f, std::numeric_limits<float>::quiet_NaN(), 3.0f})
+    sent.add_ranges_m(r);
+  f.server.on_scan(*created.session, sent);
+  foxglove::LaserScan scan;
+  ASSERT_TRUE(scan.ParseFromString(c.next_frame(9).first));
+  EXPECT_EQ(scan.frame_id(), "map");
+  EXPECT_EQ(scan.pose().position().x(), 2.0);
+  EXPECT_NEAR(scan.pose().orientation().z(), std::sin(0.25), 1e-12);
+  EXPECT_EQ(scan.start_angle(), -1.0);
+  EXPECT_EQ(scan.end_angle(), 1.0);
+  ASSERT_EQ(scan.ranges_size(), 5);
+  EXPECT_EQ(scan.ranges(0), 1.0);
+  EXPECT_EQ(scan.ranges(4), 3.0);
+  for (int i : {1, 2, 3}) EXPECT_TRUE(std::isinf(scan.ranges(i))) << "beam " << i;
 
   c.send(
       {{"op", "subscribe"}, {"subscriptions", {{{"id", 8}, {"channelId", ids[base + "force"]}}}}});
@@ -178,7 +208,7 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   credentials.token = created.token;
   f.manager.close(credentials);
   const json gone = c.next_json("unadvertise");
-  EXPECT_EQ(gone["channelIds"].size(), 5u);
+  EXPECT_EQ(gone["channelIds"].size(), 6u);
 }
 
 TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothingElse) {
@@ -198,7 +228,7 @@ TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothi
     }));
     ws.handshake("127.0.0.1", "/");
     std::size_t channels = 0;
-    for (int i = 0; i < 50 && channels < 81; ++i) {
+    for (int i = 0; i < 50 && channels < 97; ++i) {
       beast::flat_buffer b;
       ws.read(b);
       if (!ws.got_text()) continue;
@@ -209,7 +239,7 @@ TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothi
         subs.push_back({{"id", channels++}, {"channelId", c["id"]}});
       ws.write(net::buffer(json{{"op", "subscribe"}, {"subscriptions", subs}}.dump()));
     }
-    ASSERT_EQ(channels, 81u) << "16 sessions' five channels and /tf";
+    ASSERT_EQ(channels, 97u) << "16 sessions' six channels and /tf";
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (f.server.dropped() == 0 && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -105,6 +105,23 @@ TEST(CdrTest, EveryTypeComesBackAndATruncatedOrForeignMessageIsRefused) {
   EXPECT_EQ(ros2::decode_twist_stamped(ros2::encode(t)).twist.angular_z, 0.2);
   EXPECT_EQ(ros2::decode_twist(ros2::encode(t.twist)).linear_x, 0.5);
 
+  ros2::LaserScan scan;
+  scan.header = {7, "laser"};
+  scan.angle_min = -1.5f;
+  scan.angle_max = 1.5f;
+  scan.angle_increment = 0.75f;
+  scan.range_max = 8.0f;
+  scan.ranges = {1, 2, 3, 4, 5};
+  const std::string scan_cdr = ros2::encode(scan);
+  // Header (4 + 4 + 4 + "laser\0" = 18, padded to 20), seven float32, the ranges' count and
+  // five floats, the intensities' count: 4 + 20 + 28 + 4 + 20 + 4 bytes.
+  EXPECT_EQ(scan_cdr.size(), 80u);
+  const ros2::LaserScan sb = ros2::decode_laser_scan(scan_cdr);
+  EXPECT_EQ(sb.header.frame_id, "laser");
+  EXPECT_EQ(sb.angle_increment, 0.75f);
+  EXPECT_EQ(sb.ranges, scan.ranges);
+  EXPECT_THROW(ros2::decode_laser_scan(scan_cdr.substr(0, 60)), std::runtime_error);
+
   EXPECT_THROW(ros2::decode_markers(markers.substr(0, markers.size() - 3)), std::runtime_error);
   // A count far past the message's end is refused before anything is allocated for it.
   std::string huge = markers;
@@ -180,6 +197,18 @@ std::string record_session(const std::string& name, const RecordingOptions& opti
     v1::GuidanceReply g;
     g.mutable_force_n()->set_x(1.0 * i);
     writer->write(Topic::kGuidance, t, g.SerializeAsString());
+    if (with_grid && i % 10 == 0) {  // A laser too: three scans, at 0, 1 and 2 m.
+      v1::LaserScan scan;
+      scan.set_stamp_s(1.7e9 + i);
+      scan.mutable_laser_pose()->set_x_m(0.1 * i + 0.2);
+      scan.mutable_laser_pose()->set_theta_rad(0.5);
+      scan.set_angle_min_rad(-1.0);
+      scan.set_angle_increment_rad(0.5);
+      scan.set_range_min_m(0.1);
+      scan.set_range_max_m(8.0);
+      for (float r : {1.0f, 2.0f, 9.0f, 0.5f, 3.0f}) scan.add_ranges_m(r + 0.1f * i);
+      writer->write(Topic::kScan, t, scan.SerializeAsString());
+    }
   }
   writer->close();
   return temp_file(name);
@@ -203,7 +232,8 @@ TEST(Ros2ProfileWriterTest, ItWritesRosbag2sProfileChannelsAndRecord) {
   EXPECT_EQ(types["/odom"], "nav_msgs/msg/Odometry");
   EXPECT_EQ(types["/map"], "nav_msgs/msg/OccupancyGrid");
   EXPECT_EQ(types["/conav/tree"], "visualization_msgs/msg/MarkerArray");
-  EXPECT_EQ(types.size(), 9u) << "no channel for the snapshots";
+  EXPECT_EQ(types["/scan"], "sensor_msgs/msg/LaserScan");
+  EXPECT_EQ(types.size(), 10u) << "no channel for the snapshots";
   ASSERT_TRUE(f.metadata.contains("rosbag2"));
   EXPECT_EQ(f.metadata.at("rosbag2").at("ROS_DISTRO"), "jazzy");
   const std::string& yaml = f.metadata.at("rosbag2").at("serialized_metadata");
@@ -222,6 +252,7 @@ TEST(Ros2ProfileWriterTest, ItWritesRosbag2sProfileChannelsAndRecord) {
     }
   }
   EXPECT_FALSE(topics.contains("/map")) << "no grid, no /map";
+  EXPECT_FALSE(topics.contains("/scan")) << "no scans, no /scan";
 }
 
 TEST(Ros2ProfileWriterTest, ARos2RecordingReadsBackAsConavsMessagesAndReplays) {
@@ -229,13 +260,24 @@ TEST(Ros2ProfileWriterTest, ARos2RecordingReadsBackAsConavsMessagesAndReplays) {
   const McapFile conav = conav_messages_of_ros2(f);
   std::vector<v1::RobotState> states;
   std::vector<v1::GuidanceReply> replies;
+  std::vector<v1::LaserScan> scans;
   v1::Map map;
   for (const McapFile::Message& m : conav.messages) {
     const std::string& topic = conav.channels.at(m.channel_id).topic;
     if (topic == kRobotStateTopic) states.emplace_back().ParseFromString(m.data);
     if (topic == kGuidanceTopic) replies.emplace_back().ParseFromString(m.data);
     if (topic == kMapTopic) map.ParseFromString(m.data);
+    if (topic == kScanTopic) scans.emplace_back().ParseFromString(m.data);
   }
+  // Each scan where the laser was (map -> laser on /tf), its beams as they were.
+  ASSERT_EQ(scans.size(), 3u);
+  EXPECT_NEAR(scans[1].laser_pose().x_m(), 1.2, 1e-12);
+  EXPECT_NEAR(scans[1].laser_pose().theta_rad(), 0.5, 1e-12);
+  EXPECT_EQ(scans[1].angle_min_rad(), -1.0);
+  EXPECT_EQ(scans[1].angle_increment_rad(), 0.5);
+  EXPECT_EQ(scans[1].range_max_m(), 8.0);
+  ASSERT_EQ(scans[1].ranges_m_size(), 5);
+  EXPECT_EQ(scans[1].ranges_m(2), 10.0f) << "beyond range_max: no return, kept as it was";
   ASSERT_EQ(states.size(), 21u);
   EXPECT_NEAR(states[7].pose().x_m(), 0.7, 1e-12);
   EXPECT_EQ(states[7].speed_mps(), 2.0);
@@ -254,7 +296,8 @@ TEST(Ros2ProfileWriterTest, ARos2RecordingReadsBackAsConavsMessagesAndReplays) {
   ASSERT_TRUE(r.summary.time_to_goal_s.has_value());
   EXPECT_NEAR(*r.summary.time_to_goal_s, 1.0, 1e-6);  // The 20th state after the first.
   EXPECT_EQ(r.summary.messages.at("/odom"), 21u);
-  EXPECT_EQ(r.summary.messages.at("/tf"), 21u);
+  EXPECT_EQ(r.summary.messages.at("/tf"), 24u) << "a state's map -> base_link, a scan's laser";
+  EXPECT_EQ(r.summary.messages.at("/scan"), 3u);
   EXPECT_EQ(r.summary.compute_us.n, 0u) << "a ros2 file has no compute times";
   EXPECT_EQ(r.scene.tree_edges.size(), 2u);
   // The grid's occupied cell (x 2..3, y -1..0) and the circle: the nearest edge to the

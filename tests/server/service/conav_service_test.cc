@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <thread>
 
@@ -37,7 +38,7 @@ class ServiceTest : public ::testing::Test {
     p.session_idle_ttl_s = 60.0;
     p.max_watchers_per_session = 2;
     manager_ = std::make_unique<session::SessionManager>(p, clock_, std::move(keys));
-    service_ = std::make_unique<CoNavService>(*manager_);
+    service_ = std::make_unique<CoNavService>(*manager_, hooks_);
     grpc::ServerBuilder b;
     b.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
     b.RegisterService(service_.get());
@@ -117,6 +118,7 @@ class ServiceTest : public ::testing::Test {
   }
 
   session::ManualClock clock_;
+  ServiceHooks hooks_;  ///< The next start()'s.
   std::unique_ptr<session::SessionManager> manager_;
   std::unique_ptr<CoNavService> service_;
   std::unique_ptr<grpc::Server> server_;
@@ -531,6 +533,58 @@ TEST_F(ServiceTest, WatchersSeeSnapshotsAndObstacleUpdates) {
   EXPECT_EQ(manager_->find(s.session_id())->info().watchers, 1u);
   ctx.TryCancel();
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+}
+
+TEST_F(ServiceTest, ASensedSetsScanGoesToTheHookAndABadOneLosesNothing) {
+  std::vector<v1::LaserScan> shown;
+  hooks_.on_scan = [&](const session::Session&, const v1::LaserScan& scan) {
+    shown.push_back(scan);
+  };
+  start(session::ApiKeys::open());
+  const auto s = create();
+  wait_ready(s.session_id());
+  v1::UpdateObstaclesRequest up;
+  up.set_sensed(true);
+  v1::DynamicObstacle* o = up.add_obstacles();
+  o->set_id(1);
+  o->mutable_circle()->set_x_m(1.0);
+  o->mutable_circle()->set_y_m(8.5);
+  o->mutable_circle()->set_radius_m(0.3);
+  v1::LaserScan* scan = up.mutable_scan();
+  scan->set_stamp_s(1.7e9);
+  scan->mutable_laser_pose()->set_x_m(1.0);
+  scan->mutable_laser_pose()->set_y_m(5.0);
+  scan->set_angle_min_rad(-1.5);
+  scan->set_angle_increment_rad(0.01);
+  scan->set_range_min_m(0.1);
+  scan->set_range_max_m(8.0);
+  for (int i = 0; i < 301; ++i) scan->add_ranges_m(3.5f);
+  const auto update = [&](const v1::UpdateObstaclesRequest& req) {
+    grpc::ClientContext ctx;
+    authorize(&ctx, s);
+    v1::UpdateObstaclesResponse resp;
+    return stub_->UpdateObstacles(&ctx, req, &resp);
+  };
+  ASSERT_TRUE(update(up).ok());
+  ASSERT_EQ(shown.size(), 1u);
+  EXPECT_EQ(shown[0].ranges_m_size(), 301);
+  EXPECT_EQ(shown[0].laser_pose().y_m(), 5.0);
+  // A bad scan: the whole update is refused, by the scan's field; the sensed set stays.
+  v1::UpdateObstaclesRequest bad = up;
+  bad.mutable_obstacles(0)->mutable_circle()->set_x_m(2.0);
+  bad.mutable_scan()->set_range_max_m(std::numeric_limits<double>::infinity());
+  const grpc::Status refused = update(bad);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.error_message(), HasSubstr("scan.range_max_m"));
+  // A scan without a sensed set is not one.
+  v1::UpdateObstaclesRequest given = up;
+  given.set_sensed(false);
+  EXPECT_EQ(update(given).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(shown.size(), 1u) << "nothing refused reached the hook";
+  const session::Snapshot snap = manager_->find(s.session_id())->snapshot();
+  ASSERT_EQ(snap.sensed.size(), 1u);
+  EXPECT_EQ(snap.sensed[0].second.center.x(), 1.0) << "the refused update left it";
+  EXPECT_TRUE(snap.obstacles.empty());
 }
 
 TEST_F(ServiceTest, ShutdownStopsRobotsFirstThenEndsStreamsUnavailable) {
