@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libompl-dev libnanoflann-dev
-  libyaml-cpp-dev libpng-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  libyaml-cpp-dev libpng-dev zlib1g-dev libturbojpeg0-dev nlohmann-json3-dev libcli11-dev
+  libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc prometheus-cpp-dev libcivetweb-dev
   libboost-dev cyclonedds-dev cyclonedds-tools

@@ -12,14 +12,42 @@
 
 #include "devices/dds/ros2_conversions.h"
 #include "devices/dds/ros2_entities.h"
+#include "devices/sim/jpeg_codec.h"
 #include "devices/sim/sim_robot_base.h"
 #include "ros2_messages.h"
 #include "server/config/map_yaml.h"
 #include "server/config/pose_text.h"
 #include "server/core/geometry/distance_field.h"
+#include "server/core/sensing/camera_simulator.h"
 #include "server/core/sensing/scan_simulator.h"
 
 namespace conav::clients {
+namespace {
+
+/// One frame of the forward camera at the robot's true pose, its capture time (Unix, µs)
+/// painted in and in its header, as JPEG.
+void write_camera_frame(dds_entity_t writer, const std::vector<geometry::Circle>& seen,
+                        const geometry::Bounds& walls, const geometry::Pose2& robot,
+                        const sensing::CameraModel& model, const geometry::OccupancyGrid* grid) {
+  const auto captured = std::chrono::system_clock::now();
+  sensing::RgbImage image = sensing::render_camera(seen, walls, robot, model, grid);
+  const auto us =
+      std::chrono::duration_cast<std::chrono::microseconds>(captured.time_since_epoch()).count();
+  sensing::paint_time_strip(image, static_cast<std::uint64_t>(us));
+  std::string jpeg = devices::encode_jpeg(image);
+  sensor_msgs_msg_dds__CompressedImage_ msg{};
+  msg.header.stamp.sec = static_cast<std::int32_t>(us / 1'000'000);
+  msg.header.stamp.nanosec = static_cast<std::uint32_t>((us % 1'000'000) * 1000);
+  msg.header.frame_id = const_cast<char*>("camera");
+  msg.format = const_cast<char*>("jpeg");
+  msg.data._buffer = reinterpret_cast<std::uint8_t*>(jpeg.data());
+  msg.data._length = static_cast<std::uint32_t>(jpeg.size());
+  msg.data._maximum = msg.data._length;
+  msg.data._release = false;
+  dds_write(writer, &msg);
+}
+
+}  // namespace
 
 void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
   app.add_option("--odom-topic", o.odom_topic, "Odometry topic")->capture_default_str();
@@ -61,6 +89,19 @@ void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
                  "With a grid (map_server) world: nav_msgs/OccupancyGrid topic it is published "
                  "on, reliable and transient local as map_server does")
       ->capture_default_str();
+  app.add_option("--camera-topic", o.camera_topic,
+                 "With --world: publish what a forward camera on the robot sees, as JPEG "
+                 "sensor_msgs/CompressedImage (best effort, as image_transport's compressed "
+                 "publisher), its capture time painted in its top-left corner; empty: none");
+  app.add_option("--camera-hz", o.camera_hz, "Camera frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 60.0));
+  app.add_option("--camera-width", o.camera_width, "Camera image width (px)")
+      ->capture_default_str()
+      ->check(CLI::Range(256, 1920));
+  app.add_option("--camera-height", o.camera_height, "Camera image height (px)")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 1080));
   app.add_option("--kidnap-after-m", o.kidnap_after_m,
                  "After so many metres driven, carry the robot back 0.7 m along its track "
                  "without its wheels turning (a kidnapped robot): the odometry does not see it, "
@@ -82,6 +123,8 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   const conav::geometry::OccupancyGrid* grid =
       world && world->map.grid ? &world->map.grid->grid() : nullptr;
   dds_entity_t p = 0, writer = 0, reader = 0, scan_writer = 0, tf_writer = 0, map_writer = 0;
+  dds_entity_t camera_writer = 0;
+  const bool camera = world && !o.camera_topic.empty();
   try {
     p = dds::checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
     // As a ROS 2 driver: reliable both ways.
@@ -110,6 +153,19 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
           "writer");
       dds_delete_qos(q);
     }
+    if (camera) {
+      // image_transport's compressed publisher over rmw: best effort, the latest frame only.
+      dds_qos_t* q = dds_create_qos();
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      camera_writer = dds::checked(
+          dds_create_writer(
+              p,
+              dds::make_ros_topic(p, &sensor_msgs_msg_dds__CompressedImage__desc, o.camera_topic),
+              q, nullptr),
+          "writer");
+      dds_delete_qos(q);
+    }
     if (grid != nullptr) {
       map_writer = dds::make_map_writer(
           p, dds::make_ros_topic(p, &nav_msgs_msg_dds__OccupancyGrid__desc, o.map_topic));
@@ -129,6 +185,10 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
                 o.world_file.c_str(), world->map.obstacles.size(), world->moving_obstacles.size(),
                 dds_topic_name(o.scan_topic).c_str(), o.scan_hz);
   }
+  if (camera) {
+    std::printf("conav-sim-robot: camera %d x %d JPEG on %s at %g Hz\n", o.camera_width,
+                o.camera_height, dds_topic_name(o.camera_topic).c_str(), o.camera_hz);
+  }
   if (grid != nullptr) {
     std::printf("conav-sim-robot: grid %u x %u cells at %g m on %s\n", grid->width, grid->height,
                 grid->resolution_m, dds_topic_name(o.map_topic).c_str());
@@ -142,6 +202,15 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   std::mt19937_64 rng(1);
   std::vector<conav::geometry::Circle> seen;
   const int ticks_per_scan = std::max(1, o.rate_hz / o.scan_hz);
+  // Frames by the clock, not by ticks: a rate the loop's does not divide still comes out right
+  // on average (each frame late by at most one tick, its painted capture time exact).
+  const auto camera_period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / o.camera_hz));
+  auto next_frame = std::chrono::steady_clock::now();
+  conav::sensing::CameraModel camera_model;
+  camera_model.width = o.camera_width;
+  camera_model.height = o.camera_height;
+  std::uint64_t frames = 0;
   std::uint64_t tick = 0;
   std::uint64_t accepted = 0, rejected = 0, stale = 0;
   auto last_command = std::chrono::steady_clock::now();
@@ -231,7 +300,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
         dds::write_transform(tf_writer, "map", "odom", m.x, m.y, m.theta);
       }
     }
-    if (world && tick % static_cast<std::uint64_t>(ticks_per_scan) == 0) {
+    const bool scan_due = world && tick % static_cast<std::uint64_t>(ticks_per_scan) == 0;
+    const bool frame_due = camera && std::chrono::steady_clock::now() >= next_frame;
+    if (scan_due || frame_due) {
       const double t_s =
           world_start
               ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *world_start)
@@ -239,6 +310,16 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
               : 0.0;
       seen = world->map.obstacles;
       for (const auto& m : world->moving_obstacles) seen.push_back(m.at(t_s));
+    }
+    if (frame_due) {
+      next_frame += camera_period;
+      if (next_frame < std::chrono::steady_clock::now())
+        next_frame = std::chrono::steady_clock::now();
+      write_camera_frame(camera_writer, seen, world->map.bounds, drifting.in_map(odom->pose),
+                         camera_model, grid);
+      ++frames;
+    }
+    if (scan_due) {
       const auto laser = conav::geometry::compose(drifting.in_map(odom->pose), laser_pose);
       const conav::sensing::LaserScan scan =
           conav::sensing::simulate_scan(seen, world->map.bounds, laser, {}, rng, grid);
@@ -253,6 +334,9 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   const conav::geometry::Pose2 by_odometry = compose(origin, reported);
   std::printf("conav-sim-robot: true pose %.4f %.4f %.4f; by odometry alone %.4f %.4f %.4f\n",
               truth.x, truth.y, truth.theta, by_odometry.x, by_odometry.y, by_odometry.theta);
+  if (camera) {
+    std::printf("conav-sim-robot: camera frames %llu\n", static_cast<unsigned long long>(frames));
+  }
   std::printf("conav-sim-robot: twists accepted %llu, rejected %llu, stale %llu\n",
               static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(rejected),
               static_cast<unsigned long long>(stale));

@@ -1,6 +1,6 @@
 # Tests that run conav's executables as real processes.
 conav_add_test(conav_integration_test
-  SOURCES conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc
+  SOURCES conav_camera_test.cc conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc
           conav_failover_test.cc conav_foxglove_test.cc conav_laser_test.cc conav_operator_page_test.cc conav_restart_test.cc
           conav_slow_link_test.cc
           conav_stale_state_test.cc
@@ -12,7 +12,7 @@ conav_add_test(conav_integration_test
           recording_readers.cc
           process.cc
           whole_system.cc
-  LIBS conav::test_support conav::config conav::devices_dds conav::devices_udp conav::store nlohmann_json::nlohmann_json
+  LIBS conav::test_support conav::config conav::devices_dds conav::devices_sim conav::devices_udp conav::store nlohmann_json::nlohmann_json
   LOCK conav_processes
   LABEL integration)
 add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot

@@ -1,13 +1,12 @@
 #include "server/core/sensing/scan_simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 namespace conav::sensing {
-namespace {
 
-/// The distance along the unit ray (o, d) to circle c, or +infinity.
 double ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geometry::Circle& c) {
   const Eigen::Vector2d m = o - c.center;
   const double b = m.dot(d);
@@ -17,7 +16,6 @@ double ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geom
   return t >= 0.0 ? t : std::numeric_limits<double>::infinity();
 }
 
-/// The distance along the ray to the walls of the room, from inside it.
 double ray_walls(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geometry::Bounds& b) {
   double t = std::numeric_limits<double>::infinity();
   if (d.x() > 0) t = std::min(t, (b.x_max - o.x()) / d.x());
@@ -26,8 +24,6 @@ double ray_walls(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geome
   if (d.y() < 0) t = std::min(t, (b.y_min - o.y()) / d.y());
   return t >= 0.0 ? t : std::numeric_limits<double>::infinity();
 }
-
-}  // namespace
 
 double ray_grid(const geometry::OccupancyGrid& grid, const Eigen::Vector2d& o,
                 const Eigen::Vector2d& d, double max_m) {

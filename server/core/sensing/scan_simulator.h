@@ -28,6 +28,11 @@ LaserScan simulate_scan(std::span<const geometry::Circle> circles, const geometr
                         const geometry::Pose2& laser_in_map, const LaserModel& model,
                         std::mt19937_64& rng, const geometry::OccupancyGrid* grid = nullptr);
 
+/// The distance along the unit ray (o, d) to circle c (its near side), or +infinity.
+double ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geometry::Circle& c);
+/// The distance along the unit ray (o, d) to the walls of the room `b`, from inside it.
+double ray_walls(const Eigen::Vector2d& o, const Eigen::Vector2d& d, const geometry::Bounds& b);
+
 /// The distance along the unit ray (o, d) in the map to the first blocking cell of `grid`
 /// (OccupancyGrid::blocks) it enters, 0 when o is in one, +infinity when none within
 /// `max_m`. Cells off the grid block nothing here (a laser sees only what the map holds).

@@ -1,3 +1,3 @@
 conav_add_test(conav_devices_sim_test
-  SOURCES sim_devices_test.cc
+  SOURCES jpeg_codec_test.cc sim_devices_test.cc
   LIBS conav::devices_sim)

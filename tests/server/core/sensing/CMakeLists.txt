@@ -1,3 +1,3 @@
 conav_add_test(conav_sensing_test
-  SOURCES scan_circles_test.cc scan_simulator_test.cc
+  SOURCES camera_simulator_test.cc scan_circles_test.cc scan_simulator_test.cc
   LIBS conav::sensing)
