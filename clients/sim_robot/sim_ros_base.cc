@@ -24,6 +24,16 @@
 namespace conav::clients {
 namespace {
 
+/// A writer with a sensor's QoS: best effort, keep-last 1.
+dds_entity_t sensor_writer(dds_entity_t participant, dds_entity_t topic) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
+  dds_delete_qos(q);
+  return devices::dds::checked(w, "writer");
+}
+
 /// One frame of the forward camera at the robot's true pose, its capture time (Unix, µs)
 /// painted in and in its header, as JPEG.
 void write_camera_frame(dds_entity_t writer, const std::vector<geometry::Circle>& seen,
@@ -141,30 +151,15 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
       tf_writer = dds::make_ros_writer(
           p, dds::make_ros_topic(p, &tf2_msgs_msg_dds__TFMessage__desc, "/tf"));
     }
+    // A lidar driver's sensor-data QoS, and image_transport's compressed publisher's over rmw:
+    // best effort, the latest only.
     if (world) {
-      // A lidar driver's sensor-data QoS: best effort, keep the latest.
-      dds_qos_t* q = dds_create_qos();
-      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-      scan_writer = dds::checked(
-          dds_create_writer(
-              p, dds::make_ros_topic(p, &sensor_msgs_msg_dds__LaserScan__desc, o.scan_topic), q,
-              nullptr),
-          "writer");
-      dds_delete_qos(q);
+      scan_writer = sensor_writer(
+          p, dds::make_ros_topic(p, &sensor_msgs_msg_dds__LaserScan__desc, o.scan_topic));
     }
     if (camera) {
-      // image_transport's compressed publisher over rmw: best effort, the latest frame only.
-      dds_qos_t* q = dds_create_qos();
-      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-      camera_writer = dds::checked(
-          dds_create_writer(
-              p,
-              dds::make_ros_topic(p, &sensor_msgs_msg_dds__CompressedImage__desc, o.camera_topic),
-              q, nullptr),
-          "writer");
-      dds_delete_qos(q);
+      camera_writer = sensor_writer(
+          p, dds::make_ros_topic(p, &sensor_msgs_msg_dds__CompressedImage__desc, o.camera_topic));
     }
     if (grid != nullptr) {
       map_writer = dds::make_map_writer(
