@@ -26,6 +26,7 @@ recording:                       # MCAP files of sessions (README "Recordings").
   dir: ""                        # Where they go (an existing, writable folder); empty: none.
   all_sessions: false            # Record every session; false: those created with `record`.
   snapshot_hz: 20                # Session snapshots per second in the file (0 < hz <= 1000).
+  camera_fps: 5                  # The robot's camera frames kept per second (0 < fps <= 30).
   max_file_mb: 0                 # A recording stops past this size (a log line); 0: no limit.
   profile: conav                 # conav: conav's protobuf messages; ros2: what `ros2 bag` reads
                                  # (CDR, ros2msg schemas; docs/operator-page-and-recordings.md).

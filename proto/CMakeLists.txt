@@ -20,6 +20,7 @@ protobuf_generate(TARGET conav_proto LANGUAGE grpc
 add_library(conav_foxglove_proto
   foxglove/ArrowPrimitive.proto
   foxglove/Color.proto
+  foxglove/CompressedImage.proto
   foxglove/CubePrimitive.proto
   foxglove/CylinderPrimitive.proto
   foxglove/FrameTransform.proto

@@ -4,7 +4,8 @@
 // reconnects with backoff and resumes, and stops on answers retrying cannot change. With a
 // ROS 2 base (--base dds) it also reads the laser (sensor_msgs/LaserScan on /scan) and sends
 // what it sees to the session as sensed obstacles, from a thread of its own (laser_link); with
-// --map-topic it uploads the robot's map (map_link).
+// --map-topic it uploads the robot's map (map_link); with --camera-topic it sends the camera's
+// frames to the session (camera_link).
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -13,11 +14,13 @@
 #include "clients/common/command_line.h"
 #include "clients/common/session_stream_loop.h"
 #include "clients/robot/base_hold.h"
+#include "clients/robot/camera_link.h"
 #include "clients/robot/laser_link.h"
 #include "clients/robot/map_link.h"
 #include "clients/robot/odometry_stream.h"
 #include "clients/robot/robot_devices.h"
 #include "clients/robot/robot_options.h"
+#include "proto/convert/wire_limits.h"
 #include "server/config/pose_text.h"
 
 namespace {
@@ -80,6 +83,29 @@ int main(int argc, char** argv) {
       laser_counts = relay_laser(*d.laser, laser_pose, *d.base, hold, origin, channel, o.session,
                                  o.token, o.scan_to_server_hz, g_stop);
     });
+  std::thread camera_loop;
+  CameraLinkCounts camera_counts;
+  std::unique_ptr<conav::devices::dds::DdsCamera> camera;
+  if (!o.camera_topic.empty()) {
+    try {
+      camera = std::make_unique<conav::devices::dds::DdsCamera>(
+          o.camera_topic, conav::convert::kMaxCameraFrameBytes);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "conav-robot: error: %s\n", e.what());
+      g_stop = true;
+      base_loop.join();
+      if (map_loop.joinable()) map_loop.join();
+      if (laser_loop.joinable()) laser_loop.join();
+      return 2;
+    }
+    std::printf("conav-robot: camera: %s to the session, at most %g frames/s and %g kbit/s\n",
+                o.camera_topic.c_str(), o.camera_max_fps, o.camera_max_kbps);
+    std::fflush(stdout);
+    camera_loop = std::thread([&] {
+      camera_counts = relay_camera(*camera, channel, o.session, o.token,
+                                   {o.camera_max_fps, o.camera_max_kbps}, g_stop);
+    });
+  }
   OdometryStream stream(*d.base, hold, origin, o.rate_hz, drive_log.get(), g_stop);
   const auto open = [](conav::v1::CoNav::Stub& stub, grpc::ClientContext& ctx) {
     return stub.Robot(&ctx);
@@ -88,9 +114,11 @@ int main(int argc, char** argv) {
                                                   "conav-robot", open, std::ref(stream));
   g_stop = true;  // The base's loop stops the base; the laser's loop ends.
   if (laser_loop.joinable()) laser_loop.join();
+  if (camera_loop.joinable()) camera_loop.join();
   if (map_loop.joinable()) map_loop.join();
   base_loop.join();
   if (d.laser) print_laser_counts(laser_counts, *d.laser);
+  if (camera) print_camera_counts(camera_counts, *camera);
   d.report_refused();
   if (maps) {
     std::printf("conav-robot: %s: %llu maps uploaded, %llu failed, %llu refused\n",

@@ -60,6 +60,18 @@ void add_robot_flags(CLI::App& app, RobotOptions& o) {
                  "their sensed obstacles, for Foxglove and recordings to show (0: none)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--camera-topic", o.camera_topic,
+                 "A camera's sensor_msgs/CompressedImage topic (image_transport's compressed, "
+                 "e.g. /camera/image_raw/compressed) whose frames go to the session, latest "
+                 "wins; empty: none");
+  app.add_option("--camera-max-fps", o.camera_max_fps, "At most this many camera frames a second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 30.0));
+  app.add_option("--camera-max-kbps", o.camera_max_kbps,
+                 "At most this much of the link for the camera (kbit/s); a frame that does "
+                 "not fit now is skipped, never queued")
+      ->capture_default_str()
+      ->check(CLI::Range(8.0, 1e6));
   app.add_option("--map-topic", o.map_topic,
                  "Upload each nav_msgs/OccupancyGrid on this topic (map_server's or SLAM's /map) "
                  "as a map, with --api-key; empty: none");

@@ -23,6 +23,8 @@ struct RobotOptions {
   std::string origin_text;  ///< The odom frame's pose in the map; "": the start.
   std::string laser_pose_text = "0,0,0";
   double scan_to_server_hz = 10.0;  ///< Scans shown to the server a second; 0: none.
+  std::string camera_topic;         ///< sensor_msgs/CompressedImage to send ("": none).
+  double camera_max_fps = 15.0, camera_max_kbps = 4000.0;
   int deadman_ms = 200, odom_timeout_ms = 200, rate_hz = 50;
   std::string drive_log_path;
   std::string map_topic;  ///< nav_msgs/OccupancyGrid to upload ("": none).

@@ -28,6 +28,11 @@ inline constexpr std::size_t kMaxDynamicObstacles = 1'000;
 /// (devices/dds kMaxScanBeams), past any planar lidar's 0.1 degree; 80 KB.
 inline constexpr std::size_t kMaxScanRanges = 20'000;
 inline constexpr double kMaxScanRangeM = 1'000.0;  ///< LaserScan.range_max_m.
+/// A camera frame's compressed image (CameraFrame.data), its format's length, and how often
+/// a session keeps one (faster frames are dropped).
+inline constexpr std::size_t kMaxCameraFrameBytes = 1024 * 1024;
+inline constexpr std::size_t kMaxCameraFormatBytes = 64;
+inline constexpr double kMaxCameraFps = 30.0;
 /// Watch snapshots per second: (0, kMaxWatchRateHz]; 0 asks for kDefaultWatchRateHz.
 inline constexpr double kMaxWatchRateHz = 50.0;
 inline constexpr double kDefaultWatchRateHz = 10.0;

@@ -93,6 +93,9 @@ ServerConfig parse_server_config(const std::string& text, const std::string& sou
   if (c.recording.profile != "conav" && c.recording.profile != "ros2") {
     fail(source, "recording.profile must be conav or ros2, not '" + c.recording.profile + "'");
   }
+  if (!(c.recording.camera_fps > 0.0 && c.recording.camera_fps <= 30.0)) {
+    fail(source, "recording.camera_fps must be in (0, 30]");
+  }
   if (c.recording.cmd_vel_type != "twist" && c.recording.cmd_vel_type != "twist-stamped") {
     fail(source, "recording.cmd_vel_type must be twist or twist-stamped, not '" +
                      c.recording.cmd_vel_type + "'");

@@ -31,6 +31,7 @@ struct RecordingConfig {
   std::string dir;
   bool all_sessions = false;  ///< Else only sessions created with `record`.
   double snapshot_hz = 20.0;
+  double camera_fps = 5.0;             ///< The robot's camera frames kept a second, (0, 30].
   double max_file_mb = 0.0;            ///< A recording stops past this size; 0: no limit.
   std::string profile = "conav";       ///< conav (protobuf) or ros2 (what rosbag2 writes).
   std::string cmd_vel_type = "twist";  ///< ros2: /cmd_vel as twist or twist-stamped.
@@ -41,6 +42,7 @@ void visit_recording(R& r, F&& f) {
   f("dir", r.dir);
   f("all_sessions", r.all_sessions);
   f("snapshot_hz", r.snapshot_hz);
+  f("camera_fps", r.camera_fps);
   f("max_file_mb", r.max_file_mb);
   f("profile", r.profile);
   f("cmd_vel_type", r.cmd_vel_type);
@@ -50,7 +52,7 @@ void visit_recording(R& r, F&& f) {
 ///   listen, metrics_listen (empty: no metrics), http_listen (empty: no operator page),
 ///   foxglove_listen (empty: no Foxglove endpoint),
 ///   log_level (trace|debug|info|warn|error), recording: {dir, all_sessions, snapshot_hz,
-///   max_file_mb},
+///   camera_fps, max_file_mb, profile, cmd_vel_type},
 ///   store (empty: sessions in memory only),
 ///   insecure (plaintext or open calls on a non-loopback address), tls: {cert, key,
 ///   client_ca}, auth: {api_keys_file, trusted_proxies},

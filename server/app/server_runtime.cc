@@ -75,6 +75,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     o.dir = config_.recording.dir;
     o.all_sessions = config_.recording.all_sessions;
     o.snapshot_hz = config_.recording.snapshot_hz;
+    o.camera_fps = config_.recording.camera_fps;
     o.max_file_bytes = static_cast<std::uint64_t>(config_.recording.max_file_mb * 1e6);
     o.priority = background;
     o.format.profile = mcap::profile_named(config_.recording.profile);
@@ -111,6 +112,10 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     hooks.on_scan = [r, fox](const auto& s, const auto& scan) {
       if (r) r->on_scan(s, scan);
       if (fox) fox->on_scan(s, scan);
+    };
+    hooks.on_camera = [r, fox](const auto& s, const auto& frame) {
+      if (r) r->on_camera(s, frame);
+      if (fox) fox->on_camera(s, frame);
     };
   }
   service_ = std::make_unique<service::CoNavService>(

@@ -1,6 +1,7 @@
 #include "server/foxglove/foxglove_server.h"
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -19,6 +20,7 @@
 
 #include "server/foxglove/foxglove_scene.h"
 #include "server/http/listen_endpoint.h"
+#include "server/mcap/camera_image.h"
 #include "server/mcap/descriptor_set.h"
 
 namespace conav::foxglove_ws {
@@ -35,9 +37,9 @@ namespace {
 /// The names clients ask for: the spec's, and the one Foxglove's SDK-based bridges use.
 constexpr const char* kSubprotocols[] = {"foxglove.websocket.v1", "foxglove.sdk.v1"};
 
-enum Kind { kScene, kRobot, kForce, kGuidance, kCommand, kScan, kKinds };
-constexpr const char* kKindNames[kKinds] = {"scene",    "robot",   "force",
-                                            "guidance", "command", "scan"};
+enum Kind { kScene, kRobot, kForce, kGuidance, kCommand, kScan, kCamera, kKinds };
+constexpr const char* kKindNames[kKinds] = {"scene",   "robot", "force", "guidance",
+                                            "command", "scan",  "camera"};
 const google::protobuf::Descriptor* descriptor_of(Kind k) {
   switch (k) {
     case kScene:
@@ -51,6 +53,8 @@ const google::protobuf::Descriptor* descriptor_of(Kind k) {
       return v1::PilotCommand::descriptor();
     case kScan:
       return foxglove::LaserScan::descriptor();
+    case kCamera:
+      return foxglove::CompressedImage::descriptor();
     case kKinds:
       break;
   }
@@ -124,6 +128,7 @@ struct FoxgloveServer::Impl {
 
   std::atomic<int> exchange_subscribers{0};
   std::atomic<int> scan_subscribers{0};
+  std::atomic<int> camera_subscribers{0};
   std::atomic<std::uint64_t> dropped{0};
   std::atomic<std::size_t> client_count{0};
   std::mutex slots_mutex;
@@ -350,12 +355,17 @@ class Client : public std::enable_shared_from_this<Client> {
 
   void enqueue(std::string bytes, bool text) {
     if (closed_) return;
-    if (queue_.size() >= impl_.options.max_queued) {
-      // The oldest that is not being written goes: a slow client gets fewer, never late.
-      queue_.erase(queue_.begin() + (writing_ ? 1 : 0));
+    // Past either bound the oldest that is not being written goes: a slow client gets fewer,
+    // never late (camera frames make the bytes' bound the one that matters).
+    queued_bytes_ += bytes.size();
+    queue_.emplace_back(std::move(bytes), text);
+    const std::size_t keep = writing_ ? 1 : 0;
+    while (queue_.size() > keep + 1 && (queue_.size() > impl_.options.max_queued ||
+                                        queued_bytes_ > impl_.options.max_queued_bytes)) {
+      queued_bytes_ -= queue_[keep].first.size();
+      queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(keep));
       impl_.dropped.fetch_add(1, std::memory_order_relaxed);
     }
-    queue_.emplace_back(std::move(bytes), text);
     if (!writing_) write_next();
   }
   void write_next() {
@@ -366,6 +376,7 @@ class Client : public std::enable_shared_from_this<Client> {
                      [self = shared_from_this()](beast::error_code ec, std::size_t) {
                        // The front was this write's buffer: it stayed until now.
                        self->writing_ = false;
+                       self->queued_bytes_ -= self->queue_.front().first.size();
                        self->queue_.pop_front();
                        if (ec || self->closed_) {
                          self->gone();
@@ -377,10 +388,16 @@ class Client : public std::enable_shared_from_this<Client> {
   /// The connection ended (a read or write failed, or the client closed it). A write still
   /// in flight keeps its buffer, the queue's front, until its handler runs.
   void gone() {
-    if (!writing_) queue_.clear();
+    if (!writing_) {
+      queue_.clear();
+      queued_bytes_ = 0;
+    }
     if (closed_) return;
     closed_ = true;
-    if (writing_) queue_.erase(queue_.begin() + 1, queue_.end());
+    if (writing_) {
+      queue_.erase(queue_.begin() + 1, queue_.end());
+      queued_bytes_ = queue_.front().first.size();
+    }
     subs_.clear();
     by_channel_.clear();
     if (counted_) --impl_.connections;
@@ -397,6 +414,7 @@ class Client : public std::enable_shared_from_this<Client> {
   std::map<std::uint32_t, std::uint32_t> subs_;        ///< subscription -> channel
   std::map<std::uint32_t, std::uint32_t> by_channel_;  ///< channel -> subscription
   std::deque<std::pair<std::string, bool>> queue_;     ///< bytes, text
+  std::size_t queued_bytes_ = 0;                       ///< Of queue_'s bytes.
   bool writing_ = false, closed_ = false, counted_ = false;
 };
 
@@ -426,13 +444,15 @@ bool FoxgloveServer::Impl::subscribed(std::uint32_t channel) const {
 }
 
 void FoxgloveServer::Impl::count_exchange_subscribers() {
-  int n = 0, scans = 0;
+  int n = 0, scans = 0, cameras = 0;
   for (const auto& c : clients) {
     n += c->subscribes_to_kind(kGuidance) || c->subscribes_to_kind(kCommand);
     scans += c->subscribes_to_kind(kScan);
+    cameras += c->subscribes_to_kind(kCamera);
   }
   exchange_subscribers = n;
   scan_subscribers = scans;
+  camera_subscribers = cameras;
 }
 
 void FoxgloveServer::Impl::send_to_subscribers(std::uint32_t channel, std::uint64_t ns,
@@ -590,20 +610,28 @@ void FoxgloveServer::on_pilot(const session::Session& s, const v1::PilotCommand&
   slot.fresh = true;
 }
 
+void FoxgloveServer::on_camera(const session::Session& s, const v1::CameraFrame& frame) {
+  if (impl_->camera_subscribers.load(std::memory_order_relaxed) == 0) return;
+  post(s.id(), kCamera, unix_ns(), mcap::compressed_image(frame).SerializeAsString());
+}
+
 void FoxgloveServer::on_scan(const session::Session& s, const v1::LaserScan& scan) {
   if (impl_->scan_subscribers.load(std::memory_order_relaxed) == 0) return;
   // Scans come at the laser's rate (tens a second) from unary calls, not the streams: each
   // goes to the endpoint's thread as it is, for its subscribers' bounded queues.
   const std::uint64_t ns = unix_ns();
-  std::string payload = laser_scan(scan, ns).SerializeAsString();
-  net::post(impl_->ioc,
-            [impl = std::weak_ptr<Impl>(impl_), id = s.id(), ns, payload = std::move(payload)] {
-              const auto i = impl.lock();
-              if (!i) return;
-              const auto sc = i->sessions.find(id);
-              if (sc != i->sessions.end())
-                i->send_to_subscribers(sc->second.ids[kScan], ns, payload);
-            });
+  post(s.id(), kScan, ns, laser_scan(scan, ns).SerializeAsString());
+}
+
+void FoxgloveServer::post(const std::string& session_id, int kind, std::uint64_t ns,
+                          std::string payload) {
+  net::post(impl_->ioc, [impl = std::weak_ptr<Impl>(impl_), id = session_id, kind, ns,
+                         payload = std::move(payload)] {
+    const auto i = impl.lock();
+    if (!i) return;
+    const auto sc = i->sessions.find(id);
+    if (sc != i->sessions.end()) i->send_to_subscribers(sc->second.ids[kind], ns, payload);
+  });
 }
 
 }  // namespace conav::foxglove_ws

@@ -17,7 +17,8 @@ namespace conav::foxglove_ws {
 /// then `advertise` for every session's channels (and `advertise` / `unadvertise` as sessions
 /// come and go), subscribes to what it wants, and gets binary message-data frames; problems
 /// are `status` messages. Channels per session, topics under /conav/SESSION_ID/ (README,
-/// "Open it in Foxglove"): `scene`, `robot`, `force`, `scan` (when the robot sends scans) and
+/// "Open it in Foxglove"): `scene`, `robot`, `force`, `scan` (when the robot sends scans),
+/// `camera` (when it sends its camera) and
 /// `/tf` in Foxglove's own schemas,
 /// `guidance` and `command` as conav.v1's GuidanceReply and PilotCommand; every channel
 /// `protobuf` with its FileDescriptorSet.
@@ -36,6 +37,7 @@ class FoxgloveServer {
     std::size_t max_queued = 256;           ///< A client's queue; past it the oldest goes.
     std::string name = "conav-server";      ///< serverInfo's.
     session::ThreadPriority priority = session::ThreadPriority::kNormal;
+    std::size_t max_queued_bytes = 16 << 20;  ///< A client's queue's bytes (camera frames).
   };
 
   /// Listens at once. @throws std::runtime_error when it cannot.
@@ -54,6 +56,9 @@ class FoxgloveServer {
   /// From UpdateObstacles: a robot's scan, for the session's scan channel (foxglove.LaserScan);
   /// returns at once while no client subscribes to one.
   void on_scan(const session::Session& s, const v1::LaserScan& scan);
+  /// From the Camera stream: a frame for the session's camera channel
+  /// (foxglove.CompressedImage); returns at once while no client subscribes to one.
+  void on_camera(const session::Session& s, const v1::CameraFrame& frame);
   /// Messages dropped from slow clients' queues so far.
   std::uint64_t dropped() const;
   /// Clients connected now.
@@ -62,6 +67,10 @@ class FoxgloveServer {
   struct Impl;
 
  private:
+  /// A message for the session's channel of `kind`, sent to its subscribers from the
+  /// endpoint's thread (messages that come from unary calls, not the tick).
+  void post(const std::string& session_id, int kind, std::uint64_t ns, std::string payload);
+
   std::shared_ptr<Impl> impl_;
 };
 

@@ -2,6 +2,7 @@
 # protobuf, or ROS 2's CDR as rosbag2 writes it): their topics, and reading one back
 # (conav-ctl replay, convert). Free of the session layer: a client reads recordings with it.
 add_library(conav_mcap
+  camera_image.cc
   conav_profile_writer.cc
   descriptor_set.cc
   mcap_reader.cc
@@ -16,5 +17,5 @@ add_library(conav_mcap
 add_library(conav::mcap ALIAS conav_mcap)
 target_include_directories(conav_mcap PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(conav_mcap
-  PUBLIC conav::proto conav::report conav::common nlohmann_json::nlohmann_json
+  PUBLIC conav::proto conav::foxglove_proto conav::report conav::common nlohmann_json::nlohmann_json
   PRIVATE conav::proto_convert conav::warnings)

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "conav/v1/conav.pb.h"
+#include "foxglove/CompressedImage.pb.h"
 #include "server/mcap/descriptor_set.h"
 
 namespace conav::mcap {
@@ -29,6 +30,8 @@ const google::protobuf::Descriptor* message_of(Topic t) {
       return v1::Map::descriptor();
     case Topic::kScan:
       return v1::LaserScan::descriptor();
+    case Topic::kCamera:
+      return foxglove::CompressedImage::descriptor();
   }
   return nullptr;
 }

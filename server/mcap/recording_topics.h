@@ -19,10 +19,12 @@ inline constexpr const char* kTreeTopic = "/session/tree";
 inline constexpr const char* kPathTopic = "/session/path";
 inline constexpr const char* kMapTopic = "/session/map";
 inline constexpr const char* kScanTopic = "/robot/scan";
+inline constexpr const char* kCameraTopic = "/robot/camera";
 
 /// The same topics as a recording's writer takes them; each carries one conav.v1 message,
 /// serialized: PilotCommand, GuidanceReply, RobotState, DriveCommand, SessionSnapshot,
-/// UpdateObstaclesRequest, TreeResponse (the tree), TreeResponse (the path), Map, LaserScan.
+/// UpdateObstaclesRequest, TreeResponse (the tree), TreeResponse (the path), Map, LaserScan, and
+/// foxglove.CompressedImage (the camera: Foxglove's own, so it shows it).
 enum class Topic : std::uint8_t {
   kPilotCommand,
   kGuidance,
@@ -34,11 +36,13 @@ enum class Topic : std::uint8_t {
   kPath,
   kMap,
   kScan,
+  kCamera,
 };
-inline constexpr std::size_t kTopicCount = 10;
+inline constexpr std::size_t kTopicCount = 11;
 inline constexpr const char* kTopicNames[kTopicCount] = {
-    kPilotCommandTopic, kGuidanceTopic, kRobotStateTopic, kDriveTopic, kSnapshotTopic,
-    kObstaclesTopic,    kTreeTopic,     kPathTopic,       kMapTopic,   kScanTopic};
+    kPilotCommandTopic, kGuidanceTopic,  kRobotStateTopic, kDriveTopic,
+    kSnapshotTopic,     kObstaclesTopic, kTreeTopic,       kPathTopic,
+    kMapTopic,          kScanTopic,      kCameraTopic};
 
 inline constexpr const char* topic_name(Topic t) { return kTopicNames[static_cast<int>(t)]; }
 inline std::optional<Topic> topic_named(std::string_view name) {

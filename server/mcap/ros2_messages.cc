@@ -319,4 +319,20 @@ LaserScan decode_laser_scan(std::string_view cdr) {
   return m;
 }
 
+std::string encode(const CompressedImage& m) {
+  Writer w;
+  put(w, m.header);
+  w.str(m.format);
+  w.octets(m.data);
+  return w.bytes();
+}
+CompressedImage decode_compressed_image(std::string_view cdr) {
+  Reader r(cdr);
+  CompressedImage m;
+  m.header = get_header(r);
+  m.format = r.str();
+  m.data = std::string(r.octets());
+  return m;
+}
+
 }  // namespace conav::mcap::ros2

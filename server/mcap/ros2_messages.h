@@ -87,6 +87,13 @@ struct LaserScan {
   std::vector<float> ranges;
 };
 
+/// sensor_msgs/msg/CompressedImage: `data` in `format` ("jpeg").
+struct CompressedImage {
+  Header header;
+  std::string format;
+  std::string data;
+};
+
 std::string encode(const Odometry& m);
 std::string encode(const Twist& m);
 std::string encode(const TwistStamped& m);
@@ -96,6 +103,7 @@ std::string encode(const Path& m);
 std::string encode_markers(const std::vector<Marker>& markers);  ///< A MarkerArray.
 std::string encode(const OccupancyGrid& m);
 std::string encode(const LaserScan& m);
+std::string encode(const CompressedImage& m);
 
 /// @throws std::runtime_error when `cdr` is not one (too short, a count past its end).
 Odometry decode_odometry(std::string_view cdr);
@@ -107,5 +115,6 @@ Path decode_path(std::string_view cdr);
 std::vector<Marker> decode_markers(std::string_view cdr);
 OccupancyGrid decode_occupancy_grid(std::string_view cdr);
 LaserScan decode_laser_scan(std::string_view cdr);
+CompressedImage decode_compressed_image(std::string_view cdr);
 
 }  // namespace conav::mcap::ros2

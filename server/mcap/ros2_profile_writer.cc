@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "foxglove/CompressedImage.pb.h"
 #include "server/mcap/ros2_schemas.h"
 
 namespace conav::mcap {
@@ -189,6 +190,15 @@ void Ros2ProfileWriter::write(Topic topic, std::uint64_t ns, std::string_view da
       scan.range_max = static_cast<float>(v.range_max_m());
       scan.ranges.assign(v.ranges_m().begin(), v.ranges_m().end());
       out(kRos2ScanTopic, "sensor_msgs/msg/LaserScan", ns, encode(scan));
+      break;
+    }
+    case Topic::kCamera: {
+      const auto image = parse<foxglove::CompressedImage>(topic, data);
+      CompressedImage out_image;
+      out_image.header = header(ns, kRos2CameraFrame);
+      out_image.format = image.format();
+      out_image.data = image.data();
+      out(kRos2CameraTopic, "sensor_msgs/msg/CompressedImage", ns, encode(out_image));
       break;
     }
     case Topic::kSnapshot:

@@ -21,6 +21,9 @@ inline constexpr const char* kRos2ObstaclesTopic = "/conav/obstacles";  ///< map
 inline constexpr const char* kRos2MapTopic = "/map";  ///< the grid, when there is one
 /// LaserScan, when the robot sends scans; each with map -> laser on /tf at its stamp.
 inline constexpr const char* kRos2ScanTopic = "/scan";
+/// The camera's frames, as image_transport's compressed publisher names them.
+inline constexpr const char* kRos2CameraTopic = "/camera/image_raw/compressed";
+inline constexpr const char* kRos2CameraFrame = "camera";
 /// The frames: the map's, and the robot's (base_link, as REP 105 names it).
 inline constexpr const char* kRos2MapFrame = "map";
 inline constexpr const char* kRos2BaseFrame = "base_link";

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "conav/v1/conav.pb.h"
+#include "foxglove/CompressedImage.pb.h"
 #include "server/mcap/recording_topics.h"
 #include "server/mcap/ros2_messages.h"
 #include "server/mcap/ros2_profile_writer.h"
@@ -132,6 +133,17 @@ McapFile conav_messages_of_ros2(const McapFile& in) {
         scan.set_range_max_m(l.range_max);
         scan.mutable_ranges_m()->Assign(l.ranges.begin(), l.ranges.end());
         emit(Topic::kScan, m, scan);
+      } else if (topic == kRos2CameraTopic) {
+        const CompressedImage c = decode_compressed_image(m.data);
+        foxglove::CompressedImage image;
+        image.mutable_timestamp()->set_seconds(
+            static_cast<std::int64_t>(c.header.stamp_ns / 1'000'000'000));
+        image.mutable_timestamp()->set_nanos(
+            static_cast<std::int32_t>(c.header.stamp_ns % 1'000'000'000));
+        image.set_frame_id(c.header.frame_id);
+        image.set_format(c.format);
+        image.set_data(c.data);
+        emit(Topic::kCamera, m, image);
       } else if (topic == kRos2MapTopic) {
         const OccupancyGrid g = decode_occupancy_grid(m.data);
         v1::OccupancyGrid* grid = map.mutable_grid();

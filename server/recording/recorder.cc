@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <set>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "proto/convert/geometry_wire.h"
 #include "proto/convert/tree_wire.h"
 #include "server/convert/session_wire.h"
+#include "server/mcap/camera_image.h"
 
 namespace conav::recording {
 namespace {
@@ -121,6 +123,19 @@ void Recorder::on_robot(const session::Session& s, const v1::RobotState& state,
 
 void Recorder::on_scan(const session::Session& s, const v1::LaserScan& scan) {
   if (wants(s)) queue(s, Channel::kScan, scan);
+}
+
+void Recorder::on_camera(const session::Session& s, const v1::CameraFrame& frame) {
+  if (!wants(s)) return;
+  const session::TimePoint now = clock_.now();
+  {
+    const std::lock_guard lock(camera_mutex_);
+    const auto it = camera_kept_.find(s.id());
+    const auto gap = std::chrono::duration<double>(1.0 / options_.camera_fps);
+    if (it != camera_kept_.end() && now - it->second < gap) return;
+    camera_kept_[s.id()] = now;
+  }
+  queue(s, Channel::kCamera, mcap::compressed_image(frame));
 }
 
 Recorder::Stats Recorder::stats() const {

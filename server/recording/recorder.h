@@ -37,6 +37,7 @@ class Recorder {
     std::string dir;            ///< Must exist and be writable.
     bool all_sessions = false;  ///< Else only sessions created with `record`.
     double snapshot_hz = 20.0;
+    double camera_fps = 5.0;               ///< Camera frames kept a second (recording.camera_fps).
     std::size_t max_queued = 100'000;      ///< Messages waiting; past it new ones are dropped.
     std::uint64_t max_file_bytes = 0;      ///< A recording stops past this size; 0: no limit.
     std::chrono::milliseconds period{50};  ///< How often the thread writes.
@@ -70,6 +71,8 @@ class Recorder {
                 const v1::DriveCommand& drive);
   /// A robot's scan, as UpdateObstacles took it (the service's thread: queued only).
   void on_scan(const session::Session& s, const v1::LaserScan& scan);
+  /// A robot's camera frame, kept at most camera_fps a second, as foxglove.CompressedImage.
+  void on_camera(const session::Session& s, const v1::CameraFrame& frame);
   Stats stats() const;
   /// One pass at the clock's now: the queue written, the snapshots taken when one is due
   /// (the first pass takes them), ended sessions' files closed.
@@ -117,6 +120,8 @@ class Recorder {
   std::size_t queued_ = 0;
   std::vector<Queued> batch_;
   std::atomic<std::uint64_t> dropped_{0};
+  std::mutex camera_mutex_;
+  std::map<std::string, session::TimePoint> camera_kept_;  ///< By session: the last kept.
 
   // The recorder thread's own (stats_mutex_ guards what stats()/files() read).
   std::map<std::string, std::unique_ptr<File>> files_;

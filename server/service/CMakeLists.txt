@@ -1,6 +1,8 @@
 # The gRPC service: each rpc converts in (proto/convert), calls the session layer, converts
 # out, and maps errors to status codes. No decisions.
 add_library(conav_service
+  camera_reactors.cc
+  camera_slots.cc
   conav_service.cc
   delayed_calls.cc
   map_parts_reactors.cc

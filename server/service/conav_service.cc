@@ -285,6 +285,16 @@ grpc::ServerBidiReactor<v1::RobotState, v1::DriveCommand>* CoNavService::Robot(
   return make_robot_reactor(*this, ctx);
 }
 
+grpc::ServerReadReactor<v1::CameraFrame>* CoNavService::Camera(grpc::CallbackServerContext* ctx,
+                                                               v1::CameraSummary* summary) {
+  return make_camera_reactor(*this, ctx, summary);
+}
+
+grpc::ServerWriteReactor<v1::CameraFrame>* CoNavService::WatchCamera(
+    grpc::CallbackServerContext* ctx, const v1::WatchCameraRequest* req) {
+  return make_watch_camera_reactor(*this, ctx, req);
+}
+
 grpc::ServerWriteReactor<v1::SessionSnapshot>* CoNavService::Watch(grpc::CallbackServerContext* ctx,
                                                                    const v1::WatchRequest* req) {
   return make_watch_reactor(*this, ctx, req);

@@ -9,6 +9,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "conav/v1/conav.grpc.pb.h"
+#include "server/service/camera_slots.h"
 #include "server/service/delayed_calls.h"
 #include "server/session/auth_throttle.h"
 #include "server/session/session_manager.h"
@@ -36,6 +37,9 @@ struct ServiceHooks {
   /// A robot's laser scan, checked, as its UpdateObstacles is accepted (on gRPC's thread, as
   /// above: copy and hand over only).
   std::function<void(const session::Session&, const v1::LaserScan&)> on_scan;
+  /// A camera frame the session keeps, as its Camera stream takes it (gRPC's thread; the
+  /// frame is the slot's own, shared: read it, never wait).
+  std::function<void(const session::Session&, const v1::CameraFrame&)> on_camera;
 };
 
 /// How the service treats its callers.
@@ -102,6 +106,10 @@ class CoNavService final : public v1::CoNav::CallbackService {
       grpc::CallbackServerContext* ctx) override;
   grpc::ServerWriteReactor<v1::SessionSnapshot>* Watch(grpc::CallbackServerContext* ctx,
                                                        const v1::WatchRequest* req) override;
+  grpc::ServerReadReactor<v1::CameraFrame>* Camera(grpc::CallbackServerContext* ctx,
+                                                   v1::CameraSummary* summary) override;
+  grpc::ServerWriteReactor<v1::CameraFrame>* WatchCamera(
+      grpc::CallbackServerContext* ctx, const v1::WatchCameraRequest* req) override;
 
   /// Refuses new sessions, sends every robot a zero twist and ends every stream with
   /// UNAVAILABLE. Call before grpc::Server::Shutdown.
@@ -120,6 +128,7 @@ class CoNavService final : public v1::CoNav::CallbackService {
   bool add_watcher();
   void remove_watcher() { --watchers_; }
   session::SessionManager& manager() { return manager_; }
+  CameraSlots& cameras() { return cameras_; }
   /// Map `map_id` if the call may read it: a session's token (or watch token) reads its
   /// session's map, an API key the maps it may use.
   /// @throws session::ServiceError (kNotFound, kPermissionDenied, authentication).
@@ -138,6 +147,7 @@ class CoNavService final : public v1::CoNav::CallbackService {
 
  private:
   session::SessionManager& manager_;
+  CameraSlots cameras_;
   ServiceHooks hooks_;
   ServiceOptions options_;
   std::shared_ptr<session::AuthThrottle> throttle_;

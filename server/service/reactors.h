@@ -20,6 +20,14 @@ grpc::ServerWriteReactor<v1::SessionSnapshot>* make_watch_reactor(CoNavService& 
                                                                   grpc::CallbackServerContext* ctx,
                                                                   const v1::WatchRequest* req);
 
+/// Camera: the robot's frames into the session's slot (CameraSlots).
+grpc::ServerReadReactor<v1::CameraFrame>* make_camera_reactor(CoNavService& svc,
+                                                              grpc::CallbackServerContext* ctx,
+                                                              v1::CameraSummary* summary);
+/// WatchCamera: the session's latest frame, each once.
+grpc::ServerWriteReactor<v1::CameraFrame>* make_watch_camera_reactor(
+    CoNavService& svc, grpc::CallbackServerContext* ctx, const v1::WatchCameraRequest* req);
+
 /// UploadMapParts: gathers a map's parts, then stores it as UploadMap does.
 grpc::ServerReadReactor<v1::MapPart>* make_upload_map_parts_reactor(
     CoNavService& svc, grpc::CallbackServerContext* ctx, v1::MapInfo* resp);

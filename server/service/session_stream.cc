@@ -112,6 +112,24 @@ Opened open_stream(CoNavService& svc, grpc::CallbackServerContext* ctx,
   return s;
 }
 
+std::optional<Status> add_watcher(CoNavService& svc, session::Session& s) {
+  if (!svc.add_watcher()) {
+    return svc.failed(Status(StatusCode::RESOURCE_EXHAUSTED,
+                             "the server has its limit of watchers; try again later"));
+  }
+  if (!s.add_watcher(svc.manager().params().max_watchers_per_session)) {
+    svc.remove_watcher();
+    return svc.failed(Status(StatusCode::RESOURCE_EXHAUSTED,
+                             "session '" + s.id() + "' has its limit of watchers"));
+  }
+  return std::nullopt;
+}
+
+void remove_watcher(CoNavService& svc, session::Session& s) {
+  s.remove_watcher();
+  svc.remove_watcher();
+}
+
 Status closed_status(const session::Session& s) {
   if (s.handed_over()) {
     // Not an end: the client asks again, and reaches the replica that serves it now.

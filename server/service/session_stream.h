@@ -64,6 +64,13 @@ using Opened = std::variant<std::shared_ptr<session::Session>, grpc::Status>;
 Opened open_stream(CoNavService& svc, grpc::CallbackServerContext* ctx,
                    bool (session::Session::*attach)(), const char* kind);
 
+/// Counts a watching stream (Watch, WatchCamera) against server.max_watchers and the
+/// session's max_watchers_per_session: nothing when it may watch, else the status to finish
+/// with (counted nowhere).
+std::optional<grpc::Status> add_watcher(CoNavService& svc, session::Session& s);
+/// Its end: both counts down.
+void remove_watcher(CoNavService& svc, session::Session& s);
+
 /// The session of a closed session's stream ends with this.
 grpc::Status closed_status(const session::Session& s);
 

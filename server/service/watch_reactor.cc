@@ -31,15 +31,8 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
       finish(svc_.failed(Status(grpc::StatusCode::INVALID_ARGUMENT, e.what())));
       return;
     }
-    if (!svc_.add_watcher()) {
-      finish(svc_.failed(Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                "the server has its limit of watchers; try again later")));
-      return;
-    }
-    if (!s->add_watcher(svc_.manager().params().max_watchers_per_session)) {
-      svc_.remove_watcher();
-      finish(svc_.failed(Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                "session '" + s->id() + "' has its limit of watchers")));
+    if (const std::optional<Status> full = add_watcher(svc_, *s)) {
+      finish(*full);
       return;
     }
     session_ = std::move(s);
@@ -69,8 +62,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
 
   void OnDone() override {
     if (session_) {
-      session_->remove_watcher();
-      svc_.remove_watcher();
+      remove_watcher(svc_, *session_);
       svc_.remove_stream(this);
     }
     delete this;

@@ -85,6 +85,7 @@ class SessionManager {
  public:
   /// @throws std::invalid_argument for invalid params.
   SessionManager(const ServerParams& params, const Clock& clock, ApiKeys keys = ApiKeys::open());
+  const Clock& clock() const { return clock_; }
   ~SessionManager();
 
   /// The caller of a server-wide call. With API keys configured: the key's owner.

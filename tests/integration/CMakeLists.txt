@@ -12,7 +12,7 @@ conav_add_test(conav_integration_test
           recording_readers.cc
           process.cc
           whole_system.cc
-  LIBS conav::test_support conav::config conav::devices_dds conav::devices_sim conav::devices_udp conav::store nlohmann_json::nlohmann_json
+  LIBS conav::test_support conav::proto conav::config conav::devices_dds conav::devices_sim conav::devices_udp conav::store nlohmann_json::nlohmann_json
   LOCK conav_processes
   LABEL integration)
 add_dependencies(conav_integration_test conav-sim conav-server conav-ctl conav-mock conav-load conav-robot

@@ -104,6 +104,8 @@ TEST(FoxgloveTest, EachSubprotocolSeesASessionDriveToItsGoalAndGoAway) {
     // (LaserTest drives one that has).
     EXPECT_EQ(seen["channels"][base + "scan"]["schemaName"], "foxglove.LaserScan");
     EXPECT_EQ(seen["counts"].value(base + "scan", 0), 0);
+    EXPECT_EQ(seen["channels"][base + "camera"]["schemaName"], "foxglove.CompressedImage");
+    EXPECT_EQ(seen["counts"].value(base + "camera", 0), 0) << "nor a camera";
     const json& robot = seen["robot"][base + "robot"];
     ASSERT_TRUE(robot.is_object()) << seen.dump();
     EXPECT_EQ(robot["frame"], "map");
@@ -126,7 +128,7 @@ TEST(FoxgloveTest, EachSubprotocolSeesASessionDriveToItsGoalAndGoAway) {
         << seen["tf_children"].dump();
     EXPECT_GT(seen["guidance_at_goal"].get<int>(), 0);
     EXPECT_GT(seen["command_seq_max"].get<int>(), 100);
-    EXPECT_EQ(seen["unadvertised"].size(), 6u) << seen["unadvertised"].dump();
+    EXPECT_EQ(seen["unadvertised"].size(), 7u) << seen["unadvertised"].dump();
   }
   slow.signal(SIGTERM);
   server.signal(SIGTERM);

@@ -65,6 +65,8 @@ TEST(ServerConfigTest, ThePageAndRecordingsAreOffUnlessNamed) {
   EXPECT_DOUBLE_EQ(c.recording.max_file_mb, 5.0);
   EXPECT_THAT(error_of("recording:\n  path: /tmp\n"), HasSubstr("unknown key 'path' in recording"));
   EXPECT_THAT(error_of("recording:\n  snapshot_hz: 0\n"), HasSubstr("snapshot_hz"));
+  EXPECT_THAT(error_of("recording:\n  camera_fps: 31\n"), HasSubstr("camera_fps"));
+  EXPECT_THAT(error_of("recording:\n  camera_fps: .nan\n"), HasSubstr("camera_fps"));
   EXPECT_THAT(error_of("recording:\n  max_file_mb: -1\n"), HasSubstr("max_file_mb"));
   // Recordings in conav's profile unless the ROS 2 one is asked for.
   EXPECT_EQ(d.recording.profile, "conav");

@@ -14,6 +14,7 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
+#include "foxglove/CompressedImage.pb.h"
 #include "foxglove/LaserScan.pb.h"
 #include "foxglove/PoseInFrame.pb.h"
 #include "foxglove/SceneUpdate.pb.h"
@@ -143,7 +144,7 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   const json ad = c.next_json("advertise");
   std::map<std::string, std::uint32_t> ids;
   for (const json& ch : ad["channels"]) ids[ch["topic"]] = ch["id"];
-  ASSERT_EQ(ids.size(), 6u) << ad.dump();
+  ASSERT_EQ(ids.size(), 7u) << ad.dump();
   const std::string base = "/conav/" + id + "/";
   ASSERT_TRUE(ids.contains(base + "robot") && ids.contains(base + "scene"));
 
@@ -166,7 +167,8 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   c.send({{"op", "subscribe"},
           {"subscriptions",
            {{{"id", 8}, {"channelId", ids[base + "robot"]}},
-            {{"id", 9}, {"channelId", ids[base + "scan"]}}}}});
+            {{"id", 9}, {"channelId", ids[base + "scan"]}},
+            {{"id", 10}, {"channelId", ids[base + "camera"]}}}}});
   foxglove::PoseInFrame pose;
   ASSERT_TRUE(pose.ParseFromString(c.next_frame(8).first));
   EXPECT_EQ(pose.frame_id(), "map");
@@ -196,6 +198,18 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   EXPECT_EQ(scan.ranges(0), 1.0);
   EXPECT_EQ(scan.ranges(4), 3.0);
   for (int i : {1, 2, 3}) EXPECT_TRUE(std::isinf(scan.ranges(i))) << "beam " << i;
+  // And a camera frame on the camera channel, as Foxglove's Image panel takes it.
+  v1::CameraFrame frame;
+  frame.set_image_stamp_s(1.7e9 + 0.25);
+  frame.set_format("jpeg");
+  frame.set_data("\xff\xd8 not really a jpeg");
+  f.server.on_camera(*created.session, frame);
+  foxglove::CompressedImage image;
+  ASSERT_TRUE(image.ParseFromString(c.next_frame(10).first));
+  EXPECT_EQ(image.format(), "jpeg");
+  EXPECT_EQ(image.data(), frame.data());
+  EXPECT_EQ(image.timestamp().seconds(), 1'700'000'000);
+  EXPECT_EQ(image.timestamp().nanos(), 250'000'000);
 
   c.send(
       {{"op", "subscribe"}, {"subscriptions", {{{"id", 8}, {"channelId", ids[base + "force"]}}}}});
@@ -208,7 +222,7 @@ TEST(FoxgloveServerTest, ASessionsChannelsComeAndGoWithItAndCarryItsPoseAndScene
   credentials.token = created.token;
   f.manager.close(credentials);
   const json gone = c.next_json("unadvertise");
-  EXPECT_EQ(gone["channelIds"].size(), 6u);
+  EXPECT_EQ(gone["channelIds"].size(), 7u);
 }
 
 TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothingElse) {
@@ -228,7 +242,7 @@ TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothi
     }));
     ws.handshake("127.0.0.1", "/");
     std::size_t channels = 0;
-    for (int i = 0; i < 50 && channels < 97; ++i) {
+    for (int i = 0; i < 50 && channels < 113; ++i) {
       beast::flat_buffer b;
       ws.read(b);
       if (!ws.got_text()) continue;
@@ -239,7 +253,7 @@ TEST(FoxgloveServerTest, AClientThatStopsReadingAndVanishesCostsItsQueueAndNothi
         subs.push_back({{"id", channels++}, {"channelId", c["id"]}});
       ws.write(net::buffer(json{{"op", "subscribe"}, {"subscriptions", subs}}.dump()));
     }
-    ASSERT_EQ(channels, 97u) << "16 sessions' six channels and /tf";
+    ASSERT_EQ(channels, 113u) << "16 sessions' seven channels and /tf";
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (f.server.dropped() == 0 && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

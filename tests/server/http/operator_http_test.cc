@@ -86,7 +86,9 @@ TEST(OperatorHttpTest, ServesThePageAndTheListOnlyWithAnApiKey) {
   const json list = json::parse(get(f.page.port(), "/api/sessions", "bbbbbbbbbbbbbbbbbbbb").body());
   ASSERT_EQ(list["sessions"].size(), 1u);
   EXPECT_EQ(list["sessions"][0]["session_id"], created.id);
-  EXPECT_EQ(list["sessions"][0]["state"], "planning");
+  // Still planning, or done already: the planner's thread decides, not this test.
+  const std::string state = list["sessions"][0]["state"];
+  EXPECT_TRUE(state == "planning" || state == "ready") << state;
 }
 
 TEST(OperatorHttpTest, BadRequestsCostOnlyTheirOwnConnection) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "conav/v1/conav.pb.h"
+#include "foxglove/CompressedImage.pb.h"
 #include "server/mcap/mcap_reader.h"
 #include "server/mcap/recording_writer.h"
 #include "server/mcap/replay.h"
@@ -208,6 +209,11 @@ std::string record_session(const std::string& name, const RecordingOptions& opti
       scan.set_range_max_m(8.0);
       for (float r : {1.0f, 2.0f, 9.0f, 0.5f, 3.0f}) scan.add_ranges_m(r + 0.1f * i);
       writer->write(Topic::kScan, t, scan.SerializeAsString());
+      foxglove::CompressedImage image;  // And a camera frame with each.
+      image.mutable_timestamp()->set_seconds(1'700'000'000 + i);
+      image.set_format("jpeg");
+      image.set_data(std::string("\xff\xd8 frame ") + std::to_string(i));
+      writer->write(Topic::kCamera, t, image.SerializeAsString());
     }
   }
   writer->close();
@@ -233,7 +239,8 @@ TEST(Ros2ProfileWriterTest, ItWritesRosbag2sProfileChannelsAndRecord) {
   EXPECT_EQ(types["/map"], "nav_msgs/msg/OccupancyGrid");
   EXPECT_EQ(types["/conav/tree"], "visualization_msgs/msg/MarkerArray");
   EXPECT_EQ(types["/scan"], "sensor_msgs/msg/LaserScan");
-  EXPECT_EQ(types.size(), 10u) << "no channel for the snapshots";
+  EXPECT_EQ(types["/camera/image_raw/compressed"], "sensor_msgs/msg/CompressedImage");
+  EXPECT_EQ(types.size(), 11u) << "no channel for the snapshots";
   ASSERT_TRUE(f.metadata.contains("rosbag2"));
   EXPECT_EQ(f.metadata.at("rosbag2").at("ROS_DISTRO"), "jazzy");
   const std::string& yaml = f.metadata.at("rosbag2").at("serialized_metadata");
@@ -261,6 +268,7 @@ TEST(Ros2ProfileWriterTest, ARos2RecordingReadsBackAsConavsMessagesAndReplays) {
   std::vector<v1::RobotState> states;
   std::vector<v1::GuidanceReply> replies;
   std::vector<v1::LaserScan> scans;
+  std::vector<foxglove::CompressedImage> images;
   v1::Map map;
   for (const McapFile::Message& m : conav.messages) {
     const std::string& topic = conav.channels.at(m.channel_id).topic;
@@ -268,7 +276,12 @@ TEST(Ros2ProfileWriterTest, ARos2RecordingReadsBackAsConavsMessagesAndReplays) {
     if (topic == kGuidanceTopic) replies.emplace_back().ParseFromString(m.data);
     if (topic == kMapTopic) map.ParseFromString(m.data);
     if (topic == kScanTopic) scans.emplace_back().ParseFromString(m.data);
+    if (topic == kCameraTopic) images.emplace_back().ParseFromString(m.data);
   }
+  ASSERT_EQ(images.size(), 3u);
+  EXPECT_EQ(images[1].format(), "jpeg");
+  EXPECT_EQ(images[1].data(), "\xff\xd8 frame 10");
+  EXPECT_EQ(images[1].frame_id(), "camera");
   // Each scan where the laser was (map -> laser on /tf), its beams as they were.
   ASSERT_EQ(scans.size(), 3u);
   EXPECT_NEAR(scans[1].laser_pose().x_m(), 1.2, 1e-12);

@@ -3,9 +3,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -585,6 +587,87 @@ TEST_F(ServiceTest, ASensedSetsScanGoesToTheHookAndABadOneLosesNothing) {
   ASSERT_EQ(snap.sensed.size(), 1u);
   EXPECT_EQ(snap.sensed[0].second.center.x(), 1.0) << "the refused update left it";
   EXPECT_TRUE(snap.obstacles.empty());
+}
+
+TEST_F(ServiceTest, TheCameraStreamLeavesOnlyItsLatestFrameForWatchersAndRefusesBadOnes) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<std::uint64_t> kept;  // What the server took, in order (its hook).
+  hooks_.on_camera = [&](const session::Session&, const v1::CameraFrame& f) {
+    const std::lock_guard lock(m);
+    kept.push_back(f.seq());
+    cv.notify_all();
+  };
+  const auto wait_kept = [&](std::size_t n) {
+    std::unique_lock lock(m);
+    return cv.wait_for(lock, 10s, [&] { return kept.size() >= n; });
+  };
+  start(session::ApiKeys::open());
+  const auto s = create();
+  wait_ready(s.session_id());
+  const auto frame = [](std::uint64_t seq) {
+    v1::CameraFrame f;
+    f.set_seq(seq);
+    f.set_image_stamp_s(1.7e9 + static_cast<double>(seq));
+    f.set_sent_s(1.7e9 + static_cast<double>(seq));
+    f.set_format("jpeg");
+    f.set_data(std::string(100 + seq, '\xff'));
+    return f;
+  };
+  {
+    grpc::ClientContext cctx;
+    authorize(&cctx, s);
+    v1::CameraSummary summary;
+    auto camera = stub_->Camera(&cctx, &summary);
+    for (std::uint64_t i = 1; i <= 3; ++i) {
+      if (i > 1) clock_.advance(50ms);  // 20 a second: under the 30 a second kept.
+      ASSERT_TRUE(camera->Write(frame(i)));
+      ASSERT_TRUE(wait_kept(i));
+    }
+    // A watcher (the read-only token) that comes now gets the latest only: frame 3.
+    grpc::ClientContext wctx;
+    watch(&wctx, s);
+    auto reader = stub_->WatchCamera(&wctx, v1::WatchCameraRequest());
+    v1::CameraFrame got;
+    ASSERT_TRUE(reader->Read(&got));
+    EXPECT_EQ(got.seq(), 3u) << "never a backlog: the newest frame";
+    EXPECT_EQ(got.data().size(), 103u);
+    EXPECT_GT(got.received_s(), 1.7e9) << "stamped by the server";
+    // 0 ms after frame 3 by the clock: dropped, and counted when the stream ends.
+    ASSERT_TRUE(camera->Write(frame(4)));
+    camera->WritesDone();
+    ASSERT_TRUE(camera->Finish().ok());
+    EXPECT_EQ(summary.accepted(), 3u);
+    EXPECT_EQ(summary.dropped_too_fast(), 1u);
+    // The next camera stream's frame reaches the same watcher.
+    clock_.advance(50ms);
+    grpc::ClientContext c2;
+    authorize(&c2, s);
+    v1::CameraSummary summary2;
+    auto camera2 = stub_->Camera(&c2, &summary2);
+    ASSERT_TRUE(camera2->Write(frame(5)));
+    ASSERT_TRUE(reader->Read(&got));
+    EXPECT_EQ(got.seq(), 5u);
+    // A frame without data ends the stream, saying why.
+    clock_.advance(50ms);
+    v1::CameraFrame empty = frame(6);
+    empty.clear_data();
+    (void)camera2->Write(empty);
+    const grpc::Status refused = camera2->Finish();
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(refused.error_message(), HasSubstr("camera frame data"));
+    wctx.TryCancel();
+    (void)reader->Finish();
+  }
+  // The watch token may not send frames.
+  grpc::ClientContext bad;
+  watch(&bad, s);
+  v1::CameraSummary none;
+  auto w = stub_->Camera(&bad, &none);
+  (void)w->Write(frame(9));
+  EXPECT_EQ(w->Finish().error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  const std::lock_guard lock(m);
+  EXPECT_EQ(kept, (std::vector<std::uint64_t>{1, 2, 3, 5}));
 }
 
 TEST_F(ServiceTest, ShutdownStopsRobotsFirstThenEndsStreamsUnavailable) {
