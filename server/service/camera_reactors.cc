@@ -81,8 +81,8 @@ class CameraReactor final : public grpc::ServerReadReactor<v1::CameraFrame>,
       in_.set_received_s(unix_now_s());
       auto frame = std::make_shared<v1::CameraFrame>(std::move(in_));
       in_ = v1::CameraFrame();
+      svc_.cameras().put(session_->id(), frame, this);
       if (svc_.hooks().on_camera) svc_.hooks().on_camera(*session_, *frame);
-      svc_.cameras().put(session_->id(), std::move(frame));
       summary_->set_accepted(summary_->accepted() + 1);
     }
     read_next();
@@ -96,7 +96,7 @@ class CameraReactor final : public grpc::ServerReadReactor<v1::CameraFrame>,
 
   void OnDone() override {
     if (session_) {
-      svc_.cameras().clear(session_->id());
+      svc_.cameras().clear(session_->id(), this);
       svc_.remove_stream(this);
     }
     delete this;

@@ -2,24 +2,27 @@
 
 namespace conav::service {
 
-void CameraSlots::put(const std::string& session_id, std::shared_ptr<const v1::CameraFrame> frame) {
+void CameraSlots::put(const std::string& session_id, std::shared_ptr<const v1::CameraFrame> frame,
+                      const void* stream) {
   std::shared_ptr<const v1::CameraFrame> old;  // Freed outside the lock.
   const std::lock_guard lock(mutex_);
-  Latest& l = slots_[session_id];
-  old = std::move(l.frame);
-  l.frame = std::move(frame);
-  l.number = ++put_;  // Never reused, even after a clear(): a watcher's last sent stays older.
+  Slot& slot = slots_[session_id];
+  old = std::move(slot.latest.frame);
+  slot.latest.frame = std::move(frame);
+  slot.latest.number = ++put_;  // Never reused, even after a clear(): a watcher's last stays older.
+  slot.stream = stream;
 }
 
 CameraSlots::Latest CameraSlots::latest(const std::string& session_id) const {
   const std::lock_guard lock(mutex_);
   const auto it = slots_.find(session_id);
-  return it == slots_.end() ? Latest{} : it->second;
+  return it == slots_.end() ? Latest{} : it->second.latest;
 }
 
-void CameraSlots::clear(const std::string& session_id) {
+void CameraSlots::clear(const std::string& session_id, const void* stream) {
   const std::lock_guard lock(mutex_);
-  slots_.erase(session_id);
+  const auto it = slots_.find(session_id);
+  if (it != slots_.end() && it->second.stream == stream) slots_.erase(it);
 }
 
 }  // namespace conav::service

@@ -20,14 +20,21 @@ class CameraSlots {
     std::uint64_t number = 0;  ///< Counts frames put in any slot, from 1; 0: none yet.
     std::shared_ptr<const v1::CameraFrame> frame;
   };
-  void put(const std::string& session_id, std::shared_ptr<const v1::CameraFrame> frame);
+  /// `stream` names the camera stream that puts it (any pointer unique to it).
+  void put(const std::string& session_id, std::shared_ptr<const v1::CameraFrame> frame,
+           const void* stream);
   Latest latest(const std::string& session_id) const;
-  /// The session's camera stream ended: what it left is no longer live.
-  void clear(const std::string& session_id);
+  /// The session's camera stream `stream` ended: what it left is no longer live. A newer
+  /// stream's frame stays (its predecessor's end may come after that stream's first frame).
+  void clear(const std::string& session_id, const void* stream);
 
  private:
   mutable std::mutex mutex_;
-  std::unordered_map<std::string, Latest> slots_;
+  struct Slot {
+    Latest latest;
+    const void* stream = nullptr;
+  };
+  std::unordered_map<std::string, Slot> slots_;
   std::uint64_t put_ = 0;
 };
 

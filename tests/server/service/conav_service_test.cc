@@ -604,7 +604,7 @@ TEST_F(ServiceTest, TheCameraStreamLeavesOnlyItsLatestFrameForWatchersAndRefuses
   };
   start(session::ApiKeys::open());
   const auto s = create();
-  wait_ready(s.session_id());
+
   const auto frame = [](std::uint64_t seq) {
     v1::CameraFrame f;
     f.set_seq(seq);
@@ -618,6 +618,7 @@ TEST_F(ServiceTest, TheCameraStreamLeavesOnlyItsLatestFrameForWatchersAndRefuses
     grpc::ClientContext cctx;
     authorize(&cctx, s);
     v1::CameraSummary summary;
+    cctx.set_deadline(std::chrono::system_clock::now() + 20s);
     auto camera = stub_->Camera(&cctx, &summary);
     for (std::uint64_t i = 1; i <= 3; ++i) {
       if (i > 1) clock_.advance(50ms);  // 20 a second: under the 30 a second kept.
@@ -627,6 +628,7 @@ TEST_F(ServiceTest, TheCameraStreamLeavesOnlyItsLatestFrameForWatchersAndRefuses
     // A watcher (the read-only token) that comes now gets the latest only: frame 3.
     grpc::ClientContext wctx;
     watch(&wctx, s);
+    wctx.set_deadline(std::chrono::system_clock::now() + 20s);  // A bug fails, never hangs.
     auto reader = stub_->WatchCamera(&wctx, v1::WatchCameraRequest());
     v1::CameraFrame got;
     ASSERT_TRUE(reader->Read(&got));
@@ -643,6 +645,7 @@ TEST_F(ServiceTest, TheCameraStreamLeavesOnlyItsLatestFrameForWatchersAndRefuses
     clock_.advance(50ms);
     grpc::ClientContext c2;
     authorize(&c2, s);
+    c2.set_deadline(std::chrono::system_clock::now() + 20s);
     v1::CameraSummary summary2;
     auto camera2 = stub_->Camera(&c2, &summary2);
     ASSERT_TRUE(camera2->Write(frame(5)));
