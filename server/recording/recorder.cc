@@ -267,6 +267,10 @@ void Recorder::close_file(File& f, const std::string& why) {
   } catch (const std::exception& e) {
     log_("recording of session " + f.session_id + " could not be finished: " + e.what(), true);
   }
+  {
+    const std::lock_guard camera_lock(camera_mutex_);  // Its camera's pace goes with it.
+    camera_kept_.erase(f.session_id);
+  }
   const std::lock_guard lock(stats_mutex_);
   stats_.bytes += f.writer->bytes_written() - before;
   --stats_.open_files;

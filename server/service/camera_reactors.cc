@@ -174,16 +174,8 @@ class WatchCameraReactor final : public grpc::ServerWriteReactor<v1::CameraFrame
  private:
   /// Writes the newest frame if there is one this stream has not sent, else sets the alarm.
   void look() {
-    if (state_.stop_requested()) {
-      finish(state_.pending());
-      return;
-    }
-    if (cancelled_) {
-      finish(Status::OK);
-      return;
-    }
-    if (session_->closed()) {
-      finish(closed_status(*session_));
+    if (const std::optional<Status> end = watch_ends(state_, cancelled_, *session_)) {
+      finish(*end);
       return;
     }
     CameraSlots::Latest l = svc_.cameras().latest(session_->id());

@@ -130,6 +130,13 @@ void remove_watcher(CoNavService& svc, session::Session& s) {
   svc.remove_watcher();
 }
 
+std::optional<Status> watch_ends(StreamState& state, bool cancelled, const session::Session& s) {
+  if (state.stop_requested()) return state.pending();
+  if (cancelled) return Status::OK;
+  if (s.closed()) return closed_status(s);
+  return std::nullopt;
+}
+
 Status closed_status(const session::Session& s) {
   if (s.handed_over()) {
     // Not an end: the client asks again, and reaches the replica that serves it now.

@@ -71,6 +71,11 @@ std::optional<grpc::Status> add_watcher(CoNavService& svc, session::Session& s);
 /// Its end: both counts down.
 void remove_watcher(CoNavService& svc, session::Session& s);
 
+/// Why a watching stream ends at its next step: a stop asked for (its status), the client
+/// gone (OK), or its session closed (closed_status); nothing while it goes on.
+std::optional<grpc::Status> watch_ends(StreamState& state, bool cancelled,
+                                       const session::Session& s);
+
 /// The session of a closed session's stream ends with this.
 grpc::Status closed_status(const session::Session& s);
 

@@ -70,16 +70,8 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::SessionSnapshot>,
 
  private:
   void on_alarm() {
-    if (state_.stop_requested()) {
-      finish(state_.pending());
-      return;
-    }
-    if (cancelled_) {
-      finish(Status::OK);
-      return;
-    }
-    if (session_->closed()) {
-      finish(closed_status(*session_));
+    if (const std::optional<Status> end = watch_ends(state_, cancelled_, *session_)) {
+      finish(*end);
       return;
     }
     write_snapshot();
