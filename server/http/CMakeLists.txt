@@ -7,10 +7,12 @@ string(REPLACE ";" "," CONAV_PAGE_FILE_LIST "${CONAV_PAGE_FILES}")
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cc
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/page_assets.cc
-          -DFILES=${CONAV_PAGE_FILE_LIST} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
-  DEPENDS ${CONAV_PAGE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+          -DFILES=${CONAV_PAGE_FILE_LIST} -DHEADER=server/http/page_assets.h
+          -DNAMESPACE=conav::http -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${CONAV_PAGE_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
   COMMENT "Embedding the operator page" VERBATIM)
 add_library(conav_http
+  latest_cameras.cc
   listen_endpoint.cc
   live_feed.cc
   operator_http.cc

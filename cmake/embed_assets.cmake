@@ -1,8 +1,9 @@
-# Writes OUT, a C++ file defining conav::http::page_assets(): each file of FILES (the page's
-# HTML, CSS and JavaScript) as bytes, by its name, so the program serves them itself.
-# Run as: cmake -DOUT=... -DFILES=a,b -P embed_assets.cmake
+# Writes OUT, a C++ file defining NAMESPACE::page_assets() (declared in HEADER): each file of
+# FILES (a page's HTML, CSS and JavaScript) as bytes, by its name, so the program serves them
+# itself and loads nothing from disk. Used by the operator page and the pilot's screen.
+# Run as: cmake -DOUT=... -DFILES=a,b -DHEADER=dir/page_assets.h -DNAMESPACE=conav::x -P embed_assets.cmake
 string(REPLACE "," ";" FILES "${FILES}")
-set(body "#include \"server/http/page_assets.h\"\n\nnamespace conav::http {\nnamespace {\n")
+set(body "#include \"${HEADER}\"\n\nnamespace ${NAMESPACE} {\nnamespace {\n")
 set(table "")
 set(i 0)
 foreach(f IN LISTS FILES)
@@ -17,6 +18,6 @@ foreach(f IN LISTS FILES)
 endforeach()
 string(APPEND body "}  // namespace\n\nconst std::map<std::string, std::string_view>& page_assets() {\n"
        "  static const std::map<std::string, std::string_view> assets{\n${table}  };\n"
-       "  return assets;\n}\n\n}  // namespace conav::http\n")
+       "  return assets;\n}\n\n}  // namespace ${NAMESPACE}\n")
 file(WRITE "${OUT}.tmp" "${body}")
 file(COPY_FILE "${OUT}.tmp" "${OUT}" ONLY_IF_DIFFERENT)
