@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "clients/common/cancel_on_stop.h"
 #include "clients/common/connection.h"
 #include "conav/v1/conav.grpc.pb.h"
 
@@ -35,6 +36,8 @@ CameraLinkCounts relay_camera(devices::dds::DdsCamera& camera,
     v1::CameraSummary summary;
     const auto writer = stub->Camera(&ctx, &summary);
     ++counts.streams;
+    // A Write blocked on a stalled link must not hold a stopping robot.
+    const CancelOnStop canceller(ctx, stop);
     double budget = bytes_per_s;  // A full second's worth to start with.
     Steady::time_point refilled = Steady::now();
     // Frames by a bucket too, at max_fps and holding 1.5: a camera at exactly the cap whose
