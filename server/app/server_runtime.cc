@@ -113,9 +113,15 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
       if (r) r->on_scan(s, scan);
       if (fox) fox->on_scan(s, scan);
     };
-    hooks.on_camera = [r, fox](const auto& s, const auto& frame) {
+  }
+  // The operator page shows each session's camera beside its map.
+  std::shared_ptr<http::LatestCameras> cameras;
+  if (!config_.http_listen.empty()) cameras = std::make_shared<http::LatestCameras>();
+  if (r || fox || cameras) {
+    hooks.on_camera = [r, fox, cameras](const auto& s, const auto& frame) {
       if (r) r->on_camera(s, frame);
       if (fox) fox->on_camera(s, frame);
+      if (cameras) cameras->put(s.id(), frame.data(), frame.image_stamp_s());
     };
   }
   service_ = std::make_unique<service::CoNavService>(
@@ -141,6 +147,7 @@ ServerRuntime::ServerRuntime(ServerConfig config) : config_(std::move(config)) {
     page.trusted_proxies = config_.auth.trusted_proxies;
     page.throttle = throttle_;
     page.priority = background;
+    page.cameras = cameras;
     try {
       page_ = std::make_unique<http::OperatorHttp>(page, *manager_);
     } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
 #include "server/http/operator_http.h"
 
+#include <array>
 #include <chrono>
+#include <cstring>
 #include <optional>
 #include <stdexcept>
 
@@ -262,26 +264,51 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
     out_ = message.dump(-1, ' ', false, json::error_handler_t::replace);
     writing_ = true;
     ws_.text(true);
-    ws_.async_write(net::buffer(out_),
-                    [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                      self->writing_ = false;
-                      if (ec) {
-                        self->closed_ = true;
-                        self->timer_.cancel();
-                        return;
-                      }
-                      if (self->closing_ && self->last_) {
-                        // The error or end message, held back by a frame being written.
-                        const json last = std::move(*self->last_);
-                        self->last_.reset();
-                        self->send(last);
-                        return;
-                      }
-                      if (self->closing_) {
-                        self->ws_.async_close(websocket::close_code::normal,
-                                              [self](beast::error_code) { self->closed_ = true; });
-                      }
-                    });
+    ws_.async_write(
+        net::buffer(out_),
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->written(ec); });
+  }
+
+  /// The session's newest camera frame, if this page has not had it: written only when
+  /// nothing else is, so a slow page gets fewer frames, never a queue.
+  void send_camera() {
+    if (!impl_.options.cameras || !session_) return;
+    std::optional<LatestCameras::Frame> f = impl_.options.cameras->latest(session_->id());
+    if (!f || f->number == camera_sent_) return;
+    camera_sent_ = f->number;
+    camera_ = std::move(f->jpeg);
+    std::memcpy(camera_header_, &f->number, 8);
+    std::memcpy(camera_header_ + 8, &f->image_stamp_s, 8);
+    const std::array<net::const_buffer, 2> message{
+        net::buffer(camera_header_, sizeof camera_header_), net::buffer(*camera_)};
+    writing_ = true;
+    ws_.binary(true);
+    ws_.async_write(message, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      self->written(ec);
+    });
+  }
+
+  void written(beast::error_code ec) {
+    writing_ = false;
+    camera_.reset();
+    if (ec) {
+      closed_ = true;
+      timer_.cancel();
+      return;
+    }
+    if (closing_ && last_) {
+      // The error or end message, held back by a frame being written.
+      const json last = std::move(*last_);
+      last_.reset();
+      send(last);
+      return;
+    }
+    if (closing_) {
+      ws_.async_close(websocket::close_code::normal,
+                      [self = shared_from_this()](beast::error_code) { self->closed_ = true; });
+      return;
+    }
+    send_camera();
   }
 
   /// An error message instead of data, then the socket closed.
@@ -306,6 +333,9 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   std::string out_, forwarded_for_;
   bool writing_ = false, closing_ = false, closed_ = false;
   std::optional<json> last_;  ///< The message to end with, once the frame in flight is out.
+  std::shared_ptr<const std::string> camera_;  ///< The camera frame being written.
+  char camera_header_[16] = {};
+  std::uint64_t camera_sent_ = 0;
   std::chrono::steady_clock::time_point next_frame_;
 };
 
@@ -393,6 +423,10 @@ void OperatorHttp::Impl::accept() {
       beast::error_code ignored;
       socket.close(ignored);  // Full: the client sees the connection refused at once.
     } else {
+      // Without it a frame's last segment can wait for the peer's delayed ACK (40 ms on
+      // Linux): Nagle's algorithm holds a small segment while one is unacknowledged.
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
       std::make_shared<HttpConnection>(std::move(socket), *this)->read();
     }
     accept();

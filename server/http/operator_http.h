@@ -5,6 +5,7 @@
 #include <string>
 #include <thread>
 
+#include "server/http/latest_cameras.h"
 #include "server/session/auth_throttle.h"
 #include "server/session/session_manager.h"
 #include "server/session/thread_priority.h"
@@ -15,7 +16,10 @@ namespace conav::http {
 /// the session list at GET /api/sessions (API key in "Authorization: Bearer KEY"), and one
 /// session live over the WebSocket /api/live (credentials in its first message, never in a
 /// URL). Sessions are read through the SessionManager, with the same checks as Watch, and
-/// failed credentials are throttled as the gRPC service's are.
+/// failed credentials are throttled as the gRPC service's are. The session's camera, when it
+/// has one, goes over the same WebSocket as binary messages (16 bytes: the frame's number and
+/// capture time, little-endian; then the JPEG), each frame once, when nothing else is being
+/// written.
 /// One thread of its own; a bad or slow client costs only its own connection.
 class OperatorHttp {
  public:
@@ -28,6 +32,8 @@ class OperatorHttp {
     /// Failed API keys (401/403 from /api/sessions) and failed WebSocket credentials are
     /// answered late by this throttle, shared with the gRPC service; one of its own if none.
     std::shared_ptr<session::AuthThrottle> throttle;
+    /// The sessions' camera frames (the service's camera hook puts them); none: no camera.
+    std::shared_ptr<const LatestCameras> cameras = nullptr;
     /// The serving thread's (streams first).
     session::ThreadPriority priority = session::ThreadPriority::kNormal;
   };

@@ -257,6 +257,37 @@ function onFrame(m) {
   st.textContent = `${st.dataset.fps} updates/s`;
 }
 
+// The session's camera, as the server sends it (binary: the frame's number and capture time,
+// 16 bytes, then the JPEG): the newest is decoded and drawn, older ones waiting are dropped.
+let cameraPending = null;
+let cameraBusy = false;
+async function showCamera(buffer) {
+  cameraPending = buffer;
+  if (cameraBusy) return;
+  cameraBusy = true;
+  const canvas = $("camera");
+  while (cameraPending) {
+    const b = cameraPending;
+    cameraPending = null;
+    let bitmap;
+    try {
+      bitmap = await createImageBitmap(new Blob([new Uint8Array(b, 16)], { type: "image/jpeg" }));
+    } catch (err) {
+      continue;  // Not an image this browser decodes: wait for the next.
+    }
+    if (canvas.width !== bitmap.width || canvas.height !== bitmap.height) {
+      canvas.width = bitmap.width;
+      canvas.height = bitmap.height;
+    }
+    canvas.getContext("2d").drawImage(bitmap, 0, 0);
+    bitmap.close();
+    canvas.hidden = false;
+    canvas.dataset.frames = Number(canvas.dataset.frames) + 1;
+    canvas.dataset.stamp = new DataView(b).getFloat64(8, true);
+  }
+  cameraBusy = false;
+}
+
 function showSession(id, token) {
   $("title").textContent = "session " + id;
   $("list-view").hidden = true;
@@ -264,8 +295,13 @@ function showSession(id, token) {
   $("status").dataset.state = "connecting";
   const ws = new WebSocket((location.protocol === "https:" ? "wss://" : "ws://") + location.host + "/api/live");
   socket = ws;
+  ws.binaryType = "arraybuffer";
   ws.onopen = () => ws.send(JSON.stringify(token ? { session: id, token } : { session: id, api_key: apiKey() }));
   ws.onmessage = (ev) => {
+    if (typeof ev.data !== "string") {
+      showCamera(ev.data);
+      return;
+    }
     const m = JSON.parse(ev.data);
     if (m.type === "error") {
       $("scene").replaceChildren();

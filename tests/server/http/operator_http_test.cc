@@ -3,6 +3,7 @@
 #include "server/http/operator_http.h"
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -36,7 +37,8 @@ struct Fixture {
       session::ApiKeys::parse(
           "root admin aaaaaaaaaaaaaaaaaaaa\nann operator bbbbbbbbbbbbbbbbbbbb\n", "keys")};
   std::shared_ptr<session::AuthThrottle> throttle = std::make_shared<session::AuthThrottle>();
-  OperatorHttp page{{"127.0.0.1:0", 50.0, 8, {}, throttle}, manager};
+  std::shared_ptr<LatestCameras> cameras = std::make_shared<LatestCameras>();
+  OperatorHttp page{{"127.0.0.1:0", 50.0, 8, {}, throttle, cameras}, manager};
   Fixture() { planning::silence_planner_info_logs(); }
 
   session::SessionManager::Created session(const std::string& key) {
@@ -200,6 +202,47 @@ TEST(OperatorHttpTest, ALiveSessionIsASceneThenFramesAndWrongCredentialsAnErrorA
                  json({{"session", created.id}, {"api_key", "aaaaaaaaaaaaaaaaaaaa"}}).dump(),
                  1)[0]["type"],
             "scene");
+}
+
+// Breaking it looks like: no binary message (the page has no camera), the same frame sent
+// again on every tick, or its header not the frame's number and capture time.
+TEST(OperatorHttpTest, TheSessionsCameraGoesToThePageEachFrameOnceBesideItsJson) {
+  Fixture f;
+  const auto created = f.session("bbbbbbbbbbbbbbbbbbbb");
+  const std::shared_ptr<LatestCameras>& cameras = f.cameras;
+  cameras->put(created.id, "JPEG-BYTES-1", 1234.5);
+
+  net::io_context ioc;
+  beast::websocket::stream<beast::tcp_stream> ws(ioc);
+  beast::get_lowest_layer(ws).connect(tcp::endpoint(net::ip::make_address("127.0.0.1"),
+                                                    static_cast<unsigned short>(f.page.port())));
+  ws.handshake("127.0.0.1", "/api/live");
+  ws.write(net::buffer(json({{"session", created.id}, {"token", created.watch_token}}).dump()));
+  std::vector<std::string> binary;
+  int text = 0;
+  // 40 messages at 50 Hz: the first frame once, then (put meanwhile) the second once.
+  for (int i = 0; i < 40; ++i) {
+    beast::flat_buffer b;
+    ws.read(b);
+    if (ws.got_text()) {
+      ++text;
+    } else {
+      binary.push_back(beast::buffers_to_string(b.data()));
+    }
+    if (i == 20) cameras->put(created.id, "JPEG-BYTES-2", 1235.5);
+  }
+  EXPECT_GT(text, 30) << "the page's own messages go on beside the camera";
+  ASSERT_EQ(binary.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(binary[i].size(), 16u + 12u);
+    std::uint64_t number = 0;
+    double stamp = 0;
+    std::memcpy(&number, binary[i].data(), 8);
+    std::memcpy(&stamp, binary[i].data() + 8, 8);
+    EXPECT_EQ(number, i + 1);
+    EXPECT_DOUBLE_EQ(stamp, 1234.5 + static_cast<double>(i));
+    EXPECT_EQ(binary[i].substr(16), "JPEG-BYTES-" + std::to_string(i + 1));
+  }
 }
 
 }  // namespace
