@@ -24,7 +24,9 @@ function(conav_add_test name)
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    # DISABLED_ tests are studies a benchmark script runs (--gtest_also_run_disabled_tests):
+    # not ctest's at all, so no "not run" line stands for a skipped test.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "-*.DISABLED_*"
                          PROPERTIES TIMEOUT 300 LABELS ${ARG_LABEL} ${lock})
   endif()
 endfunction()
