@@ -18,6 +18,7 @@
 #include "server/config/map_yaml.h"
 #include "server/config/pose_text.h"
 #include "server/core/geometry/distance_field.h"
+#include "server/core/geometry/scenario.h"
 #include "server/core/sensing/camera_simulator.h"
 #include "server/core/sensing/scan_simulator.h"
 
@@ -77,6 +78,10 @@ void add_sim_robot_flags(CLI::App& app, SimRobotOptions& o) {
   app.add_option("--world", o.world_file,
                  "A map file (the --map format, plus moving_obstacles) whose obstacles the laser "
                  "sees; without it there is no laser");
+  app.add_option("--scenario", o.scenario,
+                 "A built-in scenario (default, trap) as the world, as conav-ctl create-session "
+                 "and conav-sim plan know it (the world's start is the scenario's)")
+      ->excludes("--world");
   app.add_option("--scan-topic", o.scan_topic, "With --world: sensor_msgs/LaserScan topic")
       ->capture_default_str();
   app.add_option("--scan-hz", o.scan_hz, "With --world: scans per second")
@@ -123,10 +128,12 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
   std::optional<conav::config::MapDocument> world;
   conav::geometry::Pose2 laser_pose, origin;
   laser_pose = conav::config::parse_pose_text(o.laser_pose_text);
-  if (!o.world_file.empty()) {
-    world = conav::config::load_world_file(o.world_file);
-    if (world->start) origin = *world->start;
+  if (!o.world_file.empty()) world = conav::config::load_world_file(o.world_file);
+  if (!o.scenario.empty()) {
+    const conav::geometry::Scenario s = conav::geometry::builtin_scenario(o.scenario);
+    world = conav::config::MapDocument{s.name, s.map, s.start, s.goal, {}};
   }
+  if (world && world->start) origin = *world->start;
   if (!o.origin_text.empty()) origin = conav::config::parse_pose_text(o.origin_text);
   namespace dds = conav::devices::dds;
   const bool stamped = o.cmd_vel_type == "twist-stamped";
@@ -177,7 +184,8 @@ int run_sim_robot(const SimRobotOptions& o, const std::atomic<bool>& stop) {
               stamped ? "TwistStamped" : "Twist", dds_topic_name(o.odom_topic).c_str());
   if (world) {
     std::printf("conav-sim-robot: world %s: %zu obstacles, %zu moving; laser on %s at %d Hz\n",
-                o.world_file.c_str(), world->map.obstacles.size(), world->moving_obstacles.size(),
+                o.world_file.empty() ? o.scenario.c_str() : o.world_file.c_str(),
+                world->map.obstacles.size(), world->moving_obstacles.size(),
                 dds_topic_name(o.scan_topic).c_str(), o.scan_hz);
   }
   if (camera) {

@@ -13,7 +13,7 @@ struct SimRobotOptions {
   std::string cmd_vel_type = "twist";  ///< twist or twist-stamped.
   int cmd_vel_timeout_ms = 500;        ///< With twist-stamped: older commands are refused.
   int rate_hz = 50;
-  std::string world_file, scan_topic = "/scan", laser_pose_text = "0,0,0", origin_text;
+  std::string world_file, scenario, scan_topic = "/scan", laser_pose_text = "0,0,0", origin_text;
   int scan_hz = 10;
   bool publish_tf = false;  ///< /tf: map -> odom (a perfect localizer's), odom -> base_link.
   double odom_drift_m_per_m = 0.0, odom_drift_rad_per_m = 0.0;
