@@ -14,6 +14,7 @@
 #include "clients/station/pilot_stream.h"
 #include "clients/station/station_device.h"
 #include "clients/station/station_options.h"
+#include "clients/station/station_screen.h"
 #include "clients/station/station_stats.h"
 
 namespace {
@@ -31,15 +32,22 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::shared_ptr<grpc::Channel> channel;
   StationDevice d;
+  PilotLink link(o.max_in_flight);
+  StationStats stats;
+  std::unique_ptr<StationScreen> screen;
   try {
+    if (!o.screen_listen.empty()) screen = std::make_unique<StationScreen>(o, stats, link);
     channel = connect(o.connection);
     d = open_device(o.device);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "conav-station: error: %s\n", e.what());
     return 2;
   }
-  PilotLink link(o.max_in_flight);
-  StationStats stats;
+  if (screen) {
+    screen->start(channel, g_stop);
+    std::printf("conav-station: pilot's screen on %s\n", screen->url().c_str());
+    std::fflush(stdout);
+  }
   std::thread sim_thread;
   if (d.sim != nullptr) sim_thread = std::thread([&] { run_sim_device(*d.sim, o, g_stop); });
   ForceRenderer renderer({o.mapping, std::chrono::milliseconds(o.max_setpoint_age_ms),
@@ -64,6 +72,7 @@ int main(int argc, char** argv) {
   render.join();
   reporter.join();
   if (sim_thread.joinable()) sim_thread.join();
+  screen.reset();
   stats.print();
   d.report_refused();
   return refused.ok() ? 0 : 2;

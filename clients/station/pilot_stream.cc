@@ -22,6 +22,9 @@ bool PilotStream::operator()(Stream& stream, grpc::ClientContext& ctx) {
         ++stats_.replies;
         stats_.last_reply = received;
         if (reply.late()) ++stats_.late;
+        stats_.at_goal = reply.at_goal();
+        stats_.planning = reply.planning();
+        stats_.robot_lost = reply.robot_lost();
         if (round_trip) stats_.round_trip_us.add(1e6 * *round_trip);
       }
       if (reply.at_goal() && o_.exit_at_goal && !stop_.exchange(true)) {

@@ -54,6 +54,15 @@ void add_station_flags(CLI::App& app, StationOptions& o) {
                  "How far sideways the stylus goes then (+: left)")
       ->check(CLI::Range(-0.08, 0.08))
       ->capture_default_str();
+  app.add_option("--screen-listen", o.screen_listen,
+                 "Serve the pilot's screen (the robot's camera and a status line) at HOST:PORT "
+                 "(port 0: any free port; the URL is printed at start)");
+  app.add_flag("--screen-insecure", o.screen_insecure,
+               "Let --screen-listen name an address beyond loopback (anyone who reaches it sees "
+               "the camera)");
+  app.add_flag("--screen-show-path", o.screen_show_path,
+               "Overlay the suggested path on the screen, seen from above (training; the seed's "
+               "pilot saw none)");
   app.add_flag("!--no-predict", o.predict,
                "Ask for set-points at the robot's pose now, not one round trip ahead");
 }

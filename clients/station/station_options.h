@@ -25,6 +25,9 @@ struct StationOptions {
   /// The simulated pilot disagrees (steers sideways, ignoring the force) from this long after
   /// start, for disagree_for_s; 0: never.
   double disagree_at_s = 0.0, disagree_for_s = 2.0, disagree_lateral_m = 0.04;
+  /// The pilot's screen (clients/screen): HOST:PORT to serve it at; empty: none.
+  std::string screen_listen;
+  bool screen_insecure = false, screen_show_path = false;
 };
 
 /// Adds conav-station's flags (the connection's included) to `app`, bound to `o`.

@@ -38,11 +38,12 @@ void render_with_stats(devices::HapticDevice& device, const PilotLink& link,
                       1e3 * r.setpoint_age_s.value_or(0.0), max_age_ms);
           std::fflush(stdout);
         }
-        if (!fresh) return;
-        const double us =
-            std::chrono::duration<double, std::micro>(Clock::now() - sample.stamp).count();
+        const Clock::time_point now = Clock::now();
         const std::lock_guard lock(stats.mutex);
-        stats.chain_us.add(us);
+        if (r.fading_changed) stats.fading = *r.fading_changed;
+        stats.setpoint_age_s = r.setpoint_age_s;
+        if (!fresh) return;
+        stats.chain_us.add(std::chrono::duration<double, std::micro>(now - sample.stamp).count());
         if (r.setpoint_age_s) stats.setpoint_age_us.add(1e6 * *r.setpoint_age_s);
       });
 }

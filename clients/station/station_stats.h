@@ -22,6 +22,10 @@ struct StationStats {
   SampleReservoir setpoint_age_us;  ///< Age of the set-point rendered.
   std::uint64_t sent = 0, replies = 0, held_back = 0, late = 0;
   std::optional<Clock::time_point> first_sent, last_reply;
+  // The latest, for the pilot's screen's status line.
+  std::optional<double> setpoint_age_s;  ///< Of the set-point rendered last.
+  bool fading = false;                   ///< The force is fading (a stale set-point).
+  bool at_goal = false, planning = false, robot_lost = false;  ///< As the last reply said.
 
   /// The summary lines at exit (stylus -> force, rates, round trip, set-point age).
   void print();
