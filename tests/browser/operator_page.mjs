@@ -3,23 +3,11 @@
 // Usage: node operator_page.mjs PAGE_URL SESSION_ID WATCH_TOKEN SCREENSHOT.png [TIMEOUT_S]
 // It prints "live" on a line of its own once the session's page is up (the test starts the
 // robot and the station then, so the whole drive is seen), and its findings at the end.
-import { mkdtempSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
-import puppeteer from "puppeteer-core";
+import { launchChromium } from "./chromium.mjs";
 
 const [url, session, token, screenshot, timeoutArg] = process.argv.slice(2);
 const timeoutMs = 1000 * Number(timeoutArg || 90);
-const profile = mkdtempSync(join(tmpdir(), "conav-chromium-"));
-const browser = await puppeteer.launch({
-  executablePath: "/usr/bin/chromium",
-  headless: true,
-  userDataDir: profile,
-  // Root in a container, no GPU, and a closed network: no background connections.
-  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-quic",
-    "--no-first-run", "--disable-background-networking", "--disable-component-update",
-    "--disable-sync"],
-});
+const { browser, close } = await launchChromium();
 const out = { console_errors: [] };
 // Every page fails the run on an uncaught exception, on an unhandled promise rejection and on
 // anything written to console.error (a failed fetch, a refused resource included).
@@ -102,7 +90,6 @@ try {
     obstacles_drawn: document.querySelectorAll(".obstacle").length,
   }));
 } finally {
-  await browser.close();
-  rmSync(profile, { recursive: true, force: true });
+  await close();
 }
 console.log(JSON.stringify(out));
