@@ -5,7 +5,9 @@
 #     conav-mock driving 4 sessions to the goal
 #     through it (virtual pilots and simulated robots on the real gRPC API); then the whole
 #     system as processes: conav-sim-robot + conav-robot over Cyclone DDS, conav-sim-haptic +
-#     conav-station over UDP, driving one more session to the goal (figure: out/system.svg).
+#     conav-station over UDP, driving one more session to the goal (figure: out/system.svg),
+#     the simulated robot's camera on the pilot's screen (its URL printed: open it in a
+#     browser while the drive runs) and on the operator page.
 #     The server keeps its sessions in a SQLite store (out/sessions.db) and is SIGKILLed in
 #     the middle of that drive and started again: the robot and the station reconnect to the
 #     same session and drive on. The server serves its operator page on a free loopback port
@@ -70,8 +72,8 @@ mock_status=0
 
 echo
 echo "== The whole system as separate processes on loopback: conav-sim-robot and"
-echo "   conav-robot over Cyclone DDS (ROS 2 /odom, /cmd_vel); conav-sim-haptic and"
-echo "   conav-station over UDP; all through conav-server's gRPC API =="
+echo "   conav-robot over Cyclone DDS (ROS 2 /odom, /cmd_vel, /scan and the camera);"
+echo "   conav-sim-haptic and conav-station over UDP; all through conav-server's gRPC API =="
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds.xml"
 session_json=$("$bin/conav-ctl" --server "$address" "${tls[@]}" --json create-session --turn-toward-safe-velocity --record)
 session_id=$(sed -E 's/.*"session_id":"([^"]+)".*/\1/' <<<"$session_json")
@@ -80,10 +82,11 @@ watch_token=$(sed -E 's/.*"watch_token":"([^"]+)".*/\1/' <<<"$session_json")
 "$bin/conav-ctl" --server "$address" "${tls[@]}" watch "$session_id" --token "$watch_token" --until-goal \
   --svg out/system.svg > /dev/null &
 watch_pid=$!
-"$bin/conav-sim-robot" > out/sim-robot.log &
+camera_topic=/camera/image_raw/compressed
+"$bin/conav-sim-robot" --scenario default --camera-topic "$camera_topic" > out/sim-robot.log &
 sim_robot_pid=$!
 "$bin/conav-robot" --server "$address" "${tls[@]}" --session "$session_id" --token "$token" --base dds \
-  > out/robot.log &
+  --camera-topic "$camera_topic" > out/robot.log &
 robot_pid=$!
 station_server=$address
 relay_pid=""
@@ -101,7 +104,7 @@ if [ -n "$station_delay_ms" ]; then
   [ -n "$station_server" ] || { echo "FAILED: conav-relay did not start" >&2; exit 1; }
 fi
 timeout 90 "$bin/conav-station" --server "$station_server" "${tls[@]}" --session "$session_id" --token "$token" \
-  --device udp --udp-listen 127.0.0.1:0 --exit-at-goal > out/station.log &
+  --device udp --udp-listen 127.0.0.1:0 --screen-listen 127.0.0.1:0 --exit-at-goal > out/station.log &
 station_pid=$!
 udp_port=""
 for _ in $(seq 100); do  # The station says which UDP port it took.
@@ -109,6 +112,11 @@ for _ in $(seq 100); do  # The station says which UDP port it took.
   [ -n "$udp_port" ] && break
   sleep 0.05
 done
+for _ in $(seq 100); do  # Then where the pilot's screen is: the robot's camera, in a browser.
+  grep -q "pilot's screen on" out/station.log && break
+  sleep 0.05
+done
+grep -h "pilot's screen on" out/station.log | sed 's/^/   /' 
 "$bin/conav-sim-haptic" --station "127.0.0.1:$udp_port" > out/sim-haptic.log &
 haptic_pid=$!
 # Mid-drive (a third of the way), the server dies as in a crash, and a new one starts on the
