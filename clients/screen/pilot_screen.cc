@@ -30,11 +30,13 @@ struct PilotScreen::Impl {
   Options options;
   LatestFrame& frames;
   Status status;
-  net::io_context ioc{1};
-  tcp::acceptor acceptor{ioc};
-  std::string host;             ///< As the URL names it.
+  // Before the io_context: the handlers it destroys at the end still count connections down.
   std::size_t connections = 0;  ///< The io thread's only, as is `pages`.
   std::vector<std::weak_ptr<ScreenSocket>> pages;
+  net::io_context ioc{1};
+  tcp::acceptor acceptor{ioc};
+  net::steady_timer retry{ioc};  ///< An accept that failed is tried again after a pause.
+  std::string url;
   std::thread thread;
 
   Impl(Options o, LatestFrame& f, Status s)
@@ -123,7 +125,23 @@ std::string field(const Request& req, bhttp::field f) {
 /// a WebSocket's Origin, when the browser sends one, must be this page's own.
 bool same_origin(const Request& req) {
   const std::string origin = field(req, bhttp::field::origin);
-  return origin.empty() || origin == "http://" + field(req, bhttp::field::host);
+  const std::string host = field(req, bhttp::field::host);
+  return origin.empty() || origin == "http://" + host || origin == "https://" + host;
+}
+
+/// On loopback, the page answers to loopback names only: a site that re-points its own name at
+/// 127.0.0.1 (DNS rebinding) would otherwise pass the Origin check with its own Host.
+bool loopback_host(const Request& req) {
+  std::string host = field(req, bhttp::field::host);
+  if (host.starts_with('[')) {
+    host = host.substr(1, host.find(']') == std::string::npos ? 0 : host.find(']') - 1);
+  } else {
+    host = host.substr(0, host.find(':'));
+  }
+  if (host == "localhost") return true;
+  beast::error_code ec;
+  const auto address = net::ip::make_address(host, ec);
+  return !ec && address.is_loopback();
 }
 
 }  // namespace
@@ -202,8 +220,11 @@ class ScreenSocket : public std::enable_shared_from_this<ScreenSocket> {
       // {"painted": N}: the page drew frame N and can take the next. Anything else is ignored.
       const json j = json::parse(beast::buffers_to_string(self->in_.data()), nullptr, false);
       self->in_.consume(self->in_.size());
-      if (j.is_object() && j.contains("painted") && j["painted"].is_number_unsigned()) {
-        self->painted_ = j["painted"].get<std::uint64_t>();
+      // Only for the frame in flight: a late word about a frame of an earlier connection
+      // must not stand for this one's.
+      if (j.is_object() && j.contains("painted") && j["painted"].is_number_unsigned() &&
+          j["painted"].get<std::uint64_t>() == self->sent_) {
+        self->painted_ = self->sent_;
         self->pump();
       }
       self->read();
@@ -262,6 +283,11 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
     Request req = parser_->release();
     std::string path(req.target().data(), req.target().size());
     path = path.substr(0, path.find('?'));
+    if (!impl_.options.insecure && !loopback_host(req)) {
+      write(response(req, bhttp::status::forbidden, "text/plain",
+                     "this screen answers to loopback addresses only\n"));
+      return;
+    }
     if (websocket::is_upgrade(req)) {
       if (path != "/ws") {
         write(response(req, bhttp::status::not_found, "text/plain", "WebSocket at /ws only\n"));
@@ -315,8 +341,13 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
 
 void PilotScreen::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
+    if (ec == net::error::operation_aborted) return;
     if (ec) {
-      if (ec != net::error::operation_aborted) accept();
+      // Out of descriptors, say: a pause, not a loop that spins a core.
+      retry.expires_after(std::chrono::milliseconds(100));
+      retry.async_wait([this](beast::error_code e) {
+        if (!e) accept();
+      });
       return;
     }
     if (connections >= options.max_connections) {
@@ -349,8 +380,10 @@ PilotScreen::PilotScreen(Options options, LatestFrame& frames, Status status)
     throw std::runtime_error("--screen-listen: cannot listen on " + impl_->options.listen + ": " +
                              ec.message());
   }
-  const auto address = at.address();
-  impl_->host = address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
+  const auto address = impl_->acceptor.local_endpoint().address();
+  impl_->url = "http://" +
+               (address.is_v6() ? "[" + address.to_string() + "]" : address.to_string()) + ":" +
+               std::to_string(impl_->acceptor.local_endpoint().port()) + "/";
   impl_->accept();
   impl_->thread = std::thread([this] { impl_->ioc.run(); });
 }
@@ -369,9 +402,6 @@ void PilotScreen::frame_arrived() {
   });
 }
 
-std::string PilotScreen::url() const {
-  return "http://" + impl_->host + ":" + std::to_string(impl_->acceptor.local_endpoint().port()) +
-         "/";
-}
+std::string PilotScreen::url() const { return impl_->url; }
 
 }  // namespace conav::clients

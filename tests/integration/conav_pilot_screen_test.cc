@@ -192,7 +192,7 @@ TEST(PilotScreenTest, ThePilotSeesTheCameraAndTheBrowserReadsWhenEachFrameWasTak
   // The camera runs at 15 frames a second; the screen paints most of them (the study's
   // goal is 90 %; here half, so a busy CI machine does not fail it).
   EXPECT_GT(s["painted_per_s"].get<double>(), 7.5);
-  EXPECT_LT(s["painted_per_s"].get<double>(), 16.0) << "no frame painted twice";
+  EXPECT_LT(s["painted_per_s"].get<double>(), 16.0) << "no more than the camera's 15 a second";
   // One status line, quiet: the link's round trip and the set-point's age.
   ASSERT_FALSE(s["status_lines"].empty());
   const std::string line = s["status_lines"].back();

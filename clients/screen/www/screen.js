@@ -8,7 +8,6 @@ const view = document.getElementById('view');
 const viewCtx = view.getContext('2d');
 const pathCanvas = document.getElementById('path');
 const statusLine = document.getElementById('status');
-let socket = null;
 let pending = null;     // The newest frame not yet painted (older ones are dropped).
 let painting = false;
 let showPath = false;
@@ -16,11 +15,12 @@ let lastFrameAt = 0;    // performance.now() of the last frame painted.
 let status = null;
 
 function connect() {
-  socket = new WebSocket(`ws://${location.host}/ws`);
-  socket.binaryType = 'arraybuffer';
-  socket.onmessage = (e) => {
+  const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  ws.binaryType = 'arraybuffer';
+  ws.onmessage = (e) => {
     if (typeof e.data !== 'string') {
-      pending = {buffer: e.data, received: performance.now()};
+      // Answered on the socket it came by: after a reconnect, a late answer goes nowhere.
+      pending = {buffer: e.data, received: performance.now(), from: ws};
       if (!painting) paintNext();
       return;
     }
@@ -34,7 +34,7 @@ function connect() {
       if (showPath) drawPath(status.path || []);
     }
   };
-  socket.onclose = () => {
+  ws.onclose = () => {
     status = null;
     statusLine.textContent = 'no link to the station: reconnecting…';
     statusLine.className = 'warn';
@@ -45,14 +45,18 @@ function connect() {
 async function paintNext() {
   painting = true;
   while (pending) {
-    const {buffer, received} = pending;
+    const {buffer, received, from} = pending;
     pending = null;
     const number = Number(new DataView(buffer).getBigUint64(0, true));
+    const painted = () => {
+      if (from.readyState === WebSocket.OPEN) from.send(JSON.stringify({painted: number}));
+    };
     let bitmap;
     try {
       bitmap = await createImageBitmap(new Blob([new Uint8Array(buffer, 16)], {type: 'image/jpeg'}));
     } catch (err) {
-      continue;  // Not an image this browser can decode: wait for the next.
+      painted();  // Not an image this browser can decode: done with it, the next can come.
+      continue;
     }
     const decoded = performance.now();
     await new Promise((resolve) => requestAnimationFrame(resolve));
@@ -66,7 +70,7 @@ async function paintNext() {
     // For whoever measures the screen (tests/browser/pilot_screen.mjs): drawn, now; and when
     // the frame came and was decoded (performance.now()).
     window.dispatchEvent(new CustomEvent('conav-painted', {detail: {number, received, decoded}}));
-    if (socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify({painted: number}));
+    painted();
   }
   painting = false;
 }

@@ -152,23 +152,76 @@ TEST(PilotScreenTest, APageFromAnotherOriginIsRefused) {
 TEST(PilotScreenTest, ListensOnLoopbackOnlyUnlessInsecure) {
   LatestFrame frames;
   const auto status = [] { return std::string("{}"); };
-  for (const char* bad : {"0.0.0.0:0", "127.0.0.1", "127.0.0.1:99999", ":80"}) {
+  for (const auto& [bad, says] :
+       std::vector<std::pair<std::string, std::string>>{{"0.0.0.0:0", "--screen-insecure"},
+                                                        {"127.0.0.1", "HOST:PORT"},
+                                                        {"127.0.0.1:99999", "bad port"},
+                                                        {":80", "HOST:PORT"}}) {
     try {
       PilotScreen s({.listen = bad}, frames, status);
       ADD_FAILURE() << bad << " was accepted";
     } catch (const std::runtime_error& e) {
       EXPECT_NE(std::string(e.what()).find("--screen-listen"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
     }
-  }
-  try {
-    PilotScreen s({.listen = "0.0.0.0:0"}, frames, status);
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("--screen-insecure"), std::string::npos) << e.what();
   }
   PilotScreen open({.listen = "0.0.0.0:0", .insecure = true}, frames, status);
   EXPECT_EQ(open.url().rfind("http://0.0.0.0:", 0), 0u);
   PilotScreen named({.listen = "localhost:0"}, frames, status);
-  EXPECT_EQ(named.url().rfind("http://127.0.0.1:", 0), 0u) << named.url();
+  EXPECT_TRUE(named.url().starts_with("http://127.0.0.1:") ||
+              named.url().starts_with("http://[::1]:"))
+      << named.url();
+}
+
+// Breaking it looks like: a page that names another host (a site that re-pointed its own
+// name at 127.0.0.1) getting the page or the camera.
+TEST(PilotScreenTest, OnLoopbackItAnswersToLoopbackNamesOnly) {
+  Fixture f;
+  net::io_context ioc;
+  const auto get_with_host = [&](const std::string& host) {
+    beast::tcp_stream stream(ioc);
+    stream.connect(
+        tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(f.port())));
+    bhttp::request<bhttp::string_body> req{bhttp::verb::get, "/", 11};
+    req.set(bhttp::field::host, host);
+    bhttp::write(stream, req);
+    beast::flat_buffer buffer;
+    bhttp::response<bhttp::string_body> res;
+    bhttp::read(stream, buffer, res);
+    return res.result();
+  };
+  const std::string port = std::to_string(f.port());
+  EXPECT_EQ(get_with_host("rebound.example:" + port), bhttp::status::forbidden);
+  EXPECT_EQ(get_with_host("10.0.0.1:" + port), bhttp::status::forbidden);
+  EXPECT_EQ(get_with_host("127.0.0.1:" + port), bhttp::status::ok);
+  EXPECT_EQ(get_with_host("localhost:" + port), bhttp::status::ok);
+  EXPECT_EQ(get_with_host("[::1]:" + port), bhttp::status::ok);
+  // The WebSocket too, with an Origin that matches its (rebound) Host.
+  websocket::stream<beast::tcp_stream> ws(ioc);
+  beast::get_lowest_layer(ws).connect(
+      tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(f.port())));
+  ws.set_option(websocket::stream_base::decorator([&](websocket::request_type& req) {
+    req.set(bhttp::field::origin, "http://rebound.example:" + port);
+  }));
+  EXPECT_THROW(ws.handshake("rebound.example:" + port, "/ws"), boost::system::system_error);
+}
+
+// Breaking it looks like: a word about a frame that is not the one in flight (a late answer
+// from a page's earlier connection) opening the way for the next, or closing it for good.
+TEST(PilotScreenTest, OnlyTheWordAboutTheFrameInFlightLetsTheNextGo) {
+  Fixture f;
+  Page page(f.port());
+  page.ws.write(net::buffer(std::string(R"({"painted": 7})")));  // Before any frame: ignored.
+  f.frames.put(frame(1, "one"));
+  EXPECT_EQ(page.next_frame().substr(16), "one") << "a stray word stops nothing";
+  f.frames.put(frame(2, "two"));
+  page.ws.write(net::buffer(std::string(R"({"painted": 99})")));
+  page.ws.write(net::buffer(std::string("not json")));
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_FALSE(page.read().starts_with("BINARY:")) << "frame 1 is still in flight";
+  }
+  page.ws.write(net::buffer(std::string(R"({"painted": 1})")));
+  EXPECT_EQ(page.next_frame().substr(16), "two");
 }
 
 TEST(WatchedPathTest, ThePathAheadInTheRobotsFrameFromTheNearestPointWithinRange) {
