@@ -29,9 +29,11 @@ using nlohmann::json;
 struct OperatorHttp::Impl {
   Options options;
   session::SessionManager& manager;
+  // Before the io_context: the handlers it destroys at the end still count connections down.
+  std::size_t connections = 0;  ///< The io thread's only.
   net::io_context ioc{1};
   tcp::acceptor acceptor{ioc};
-  std::size_t connections = 0;  ///< The io thread's only.
+  net::steady_timer retry{ioc};  ///< An accept that failed is tried again after a pause.
   std::thread thread;
 
   std::shared_ptr<session::AuthThrottle> throttle;
@@ -158,8 +160,9 @@ Response handle(OperatorHttp::Impl& impl, const Request& req) {
 }
 
 /// One session's live view over a WebSocket: credentials first, then a scene and frames at
-/// the server's rate. A frame due while the last is still being written is skipped (the
-/// newest wins): a slow page gets fewer frames, never a queue.
+/// the server's rate. Frames that come due while a message is still being written make one
+/// frame, built from the newest state when that write ends: a slow page gets fewer frames,
+/// never a queue. Camera frames go only when no live frame is due.
 class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
  public:
   LiveSocket(tcp::socket socket, OperatorHttp::Impl& impl)
@@ -255,7 +258,13 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
         self->finish(json{{"type", "end"}, {"reason", "the session was closed"}});
         return;
       }
-      if (!self->writing_) self->send(self->feed_->next());
+      // Due while a message is written: it goes when that write ends, before any camera
+      // frame, so the camera never takes the map's turn.
+      if (self->writing_) {
+        self->frame_due_ = true;
+      } else {
+        self->send(self->feed_->next());
+      }
       self->schedule();
     });
   }
@@ -308,6 +317,11 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
                       [self = shared_from_this()](beast::error_code) { self->closed_ = true; });
       return;
     }
+    if (frame_due_) {
+      frame_due_ = false;
+      send(feed_->next());
+      return;
+    }
     send_camera();
   }
 
@@ -332,6 +346,7 @@ class LiveSocket : public std::enable_shared_from_this<LiveSocket> {
   std::shared_ptr<session::Session> session_;  ///< Set once it counts as a watcher.
   std::string out_, forwarded_for_;
   bool writing_ = false, closing_ = false, closed_ = false;
+  bool frame_due_ = false;    ///< A live frame came due while something else was written.
   std::optional<json> last_;  ///< The message to end with, once the frame in flight is out.
   std::shared_ptr<const std::string> camera_;  ///< The camera frame being written.
   char camera_header_[16] = {};
@@ -415,8 +430,13 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
 
 void OperatorHttp::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
+    if (ec == net::error::operation_aborted) return;
     if (ec) {
-      if (ec != net::error::operation_aborted) accept();
+      // Out of descriptors, say: a pause, not a loop that spins a core.
+      retry.expires_after(std::chrono::milliseconds(100));
+      retry.async_wait([this](beast::error_code e) {
+        if (!e) accept();
+      });
       return;
     }
     if (connections >= options.max_connections) {
