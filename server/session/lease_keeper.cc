@@ -125,9 +125,11 @@ void LeaseKeeper::turn(TimePoint now) {
       }
     } catch (const StoreError&) {
       // The store is away: drive on only while the last renewal surely holds, and never
-      // wait for a turn that would come after it ran out.
+      // wait for a turn that would come after it ran out. Judged by the clock now, not at the
+      // turn's start: a call that hung (a cut link) before it failed took that time too.
+      const TimePoint failed = clock_.now();
       for (const std::string& id : serving) {
-        if (now + period_ >= leases_[id].renewed + ttl_) lost.push_back(id);
+        if (failed + period_ >= leases_[id].renewed + ttl_) lost.push_back(id);
       }
     }
     for (const std::string& id : lost) leases_.erase(id);

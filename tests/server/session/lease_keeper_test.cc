@@ -68,6 +68,20 @@ TEST(LeaseKeeperTest, AReplicaThatCannotRenewGivesUpBeforeItsLeaseRunsOut) {
   EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken) << "once it ran out";
 }
 
+// Breaking it looks like: a renewal that hangs (a cut link to the store) and then fails,
+// judged by the time its turn began: the replica drives on a lease that ran out while it
+// waited, which another replica may have taken meanwhile.
+TEST(LeaseKeeperTest, ARenewalThatHangsThenFailsIsJudgedByTheTimeItEnded) {
+  Fixture f;
+  ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
+  f.step(100ms);  // Renewed at t = 100 ms: the store's lease runs to 400 ms.
+  f.store.set_failing(true);
+  f.store.before_renew([&] { f.clock.advance(3s); });  // The call takes 3 s, then fails.
+  f.step(100ms);  // The turn begins at 200 ms (its next, 300 ms, in time) and ends at 3.2 s.
+  ASSERT_EQ(f.lost, std::vector<std::string>{"s1"});
+  EXPECT_FALSE(f.a.holds("s1"));
+}
+
 TEST(LeaseKeeperTest, ALeaseOutlivesItsLastStreamByATurnThenGoes) {
   Fixture f;
   ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <mutex>
 
@@ -62,6 +63,7 @@ class MemoryStore final : public SessionStore {
   }
   std::vector<std::string> renew_leases(const std::vector<std::string>& ids,
                                         const std::string& replica, double ttl_s) override {
+    if (before_renew_) before_renew_();
     const std::lock_guard lock(mutex_);
     if (fail_) throw StoreError("memory: made to fail");
     std::vector<std::string> renewed;
@@ -85,6 +87,9 @@ class MemoryStore final : public SessionStore {
     return it != leases_.end() && it->second.second >= now_s() ? it->second.first : "";
   }
   void set_shared(bool shared) { shared_ = shared; }
+
+  /// Runs at the start of each renew_leases (a test's way to make the call take time).
+  void before_renew(std::function<void()> f) { before_renew_ = std::move(f); }
 
   void set_failing(bool fail) {
     const std::lock_guard lock(mutex_);
@@ -114,6 +119,7 @@ class MemoryStore final : public SessionStore {
   std::map<std::string, std::string> sessions_, maps_;
   std::size_t batches_ = 0;
   bool fail_ = false;
+  std::function<void()> before_renew_;
   bool shared_ = false;
   std::map<std::string, std::pair<std::string, double>> leases_;
   const Clock* clock_ = nullptr;
