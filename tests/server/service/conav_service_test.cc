@@ -77,7 +77,10 @@ class ServiceTest : public ::testing::Test {
   }
 
   v1::SessionInfo wait_ready(const std::string& id) {
-    for (int i = 0; i < 600; ++i) {
+    // Bounded generously: under stress-ng the planner thread shares the cores with everything
+    // (6 s was seen to run out); the test waits on the planner, it does not time it.
+    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < give_up) {
       grpc::ClientContext ctx;
       watch(&ctx, made_.at(id));
       v1::GetSessionRequest req;
