@@ -37,10 +37,12 @@ void LeaseKeeper::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id) {
+LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
+                                      std::shared_ptr<const LeaseDeadline>* deadline) {
   const std::lock_guard lock(mutex_);
   if (const auto it = leases_.find(id); it != leases_.end() && it->second.streams > 0) {
     ++it->second.streams;  // Held and renewed by the turns.
+    if (deadline) *deadline = it->second.deadline;
     return Claim::kAlreadyHeld;
   }
   const TimePoint sent = clock_.now();
@@ -63,12 +65,21 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id) {
   Lease& lease = leases_[id];  // Perhaps one being released: taken again.
   lease.streams = 1;
   lease.renewed = sent;
+  if (lease.deadline) {
+    lease.deadline->extend_to(sent + ttl_);
+  } else {
+    lease.deadline = std::make_shared<LeaseDeadline>(sent + ttl_);
+  }
+  if (deadline) *deadline = lease.deadline;
   return Claim::kTaken;
 }
 
 void LeaseKeeper::abandon(const std::string& id) {
   const std::lock_guard lock(mutex_);
-  leases_.erase(id);
+  if (const auto it = leases_.find(id); it != leases_.end()) {
+    it->second.deadline->lapse();
+    leases_.erase(it);
+  }
   try {
     store_.release_lease(id, replica_);
   } catch (const StoreError&) {
@@ -109,6 +120,7 @@ void LeaseKeeper::turn(TimePoint now) {
       } catch (const StoreError&) {
         // It runs out on its own within lease_s.
       }
+      it->second.deadline->lapse();
       it = leases_.erase(it);
     }
     // Every lease this replica serves, in one statement: a turn costs one round trip to the
@@ -118,7 +130,9 @@ void LeaseKeeper::turn(TimePoint now) {
       const std::set<std::string> ok(renewed.begin(), renewed.end());
       for (const std::string& id : serving) {
         if (ok.contains(id)) {
-          leases_[id].renewed = now;
+          Lease& lease = leases_[id];
+          lease.renewed = now;
+          lease.deadline->extend_to(now + ttl_);
         } else {
           lost.push_back(id);  // Run out here and taken by another replica, or deleted.
         }
@@ -132,7 +146,10 @@ void LeaseKeeper::turn(TimePoint now) {
         if (failed + period_ >= leases_[id].renewed + ttl_) lost.push_back(id);
       }
     }
-    for (const std::string& id : lost) leases_.erase(id);
+    for (const std::string& id : lost) {
+      leases_[id].deadline->lapse();
+      leases_.erase(id);
+    }
   }
   for (const std::string& id : lost) on_lost_(id);
 }

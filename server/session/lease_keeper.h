@@ -4,12 +4,14 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "server/session/clock.h"
+#include "server/session/lease_deadline.h"
 #include "server/session/session_store.h"
 
 namespace conav::session {
@@ -24,6 +26,8 @@ namespace conav::session {
 /// its last good renewal could run out: when the next turn would come at or after
 /// renewed + lease_s, with `renewed` the time the renewal was sent (so the store, which
 /// stamps it later, lets it run at least that long). Two replicas never drive one session.
+/// A turn can be late (a renewal that hangs, a stopped process): each lease's LeaseDeadline,
+/// renewed + lease_s, stops the driving at that moment on its own.
 ///
 /// Time is the Clock's. The turns run on a thread of their own (start()), or are called by
 /// tests with a ManualClock (turn()). Thread-safe.
@@ -42,10 +46,11 @@ class LeaseKeeper {
     kAlreadyHeld,  ///< Another drive stream of a session leased here: counted.
     kTaken,        ///< The lease was taken now.
   };
-  /// A drive stream of `id` attaches.
+  /// A drive stream of `id` attaches. `deadline`, when given, gets the lease's deadline (the
+  /// same object for as long as the lease is held here; lapsed once it is given up or lost).
   /// @throws ServiceError(kUnavailable) while another replica's lease runs (naming it), or
   ///   when the store does not answer.
-  Claim claim(const std::string& id);
+  Claim claim(const std::string& id, std::shared_ptr<const LeaseDeadline>* deadline = nullptr);
   /// Gives up a lease claim() just took, when the caller cannot use the session after all.
   void abandon(const std::string& id);
   /// A drive stream of `id` ended: the lease is given up a turn after the last one.
@@ -70,6 +75,7 @@ class LeaseKeeper {
     std::size_t streams = 0;
     TimePoint renewed{};   ///< When the last renewal that succeeded (or the take) was sent.
     TimePoint released{};  ///< When the last stream ended.
+    std::shared_ptr<LeaseDeadline> deadline;  ///< renewed + lease_s.
   };
 
   SessionStore& store_;

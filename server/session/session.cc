@@ -270,6 +270,16 @@ PilotResult Session::guide(const PilotInput& in) {
   return r;
 }
 
+void Session::set_lease(std::shared_ptr<const LeaseDeadline> lease) {
+  const std::lock_guard lock(mutex_);
+  lease_ = std::move(lease);
+}
+
+bool Session::lease_holds(TimePoint now) const {
+  const std::lock_guard lock(mutex_);
+  return !lease_ || lease_->holds_at(now);
+}
+
 DriveResult Session::drive(const RobotInput& in) {
   const TimePoint now = clock_.now();
   const std::lock_guard lock(mutex_);
@@ -287,9 +297,9 @@ DriveResult Session::drive(const RobotInput& in) {
   last_robot_ = now;
   changed();
   DriveResult d;
-  if (held_) {
+  if (held_ || (lease_ && !lease_->holds_at(now))) {
     d.held = true;
-    return d;  // Zero twist until the restored session's guidance is live.
+    return d;  // Zero twist until the restored session's guidance is live, or the lease is.
   }
   const double silence =
       last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;

@@ -19,6 +19,7 @@
 #include "server/session/credentials.h"
 #include "server/session/event_log.h"
 #include "server/session/force_limit.h"
+#include "server/session/lease_deadline.h"
 #include "server/session/session_record.h"
 #include "server/session/tree_cache.h"
 
@@ -98,8 +99,9 @@ struct DriveResult {
   std::uint64_t pilot_seq = 0;  ///< The pilot command it carries (when not stale).
   double pilot_stamp_s = 0.0;   ///< That command's stamp, on the pilot's clock.
   bool shielded = false;        ///< The safety shield changed the pilot's command into this.
-  /// A session restored from the store waits for its tree again: zero twist until its
-  /// guidance is live (the pilot's command is never driven without the guidance it had).
+  /// Zero twist because this replica cannot vouch for the guidance: a session restored from
+  /// the store waits for its tree again (the pilot's command is never driven without the
+  /// guidance it had), or this replica's lease on it ran out without a renewal.
   bool held = false;
 };
 
@@ -229,6 +231,12 @@ class Session {
   /// streams end, and the store keeps it.
   void hand_over();
   bool handed_over() const;
+  /// Under a shared store: the lease this replica drives it under. From then on drive()
+  /// gives zero twist (held) whenever the deadline has passed; without one it drives as a
+  /// single server does.
+  void set_lease(std::shared_ptr<const LeaseDeadline> lease);
+  /// Whether it may be driven (and written) now: no lease set, or the lease holds.
+  bool lease_holds(TimePoint now) const;
   /// The written_unix_s of the record it was built from (0: made here, by create()).
   double restored_from_unix_s() const { return restored_from_unix_s_; }
 
@@ -275,6 +283,7 @@ class Session {
   SessionState restored_state_ = SessionState::kPlanning;
   planning::NodeId restored_path_ = planning::kNoNode;
   bool held_ = false;
+  std::shared_ptr<const LeaseDeadline> lease_;
   std::optional<TimePoint> ready_at_;  ///< When the guidance went live in this process.
   std::string failure_;
   std::vector<std::pair<std::uint32_t, guidance::MovingCircle>> dynamic_;

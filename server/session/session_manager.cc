@@ -317,12 +317,21 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
   if (!leases_) return s;
   // One claim at a time: a second stream must not get the copy the first is replacing.
   const std::lock_guard claim_lock(claim_mutex_);
-  if (leases_->claim(s->id()) == LeaseKeeper::Claim::kAlreadyHeld) {
+  std::shared_ptr<const LeaseDeadline> deadline;
+  // The copy returned drives under the lease from now on (never past its deadline).
+  const auto leased = [&deadline](std::shared_ptr<Session> copy) {
+    copy->set_lease(deadline);
+    return copy;
+  };
+  if (leases_->claim(s->id(), &deadline) == LeaseKeeper::Claim::kAlreadyHeld) {
     // The copy to drive is the one held now: a stream that found the session before another
     // stream's claim took up a newer record must not attach to the old, closed copy.
-    const std::lock_guard lock(mutex_);
-    const auto it = sessions_.find(s->id());
-    return it != sessions_.end() ? it->second : s;
+    std::shared_ptr<Session> held = s;
+    {
+      const std::lock_guard lock(mutex_);
+      if (const auto it = sessions_.find(s->id()); it != sessions_.end()) held = it->second;
+    }
+    return leased(std::move(held));
   }
   std::optional<SessionRecord> newest;
   try {
@@ -342,7 +351,7 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
   // This copy is the newest unless another replica wrote the session since it was made.
   if (newest->written_by == params_.replica_name ||
       newest->written_unix_s <= s->restored_from_unix_s()) {
-    return s;
+    return leased(s);
   }
   // Another replica drove it since this copy was made: take up its newest record.
   s->hand_over();
@@ -358,8 +367,12 @@ std::shared_ptr<Session> SessionManager::claim(const std::shared_ptr<Session>& s
     throw ServiceError(ErrorCode::kFailedPrecondition,
                        "session '" + s->id() + "' in the store cannot be used: " + e.what());
   }
-  const std::lock_guard lock(mutex_);
-  return sessions_.at(s->id());
+  std::shared_ptr<Session> taken_up;
+  {
+    const std::lock_guard lock(mutex_);
+    taken_up = sessions_.at(s->id());
+  }
+  return leased(std::move(taken_up));
 }
 
 void SessionManager::release(const Session& s) {
@@ -383,7 +396,13 @@ void SessionManager::hand_over(const std::string& id) {
 std::vector<std::shared_ptr<Session>> SessionManager::writable() const {
   std::vector<std::shared_ptr<Session>> out = all();
   if (!leases_) return out;
-  std::erase_if(out, [&](const std::shared_ptr<Session>& s) { return !leases_->holds(s->id()); });
+  // Not past the lease's deadline either: a replica whose renewals hang, or that wakes from a
+  // stop, must not write over what the next replica wrote meanwhile.
+  const TimePoint now = clock_.now();
+  std::erase_if(out, [&](const std::shared_ptr<Session>& s) {
+    // The session's own deadline first: holds() waits while a renewal hangs.
+    return !s->lease_holds(now) || !leases_->holds(s->id());
+  });
   return out;
 }
 

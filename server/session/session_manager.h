@@ -212,7 +212,8 @@ class SessionManager {
   std::mutex claim_mutex_;  ///< Taken before mutex_ when both are.
   /// A session whose lease was lost: forgotten here, its streams ended.
   void hand_over(const std::string& id);
-  /// Sessions the writer writes: all of them, or with a shared store those leased here.
+  /// Sessions the writer writes: all of them, or with a shared store those leased here whose
+  /// lease's deadline has not passed.
   std::vector<std::shared_ptr<Session>> writable() const;
   std::chrono::steady_clock::time_point last_sweep_{};
   /// Deletes stored sessions idle past the TTL that no replica serves (shared store).

@@ -36,7 +36,9 @@ class SessionStore {
 
   /// For logs: the back end and where it is, without credentials.
   virtual std::string describe() const = 0;
-  /// @throws StoreError; nothing of the batch is applied then.
+  /// @throws StoreError; nothing of the batch is applied then. A shared store fences the
+  /// records by their leases: one whose written_by is not the replica of the session's lease
+  /// row (held, or run out and not yet taken over) is dropped, the rest applied.
   virtual void apply(const StoreBatch& batch) = 0;
   /// Every session record, in id order. A record the store holds but cannot read is skipped
   /// and named in `unreadable` (it is not deleted: a newer server may read it).

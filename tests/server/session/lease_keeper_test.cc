@@ -82,6 +82,45 @@ TEST(LeaseKeeperTest, ARenewalThatHangsThenFailsIsJudgedByTheTimeItEnded) {
   EXPECT_FALSE(f.a.holds("s1"));
 }
 
+// Breaking it looks like: the drive stream goes on driving on a lease the keeper no longer
+// renews (or gave up), because nothing but the keeper's own turns knew when it ran out.
+TEST(LeaseKeeperTest, TheDeadlineMovesWithEachRenewalAndLapsesWhenTheLeaseIsLost) {
+  Fixture f;
+  std::shared_ptr<const LeaseDeadline> d;
+  ASSERT_EQ(f.a.claim("s1", &d), LeaseKeeper::Claim::kTaken);
+  ASSERT_TRUE(d);
+  const TimePoint t0 = f.clock.now();
+  EXPECT_TRUE(d->holds_at(t0 + 299ms));
+  EXPECT_FALSE(d->holds_at(t0 + 300ms)) << "taken at t0 for 300 ms";
+  f.step(100ms);
+  EXPECT_TRUE(d->holds_at(t0 + 399ms)) << "renewed at 100 ms";
+  EXPECT_FALSE(d->holds_at(t0 + 400ms));
+  std::shared_ptr<const LeaseDeadline> second;
+  ASSERT_EQ(f.a.claim("s1", &second), LeaseKeeper::Claim::kAlreadyHeld);
+  EXPECT_EQ(second, d) << "one deadline for every stream of the session";
+  f.store.set_failing(true);
+  f.step(100ms);
+  f.step(100ms);  // 300 ms: given up (its next turn would be too late).
+  ASSERT_EQ(f.lost, std::vector<std::string>{"s1"});
+  EXPECT_FALSE(d->holds_at(f.clock.now())) << "lapsed at once, not at 400 ms";
+}
+
+// A renewal counts from when it was sent: one whose answer took 3 s may have been applied at
+// once, and run out in the store long before the answer came (another replica could be
+// driving by then), so the drive waits for the next renewal.
+TEST(LeaseKeeperTest, ARenewalThatHangsThenSucceedsCountsFromWhenItWasSent) {
+  Fixture f;
+  std::shared_ptr<const LeaseDeadline> d;
+  ASSERT_EQ(f.a.claim("s1", &d), LeaseKeeper::Claim::kTaken);
+  f.store.before_renew([&] { f.clock.advance(3s); });
+  f.step(100ms);  // Sent at 100 ms, back at 3.1 s.
+  EXPECT_TRUE(f.lost.empty()) << "the store renewed it";
+  EXPECT_FALSE(d->holds_at(f.clock.now()));
+  f.store.before_renew(nullptr);
+  f.step(100ms);
+  EXPECT_TRUE(d->holds_at(f.clock.now() + 299ms)) << "renewed again in time";
+}
+
 TEST(LeaseKeeperTest, ALeaseOutlivesItsLastStreamByATurnThenGoes) {
   Fixture f;
   ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
@@ -89,10 +128,14 @@ TEST(LeaseKeeperTest, ALeaseOutlivesItsLastStreamByATurnThenGoes) {
   f.step(50ms);
   EXPECT_TRUE(f.a.holds("s1")) << "kept for a robot that reconnects at once";
   EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken) << "which finds it here";
+  std::shared_ptr<const LeaseDeadline> d;
+  ASSERT_EQ(f.a.claim("s1", &d), LeaseKeeper::Claim::kAlreadyHeld);
+  f.a.release("s1");
   f.a.release("s1");
   f.step(100ms);
   f.step(100ms);
   EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_FALSE(d->holds_at(f.clock.now())) << "a lease given up holds no longer";
   EXPECT_EQ(f.store.lease_holder("s1"), "") << "given up in the store too";
   EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken);
   EXPECT_TRUE(f.lost.empty()) << "a release is not a loss";

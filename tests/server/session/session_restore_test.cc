@@ -1,5 +1,6 @@
 // A server's sessions through a store into another server: the same ids, credentials, tree,
 // path, state and robot pose; the robot held until the regrown tree is there.
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -286,6 +287,48 @@ TEST(SessionLeaseTest, AReplicaThatCannotRenewHandsItsSessionOverAndTheStoreKeep
   EXPECT_TRUE(s->closed()) << "its streams end with the session";
   r.store.set_failing(false);
   EXPECT_TRUE(r.store.load_session(made.id)) << "and the store keeps it for the next replica";
+}
+
+// Breaking it looks like: the robot driven on while the keeper's renewal hangs (a cut link
+// to PostgreSQL holds the call for as long as the cut lasts), past the moment another
+// replica may take the session: two replicas driving one robot.
+TEST(SessionLeaseTest, WhileARenewalHangsTheRobotStopsWhenTheLeaseRunsOutAndGoesOnAfter) {
+  Replicas r(0.3);
+  const SessionManager::Created made = r.a->create(request(small()));
+  const std::shared_ptr<Session> s = r.a->claim(made.session);
+  ASSERT_TRUE(wait_for([&] { return s->info().state == SessionState::kReady; }));
+  std::atomic<bool> hanging{false}, let_go{false};
+  r.store.before_renew([&] {
+    hanging = true;
+    while (!let_go) std::this_thread::sleep_for(1ms);
+  });
+  struct LetGo {  // Whatever fails below, the keeper's thread must not hang for ever.
+    std::atomic<bool>& flag;
+    ~LetGo() { flag = true; }
+  } let_go_at_end{let_go};
+  ASSERT_TRUE(wait_for([&] { return hanging.load(); }));
+  // The clock has not moved since the claim: every renewal so far, and the one hanging, was
+  // sent at its time, so the lease holds for 300 ms from now.
+  const geometry::Pose2 pose = geometry::builtin_scenario("default").start;
+  PilotInput command;
+  command.speed_mps = 0.5;
+  const auto drive_now = [&] {
+    s->guide(command);  // A fresh command each time: the pilot is never stale here.
+    return s->drive({pose, 0.0, 0.0});
+  };
+  r.clock.advance(299ms);
+  const DriveResult before = drive_now();
+  EXPECT_FALSE(before.held);
+  EXPECT_EQ(before.speed_mps, 0.5) << "driven while the lease holds";
+  r.clock.advance(1ms);
+  const DriveResult after = drive_now();
+  EXPECT_TRUE(after.held) << "the lease ran out while its renewal hung";
+  EXPECT_EQ(after.speed_mps, 0.0);
+  EXPECT_EQ(after.yaw_rate_radps, 0.0);
+  let_go = true;  // The store answers: the next renewal holds again, and so does the drive.
+  ASSERT_TRUE(wait_for([&] { return !drive_now().held; }));
+  EXPECT_EQ(drive_now().speed_mps, 0.5);
+  EXPECT_FALSE(s->handed_over()) << "nobody else took it";
 }
 
 // Breaking it looks like: the second stream attached to the old copy, refused with
