@@ -1,5 +1,7 @@
 #include "server/store/postgres_store.h"
 
+#include <cstring>
+
 #include <pqxx/pqxx>
 
 #include "server/store/grid_rows.h"
@@ -50,8 +52,16 @@ std::string redact_url(const std::string& url) {
 
 PostgresStore::PostgresStore(const std::string& url) : url_(url), shown_(redact_url(url)) {
   // A server that does not answer must not hang the start: libpq waits for ever by default.
-  if (url_.find("connect_timeout=") == std::string::npos) {
-    url_ += url_.find('?') == std::string::npos ? "?connect_timeout=5" : "&connect_timeout=5";
+  // Nor a call on a link that died under it (the peer gone, a partition): TCP would retry
+  // for about 15 minutes, holding the lease keeper and the writer that long. tcp_user_timeout
+  // ends a call whose bytes go unacknowledged for 5 s; keepalives find a dead idle link. The
+  // URL's own settings win.
+  for (const char* setting : {"connect_timeout=5", "tcp_user_timeout=5000", "keepalives_idle=5",
+                              "keepalives_interval=2", "keepalives_count=2"}) {
+    const std::string name(setting, std::strchr(setting, '=') + 1);
+    if (url_.find(name) != std::string::npos) continue;
+    url_ += url_.find('?') == std::string::npos ? '?' : '&';
+    url_ += setting;
   }
   const std::lock_guard lock(mutex_);
   guarded("migrate", [&](pqxx::connection& c) {
@@ -100,14 +110,19 @@ void PostgresStore::apply(const session::StoreBatch& batch) {
       return id.empty() ? std::optional<std::string>() : std::optional(id);
     };
     for (const session::SessionRecord& r : batch.sessions) {
+      // Fenced by the lease: a replica's copy never replaces the record while another
+      // replica's lease row stands (held, or run out but not yet taken over or given up).
+      // A replica back from a stop, or whose link hung, writes nothing over the record of
+      // the replica that took the session meanwhile; the row is dropped, not an error.
       w.exec_params(
           "INSERT INTO sessions (id, owner, state, written_unix_s, record, grid_id) "
           "VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (id) DO UPDATE SET "
           "owner = excluded.owner, state = excluded.state, "
           "written_unix_s = excluded.written_unix_s, record = excluded.record, "
-          "grid_id = excluded.grid_id",
+          "grid_id = excluded.grid_id WHERE NOT EXISTS (SELECT 1 FROM leases "
+          "WHERE leases.session_id = excluded.id AND leases.replica <> $7)",
           r.id, r.owner, std::string(session::to_string(r.state)), r.written_unix_s,
-          session::to_json(r), grid_column(r.map));
+          session::to_json(r), grid_column(r.map), r.written_by);
     }
     for (const std::string& id : batch.removed_sessions) {
       w.exec_params("DELETE FROM sessions WHERE id = $1", id);

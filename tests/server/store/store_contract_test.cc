@@ -437,5 +437,33 @@ TEST(PostgresStoreTest, ARestartedDatabaseIsReconnectedOnTheNextCall) {
   EXPECT_EQ(store->load_sessions(nullptr).size(), 2u);
 }
 
+// Breaking it looks like: a replica back from a stop (SIGSTOP, a hung link), whose writer
+// runs before its lease keeper finds the lease gone, writes its old copy over the record of
+// the replica that took the session meanwhile: the robot's pose and path go back in time.
+TEST(PostgresStoreTest, AStaleReplicaWritesNothingOverTheRecordOfTheOneThatTookItsSession) {
+  CONAV_REQUIRE(testing::have_postgres_server(), "a PostgreSQL server (postgresql-15)");
+  PostgresBackend backend;
+  auto a = backend.open();
+  auto b = backend.open();  // Another replica's connection.
+  const auto written_by = [](SessionRecord r, const std::string& replica) {
+    r.written_by = replica;
+    return r;
+  };
+  a->apply({{written_by(record("s1", 1.0), "replica-a")}, {}, {}, {}});  // Made at a.
+  ASSERT_TRUE(b->acquire_lease("s1", "replica-b", 0.2));
+  b->apply({{written_by(record("s1", 2.0), "replica-b")}, {}, {}, {}});
+  const SessionRecord stale = written_by(record("s1", 3.0), "replica-a");
+  a->apply({{stale, written_by(record("s2", 4.0), "replica-a")}, {}, {}, {}});
+  EXPECT_EQ(a->load_session("s1")->robot_pose.x, 2.0) << "b's record stands";
+  EXPECT_EQ(a->load_session("s2")->robot_pose.x, 4.0) << "the rest of the batch went in";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(a->lease_holder("s1"), "") << "b's lease ran out";
+  a->apply({{stale}, {}, {}, {}});
+  EXPECT_EQ(a->load_session("s1")->robot_pose.x, 2.0) << "its row stands until it is taken";
+  ASSERT_TRUE(a->acquire_lease("s1", "replica-a", 5.0));
+  a->apply({{stale}, {}, {}, {}});
+  EXPECT_EQ(a->load_session("s1")->robot_pose.x, 3.0) << "the holder's writes count";
+}
+
 }  // namespace
 }  // namespace conav::store
