@@ -1,5 +1,6 @@
 #include "clients/common/connection.h"
 
+#include <charconv>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -81,6 +82,18 @@ void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>& 
     std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
         std::chrono::milliseconds(20), until - std::chrono::steady_clock::now()));
   }
+}
+
+std::optional<std::chrono::milliseconds> retry_after(const grpc::ClientContext& ctx) {
+  const auto& md = ctx.GetServerTrailingMetadata();
+  const auto it = md.find("x-conav-retry-after-ms");
+  if (it == md.end()) return std::nullopt;
+  const std::string text(it->second.data(), it->second.size());
+  long long ms = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), ms);
+  // Anything else is not the server's word: the backoff's schedule stands.
+  if (ec != std::errc() || end != text.data() + text.size() || ms < 0) return std::nullopt;
+  return std::chrono::milliseconds(ms);
 }
 
 bool retrying_can_change(const grpc::Status& status) {

@@ -1,9 +1,11 @@
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <grpcpp/grpcpp.h>
@@ -19,22 +21,35 @@ namespace conav::clients {
 /// messages. It sits on top of gRPC's own reconnect backoff for the TCP link (kept between
 /// 100 ms and 1 s by connect()): this one paces how often a refused stream is asked again, so
 /// a robot is back within 100 ms of a blip and a refused one does not hammer the server.
+/// A refusal that says when to ask again (another replica's lease, conav.proto's
+/// "x-conav-retry-after-ms") is asked again then, a moment after: sooner is refused again,
+/// later is a longer failover.
 class Backoff {
  public:
   static constexpr std::chrono::milliseconds kFirst{100};
   static constexpr std::chrono::milliseconds kMax{2000};
+  /// After the time the server said: for the store's clock to pass the lease's end.
+  static constexpr std::chrono::milliseconds kAfterRetryAfter{25};
 
-  /// The wait before the next attempt, given whether the last one streamed.
-  std::chrono::milliseconds next(bool streamed) {
+  /// The wait before the next attempt, given whether the last one streamed and what the
+  /// server said about when to ask again.
+  std::chrono::milliseconds next(bool streamed,
+                                 std::optional<std::chrono::milliseconds> retry_after = {}) {
     if (streamed) wait_ = kFirst;
     const std::chrono::milliseconds now = wait_;
     wait_ = std::min(wait_ * 2, kMax);
+    if (retry_after) {
+      return std::clamp(*retry_after + kAfterRetryAfter, std::chrono::milliseconds(0), kMax);
+    }
     return now;
   }
 
  private:
   std::chrono::milliseconds wait_ = kFirst;
 };
+
+/// The server's "x-conav-retry-after-ms" on a finished call, if it sent a usable one.
+std::optional<std::chrono::milliseconds> retry_after(const grpc::ClientContext& ctx);
 
 /// Sleeps `d`, or less when `stop` turns true (checked every 20 ms).
 void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>& stop);
@@ -78,7 +93,7 @@ grpc::Status run_session_stream(const std::shared_ptr<grpc::Channel>& channel,
                    program, login.session_id.c_str(), describe(status).c_str());
       return status;
     }
-    const std::chrono::milliseconds wait = backoff.next(streamed);
+    const std::chrono::milliseconds wait = backoff.next(streamed, retry_after(ctx));
     std::fprintf(stderr, "%s: stream ended (%s); reconnecting in %lld ms\n", program,
                  describe(status).c_str(), static_cast<long long>(wait.count()));
     sleep_unless_stopped(wait, stop);

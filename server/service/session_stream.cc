@@ -1,8 +1,14 @@
 #include "server/service/session_stream.h"
 
+#include <cmath>
+#include <string_view>
+
 #include "server/service/status.h"
 
 namespace conav::service {
+namespace {
+constexpr std::string_view kRetryAfterMsKey = "x-conav-retry-after-ms";  // conav.proto's.
+}  // namespace
 
 using grpc::Status;
 using grpc::StatusCode;
@@ -101,6 +107,13 @@ Opened open_stream(CoNavService& svc, grpc::CallbackServerContext* ctx,
   try {
     s = svc.manager().claim(s);  // One replica at a time drives a session.
   } catch (const session::ServiceError& e) {
+    if (e.retry_after_s() >= 0.0) {
+      // Clients ask again then (clients/common/session_stream_loop.h): in whole ms, rounded
+      // up so that they do not come a moment too soon.
+      ctx->AddTrailingMetadata(
+          std::string(kRetryAfterMsKey),
+          std::to_string(static_cast<long long>(std::ceil(e.retry_after_s() * 1e3))));
+    }
     return svc.failed(to_status(e));
   }
   if (!((*s).*attach)()) {

@@ -48,15 +48,19 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
   const TimePoint sent = clock_.now();
   try {
     if (!store_.acquire_lease(id, replica_, lease_s_)) {
-      std::string holder;
+      SessionStore::LeaseView holder;
       try {
-        holder = store_.lease_holder(id);
+        holder = store_.lease_of(id);
       } catch (const StoreError&) {
+        holder.left_s = lease_s_;  // At most that.
       }
+      // The clients ask again when the lease runs out (if not renewed), not on a backoff
+      // schedule that finds it free only later: a failover's gap is that time.
       throw ServiceError(ErrorCode::kUnavailable, "session '" + id + "' is served by replica '" +
-                                                      holder + "'; its lease lasts up to " +
+                                                      holder.replica + "'; its lease lasts up to " +
                                                       std::to_string(lease_s_) +
-                                                      " s unless renewed: try again");
+                                                      " s unless renewed: try again")
+          .retry_after(holder.left_s);
     }
   } catch (const StoreError& e) {
     throw ServiceError(ErrorCode::kUnavailable,

@@ -23,9 +23,17 @@ class ServiceError : public std::runtime_error {
   ServiceError(ErrorCode code, const std::string& message)
       : std::runtime_error(message), code_(code) {}
   ErrorCode code() const { return code_; }
+  /// When asking again may succeed (s from now): a lease held by another replica runs out
+  /// then. < 0: nobody knows.
+  double retry_after_s() const { return retry_after_s_; }
+  ServiceError& retry_after(double s) {
+    retry_after_s_ = s;
+    return *this;
+  }
 
  private:
   ErrorCode code_;
+  double retry_after_s_ = -1.0;
 };
 
 }  // namespace conav::session

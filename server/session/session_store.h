@@ -68,8 +68,15 @@ class SessionStore {
                                                 const std::string& replica, double ttl_s) = 0;
   /// Gives the lease up, if `replica` holds it. @throws StoreError.
   virtual void release_lease(const std::string& session_id, const std::string& replica) = 0;
+  /// A session's lease as the store sees it now.
+  struct LeaseView {
+    std::string replica;  ///< Empty: nobody holds it, or it has expired.
+    double left_s = 0.0;  ///< How long it lasts unless renewed, on the store's clock.
+  };
+  /// @throws StoreError.
+  virtual LeaseView lease_of(const std::string& session_id) = 0;
   /// Who holds the lease now (empty: nobody, or expired). @throws StoreError.
-  virtual std::string lease_holder(const std::string& session_id) = 0;
+  std::string lease_holder(const std::string& session_id) { return lease_of(session_id).replica; }
 };
 
 }  // namespace conav::session

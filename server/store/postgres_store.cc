@@ -265,15 +265,17 @@ void PostgresStore::release_lease(const std::string& id, const std::string& repl
   });
 }
 
-std::string PostgresStore::lease_holder(const std::string& id) {
+session::SessionStore::LeaseView PostgresStore::lease_of(const std::string& id) {
   const std::lock_guard lock(mutex_);
   return guarded("read a lease", [&](pqxx::connection& c) {
     pqxx::read_transaction t(c);
-    const pqxx::result r = t.exec_params(
-        std::string("SELECT replica FROM leases WHERE session_id = $1 AND expires_unix_s >= ") +
-            kNow,
-        id);
-    return r.empty() ? std::string() : r[0][0].as<std::string>();
+    const pqxx::result r = t.exec_params(std::string("SELECT replica, expires_unix_s - ") + kNow +
+                                             " FROM leases WHERE session_id = $1 AND "
+                                             "expires_unix_s >= " +
+                                             kNow,
+                                         id);
+    if (r.empty()) return LeaseView{};
+    return LeaseView{r[0][0].as<std::string>(), r[0][1].as<double>()};
   });
 }
 

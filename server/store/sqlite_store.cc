@@ -62,6 +62,7 @@ class Statement {
              : std::string();
   }
   int integer(int col) const { return sqlite3_column_int(stmt_, col); }
+  double real(int col) const { return sqlite3_column_double(stmt_, col); }
 
  private:
   void check(int rc) const {
@@ -290,13 +291,13 @@ void SqliteStore::release_lease(const std::string& id, const std::string& replic
   s.bind(1, id).bind(2, replica).run();
 }
 
-std::string SqliteStore::lease_holder(const std::string& id) {
+session::SessionStore::LeaseView SqliteStore::lease_of(const std::string& id) {
   const std::lock_guard lock(mutex_);
-  Statement s(db_, std::string("SELECT replica FROM leases WHERE session_id = ?1 AND "
-                               "expires_unix_s >= ") +
-                       kNow);
+  Statement s(db_, std::string("SELECT replica, expires_unix_s - ") + kNow +
+                       " FROM leases WHERE session_id = ?1 AND expires_unix_s >= " + kNow);
   s.bind(1, id);
-  return s.step() ? s.text(0) : std::string();
+  if (!s.step()) return {};
+  return {s.text(0), s.real(1)};
 }
 
 std::vector<session::MapRecord> SqliteStore::load_maps() {

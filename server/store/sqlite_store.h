@@ -34,7 +34,7 @@ class SqliteStore final : public session::SessionStore {
   std::vector<std::string> renew_leases(const std::vector<std::string>& session_ids,
                                         const std::string& replica, double ttl_s) override;
   void release_lease(const std::string& session_id, const std::string& replica) override;
-  std::string lease_holder(const std::string& session_id) override;
+  LeaseView lease_of(const std::string& session_id) override;
 
  private:
   void exec(const std::string& sql);  // Requires mutex_.

@@ -22,6 +22,16 @@ TEST(BackoffTest, DoublesWhileNothingStreamsAndResetsOnceSomethingDid) {
   EXPECT_EQ(b.next(false), milliseconds(200));
 }
 
+// Breaking it looks like: a failover's robot asking again at 100, 300, 700, 1,500 ms after
+// the kill while the lease ran out at 700 ms (the failover test's 1.6 s gap).
+TEST(BackoffTest, ARefusalThatSaysWhenToAskAgainIsAskedAgainJustAfterIt) {
+  Backoff b;
+  EXPECT_EQ(b.next(true, milliseconds(640)), milliseconds(640) + Backoff::kAfterRetryAfter);
+  EXPECT_EQ(b.next(false, milliseconds(0)), Backoff::kAfterRetryAfter) << "sooner than backoff";
+  EXPECT_EQ(b.next(false, milliseconds(60'000)), Backoff::kMax) << "never past the longest wait";
+  EXPECT_EQ(b.next(false), milliseconds(800)) << "the schedule went on meanwhile";
+}
+
 TEST(PercentilesTest, NearestRankAndMedian) {
   std::vector<double> s;
   for (int i = 1; i <= 1000; ++i) s.push_back(i);

@@ -18,6 +18,7 @@
 #include "server/convert/stream_wire.h"
 #include "server/core/geometry/scenario.h"
 #include "server/core/planning/plan_tree.h"
+#include "tests/server/session/memory_store.h"
 
 namespace conav::service {
 namespace {
@@ -1183,6 +1184,55 @@ TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {
   again->Finish();
   robot->WritesDone();
   robot->Finish();
+}
+
+// Breaking it looks like: a failover's clients asking again on their backoff schedule
+// (100, 300, 700, 1,500 ms after the kill) when the lease ran out at, say, 800 ms: a 1.6 s
+// gap where 0.8 s would do.
+TEST(ServiceLeaseTest, ARobotRefusedForAnotherReplicasLeaseIsToldWhenItRunsOut) {
+  planning::silence_planner_info_logs();
+  session::MemoryStore store;
+  store.set_shared(true);
+  session::SteadyClock clock;
+  session::ServerParams p;
+  p.planner.max_nodes = 300;
+  p.lease_s = 1.0;
+  p.replica_name = "a";
+  session::SessionManager a(p, clock);
+  a.use_store(store, nullptr, 10ms);
+  p.replica_name = "b";
+  session::SessionManager b(p, clock);
+  b.use_store(store, nullptr, 10ms);
+  const geometry::Scenario sc = geometry::builtin_scenario("default");
+  const session::SessionManager::Created made =
+      a.create({"default", sc.start, sc.goal, p.planner, p.guidance});
+  a.claim(made.session);  // a drives it (its keeper renews the lease every 1/3 s).
+
+  ServiceHooks hooks;
+  CoNavService service(b, hooks);
+  int port = 0;
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&service);
+  const std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  const auto stub = v1::CoNav::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  ctx.AddMetadata("x-conav-session", made.id);
+  ctx.AddMetadata("x-conav-token", made.token);
+  auto robot = stub->Robot(&ctx);
+  robot->WritesDone();
+  const grpc::Status status = robot->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("replica 'a'"));
+  const auto& md = ctx.GetServerTrailingMetadata();
+  const auto it = md.find("x-conav-retry-after-ms");
+  ASSERT_NE(it, md.end()) << "no word on when to ask again";
+  const int ms = std::stoi(std::string(it->second.data(), it->second.size()));
+  EXPECT_GT(ms, 0);
+  EXPECT_LE(ms, 1000) << "never more than a lease";
+  service.begin_shutdown();
+  server->Shutdown(std::chrono::system_clock::now() + 2s);
 }
 
 }  // namespace

@@ -81,10 +81,11 @@ class MemoryStore final : public SessionStore {
       leases_.erase(it);
     }
   }
-  std::string lease_holder(const std::string& id) override {
+  LeaseView lease_of(const std::string& id) override {
     const std::lock_guard lock(mutex_);
     auto it = leases_.find(id);
-    return it != leases_.end() && it->second.second >= now_s() ? it->second.first : "";
+    if (it == leases_.end() || it->second.second < now_s()) return {};
+    return {it->second.first, it->second.second - now_s()};
   }
   void set_shared(bool shared) { shared_ = shared; }
 
