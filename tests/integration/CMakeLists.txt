@@ -2,7 +2,7 @@
 conav_add_test(conav_integration_test
   SOURCES conav_camera_test.cc conav_devices_test.cc conav_server_test.cc conav_sim_plan_test.cc conav_sim_study_test.cc
           conav_failover_test.cc conav_foxglove_test.cc conav_laser_test.cc conav_operator_page_test.cc conav_pilot_screen_test.cc
-          conav_restart_test.cc conav_store_link_test.cc
+          conav_restart_test.cc conav_replica_faults_test.cc
           conav_slow_link_test.cc
           conav_stale_state_test.cc
           conav_memory_test.cc
