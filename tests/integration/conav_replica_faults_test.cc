@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -39,6 +40,41 @@ constexpr double kLeaseS = 1.0;
 double steady_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+/// r1 on `store` (lease kLeaseS, pilot timeout 0.2 s), a session on it, and conav-robot
+/// (its drive log in `dir`) and conav-station driving it.
+struct Drive {
+  void start(const std::string& store, const std::string& dir) {
+    const std::string config = dir + "/server.yaml";
+    std::ofstream(config) << "store: " << store
+                          << "\nserver:\n  replica_name: r1\n  lease_s: " << kLeaseS
+                          << "\n  pilot_timeout_s: 0.2\n";
+    server = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+    address = start_server(*server);
+    const ProcessResult made = run_process(kCtl + " --server " + address +
+                                           " --json create-session --turn-toward-safe-velocity");
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    const json created = json::parse(made.out);
+    id = created["session_id"];
+    token = created["token"];
+    log = dir + "/drive.jsonl";
+    robot = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kRobot, "--server", address, "--session", id, "--token", token, "--drive-log", log});
+    station = std::make_unique<ChildProcess>(std::vector<std::string>{
+        kStation, "--server", address, "--session", id, "--token", token, "--exit-at-goal"});
+  }
+  /// Until the station has seen the goal; then the robot stops.
+  void finish() {
+    for (std::string line; !(line = station->read_line(120'000)).empty();) {
+    }
+    EXPECT_EQ(station->wait(10'000), 0) << "the station saw the goal";
+    robot->signal(SIGTERM);
+    EXPECT_EQ(robot->wait(5000), 0);
+  }
+  std::unique_ptr<ChildProcess> server, robot, station;
+  std::string address, id, token, log;
+};
 
 /// A drive command as the robot logged it.
 struct Logged {
@@ -76,43 +112,24 @@ TEST(ReplicaFaultTest, AReplicaStoppedFor3sDrivesNothingOldWhenItWakes) {
   PostgresServer pg;
   const std::string dir = temp_path("replica-stop");
   std::filesystem::create_directories(dir);
-  const std::string config = dir + "/server.yaml";
-  std::ofstream(config) << "store: " << pg.url()
-                        << "\nserver:\n  replica_name: r1\n  lease_s: " << kLeaseS
-                        << "\n  pilot_timeout_s: 0.2\n";
-  ChildProcess server(
-      {kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
-  const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address +
-                                         " --json create-session --turn-toward-safe-velocity");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
-  const json created = json::parse(made.out);
-  const std::string id = created["session_id"], token = created["token"];
-  const std::string drive_log = dir + "/drive.jsonl";
-  ChildProcess robot(
-      {kRobot, "--server", address, "--session", id, "--token", token, "--drive-log", drive_log});
-  ChildProcess station(
-      {kStation, "--server", address, "--session", id, "--token", token, "--exit-at-goal"});
+  Drive drive;
+  ASSERT_NO_FATAL_FAILURE(drive.start(pg.url(), dir));
   bool driving = false;
   for (int i = 0; i < 600 && !driving; ++i) {
-    driving = robot_x(address, id, token) > 2.5;
+    driving = robot_x(drive.address, drive.id, drive.token) > 2.5;
     if (!driving) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ASSERT_TRUE(driving) << "the robot never got going";
   const double stopped_at = steady_now_s();
-  server.signal(SIGSTOP);
+  drive.server->signal(SIGSTOP);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const double woken_at = steady_now_s();
-  server.signal(SIGCONT);
-  for (std::string line; !(line = station.read_line(120'000)).empty();) {
-  }
-  EXPECT_EQ(station.wait(10'000), 0) << "the station saw the goal";
-  robot.signal(SIGTERM);
-  EXPECT_EQ(robot.wait(5000), 0);
+  drive.server->signal(SIGCONT);
+  drive.finish();
 
   int old_moving = 0, moving_after = 0;
   double first_moving_after = 0.0, oldest_s = 0.0;
-  for (const Logged& d : read_drive_log(drive_log)) {
+  for (const Logged& d : read_drive_log(drive.log)) {
     if (!d.moving || d.t_s < stopped_at) continue;
     ++moving_after;
     if (first_moving_after == 0.0) first_moving_after = d.t_s;
@@ -128,8 +145,8 @@ TEST(ReplicaFaultTest, AReplicaStoppedFor3sDrivesNothingOldWhenItWakes) {
                "replica stopped 3 s: moving again %.3f s after it woke; the oldest pilot command "
                "driven after it %.3f s old\n",
                first_moving_after - woken_at, oldest_s);
-  server.signal(SIGTERM);
-  EXPECT_EQ(server.wait(10'000), 0);
+  drive.server->signal(SIGTERM);
+  EXPECT_EQ(drive.server->wait(10'000), 0);
 }
 
 // Breaking it looks like: the robot driven on through the whole cut (nothing on the drive
@@ -157,46 +174,23 @@ TEST(ReplicaFaultTest, ACutLinkToTheStoreStopsTheRobotAtTheLeasesEndAndItDrivesO
   ASSERT_FALSE(relay_address.empty());
   ASSERT_GT(cut_end, cut_begin) << "the relay said when it cuts";
 
-  const std::string config = dir + "/server.yaml";
-  std::ofstream(config) << "store: postgresql://conav@" << relay_address
-                        << "/conav\nserver:\n  replica_name: r1\n  lease_s: " << kLeaseS << "\n";
-  ChildProcess server(
-      {kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
-  const std::string address = start_server(server);
-  const ProcessResult made = run_process(kCtl + " --server " + address +
-                                         " --json create-session --turn-toward-safe-velocity");
-  ASSERT_EQ(made.exit_code, 0) << made.err;
-  const json created = json::parse(made.out);
-  const std::string id = created["session_id"], token = created["token"];
-  const std::string drive_log = dir + "/drive.jsonl";
-  ChildProcess robot(
-      {kRobot, "--server", address, "--session", id, "--token", token, "--drive-log", drive_log});
-  ChildProcess station(
-      {kStation, "--server", address, "--session", id, "--token", token, "--exit-at-goal"});
-  for (std::string line; !(line = station.read_line(120'000)).empty();) {
-  }
-  EXPECT_EQ(station.wait(10'000), 0) << "the station saw the goal";
-  robot.signal(SIGTERM);
-  EXPECT_EQ(robot.wait(5000), 0);
+  Drive drive;
+  ASSERT_NO_FATAL_FAILURE(drive.start("postgresql://conav@" + relay_address + "/conav", dir));
+  drive.finish();
 
   // The drive log, against the relay's cut (both on this machine's steady clock).
-  std::ifstream in(drive_log);
   double last_moving_before = 0.0, stopped_at = 0.0, first_moving_after = 0.0;
   int moving_while_lapsed = 0, held_in_cut = 0, commands_in_cut = 0;
-  for (std::string line; std::getline(in, line);) {
-    const json d = json::parse(line);
-    const double t = d["t_s"];
-    const bool moving = std::abs(d["speed_mps"].get<double>()) > 1e-9 ||
-                        std::abs(d["yaw_rate_radps"].get<double>()) > 1e-9;
+  for (const Logged& d : read_drive_log(drive.log)) {
+    const double t = d.t_s;
     // The lease was renewed last at or before the cut began: it has run out by
     // cut_begin + lease_s; 300 ms for the command already on its way and the robot's clock.
-    const bool lapsed = t > cut_begin + kLeaseS + 0.3 && t < cut_end;
-    if (lapsed) {
+    if (t > cut_begin + kLeaseS + 0.3 && t < cut_end) {
       ++commands_in_cut;
-      if (moving) ++moving_while_lapsed;
-      if (d.value("held", false)) ++held_in_cut;
+      if (d.moving) ++moving_while_lapsed;
+      if (d.held) ++held_in_cut;
     }
-    if (!moving) continue;
+    if (!d.moving) continue;
     if (t < cut_begin) last_moving_before = t;
     if (t < cut_end) stopped_at = t;
     if (t >= cut_end && first_moving_after == 0.0) first_moving_after = t;
@@ -212,8 +206,8 @@ TEST(ReplicaFaultTest, ACutLinkToTheStoreStopsTheRobotAtTheLeasesEndAndItDrivesO
                "its end %.3f s later (%d commands held meanwhile)\n",
                cut_end - cut_begin, stopped_at - cut_begin, first_moving_after - cut_end,
                held_in_cut);
-  server.signal(SIGTERM);
-  EXPECT_EQ(server.wait(10'000), 0);
+  drive.server->signal(SIGTERM);
+  EXPECT_EQ(drive.server->wait(10'000), 0);
   relay.signal(SIGTERM);
   EXPECT_EQ(relay.wait(5000), 0);
 }
