@@ -63,7 +63,12 @@ class MemoryStore final : public SessionStore {
   }
   std::vector<std::string> renew_leases(const std::vector<std::string>& ids,
                                         const std::string& replica, double ttl_s) override {
-    if (before_renew_) before_renew_();
+    std::function<void()> hook;  // Called with no lock held: it may block, as a hung call.
+    {
+      const std::lock_guard lock(mutex_);
+      hook = before_renew_;
+    }
+    if (hook) hook();
     const std::lock_guard lock(mutex_);
     if (fail_) throw StoreError("memory: made to fail");
     std::vector<std::string> renewed;
@@ -90,7 +95,11 @@ class MemoryStore final : public SessionStore {
   void set_shared(bool shared) { shared_ = shared; }
 
   /// Runs at the start of each renew_leases (a test's way to make the call take time).
-  void before_renew(std::function<void()> f) { before_renew_ = std::move(f); }
+  /// Thread-safe: the keeper's own thread may be renewing meanwhile.
+  void before_renew(std::function<void()> f) {
+    const std::lock_guard lock(mutex_);
+    before_renew_ = std::move(f);
+  }
 
   void set_failing(bool fail) {
     const std::lock_guard lock(mutex_);
