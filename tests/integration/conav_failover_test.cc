@@ -47,9 +47,13 @@ double now_s() { return std::chrono::duration<double>(Clock::now().time_since_ep
 void write_nginx_config(const std::string& dir, const std::vector<std::string>& replicas,
                         int port) {
   std::string site = read_text(std::string(CONAV_SOURCE_DIR) + "/deploy/nginx/conav.conf");
+  // The deployed servers' options (health checks) stay; only the addresses are the test's.
+  std::smatch first;
+  ASSERT_TRUE(std::regex_search(site, first, std::regex("\\n    server [^ ]+ ([^;]+);")));
+  const std::string server_options = first[1];
   std::string servers;
   for (const std::string& r : replicas) {
-    servers += "    server " + r + " max_fails=1 fail_timeout=10s;\n";
+    servers += "    server " + r + " " + server_options + ";\n";
   }
   site = std::regex_replace(site, std::regex("# replicas begin\\n(.|\\n)*# replicas end\\n"),
                             "# replicas begin\n" + servers + "    # replicas end\n");
