@@ -348,6 +348,13 @@ TEST_P(StoreContractTest, ALeaseIsOneReplicasUntilItExpiresOrIsReleased) {
   EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0)) << "renewed";
   EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
   EXPECT_EQ(b->lease_holder("s1"), "replica-a");
+  // What a refused stream is told to wait (x-conav-retry-after-ms): the time left, on the
+  // store's clock.
+  const SessionStore::LeaseView held = b->lease_of("s1");
+  EXPECT_EQ(held.replica, "replica-a");
+  EXPECT_GT(held.left_s, 4.0);
+  EXPECT_LE(held.left_s, 5.0);
+  EXPECT_EQ(b->lease_of("s-none").replica, "");
   b->release_lease("s1", "replica-b");  // Not b's to give up.
   EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
   a->release_lease("s1", "replica-a");
