@@ -16,7 +16,7 @@ std::chrono::steady_clock::duration seconds_of(double s) {
 }  // namespace
 
 LeaseKeeper::LeaseKeeper(SessionStore& store, std::string replica, double lease_s,
-                         const Clock& clock, std::function<void(const std::string&)> on_lost)
+                         const Clock& clock, std::function<void(const std::string&, Loss)> on_lost)
     : store_(store),
       replica_(std::move(replica)),
       lease_s_(lease_s),
@@ -50,7 +50,7 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
     if (!store_.acquire_lease(id, replica_, lease_s_)) {
       SessionStore::LeaseView holder;
       try {
-        holder = store_.lease_of(id);
+        holder = store_.ask_for_lease(id, replica_);  // The holder hands it over (turn()).
       } catch (const StoreError&) {
         holder.left_s = lease_s_;  // At most that.
       }
@@ -66,7 +66,8 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
     throw ServiceError(ErrorCode::kUnavailable,
                        "the session store did not answer for the lease: " + std::string(e.what()));
   }
-  Lease& lease = leases_[id];  // Perhaps one being released: taken again.
+  Lease& lease = leases_[id];               // Perhaps one being released: taken again.
+  if (!lease.deadline) lease.taken = sent;  // New here.
   lease.streams = 1;
   lease.renewed = sent;
   if (lease.deadline) {
@@ -104,7 +105,7 @@ bool LeaseKeeper::holds(const std::string& id) const {
 }
 
 void LeaseKeeper::turn(TimePoint now) {
-  std::vector<std::string> lost;
+  std::vector<std::pair<std::string, Loss>> lost;
   {
     const std::lock_guard lock(mutex_);
     ++turns_;
@@ -130,15 +131,19 @@ void LeaseKeeper::turn(TimePoint now) {
     // Every lease this replica serves, in one statement: a turn costs one round trip to the
     // store however many sessions it serves.
     try {
-      const std::vector<std::string> renewed = store_.renew_leases(serving, replica_, lease_s_);
-      const std::set<std::string> ok(renewed.begin(), renewed.end());
+      const SessionStore::Renewal renewal = store_.renew_leases(serving, replica_, lease_s_);
+      const std::set<std::string> ok(renewal.renewed.begin(), renewal.renewed.end());
+      const std::set<std::string> wanted(renewal.wanted.begin(), renewal.wanted.end());
       for (const std::string& id : serving) {
-        if (ok.contains(id)) {
-          Lease& lease = leases_[id];
-          lease.renewed = now;
-          lease.deadline->extend_to(now + ttl_);
-        } else {
-          lost.push_back(id);  // Run out here and taken by another replica, or deleted.
+        if (!ok.contains(id)) {
+          lost.emplace_back(id, Loss::kLost);  // Run out here and taken by another replica, or
+          continue;                            // deleted.
+        }
+        Lease& lease = leases_[id];
+        lease.renewed = now;
+        lease.deadline->extend_to(now + ttl_);
+        if (wanted.contains(id) && now - lease.taken >= ttl_) {
+          lost.emplace_back(id, Loss::kHandedOver);
         }
       }
     } catch (const StoreError&) {
@@ -147,15 +152,21 @@ void LeaseKeeper::turn(TimePoint now) {
       // turn's start: a call that hung (a cut link) before it failed took that time too.
       const TimePoint failed = clock_.now();
       for (const std::string& id : serving) {
-        if (failed + period_ >= leases_[id].renewed + ttl_) lost.push_back(id);
+        if (failed + period_ >= leases_[id].renewed + ttl_) lost.emplace_back(id, Loss::kLost);
       }
     }
-    for (const std::string& id : lost) {
-      leases_[id].deadline->lapse();
+    for (const auto& [id, why] : lost) {
+      leases_[id].deadline->lapse();  // No more driving here, before the store lets it go.
       leases_.erase(id);
+      if (why != Loss::kHandedOver) continue;
+      try {
+        store_.release_lease(id, replica_);  // The one that asked takes it at once.
+      } catch (const StoreError&) {
+        // It runs out on its own within lease_s.
+      }
     }
   }
-  for (const std::string& id : lost) on_lost_(id);
+  for (const auto& [id, why] : lost) on_lost_(id, why);
 }
 
 void LeaseKeeper::start() {

@@ -29,14 +29,28 @@ namespace conav::session {
 /// A turn can be late (a renewal that hangs, a stopped process): each lease's LeaseDeadline,
 /// renewed + lease_s, stops the driving at that moment on its own.
 ///
+/// A lease another replica asked for (a stream of the session reached it and was refused:
+/// the router sends the session there now, e.g. nginx's ring once a restarted replica is
+/// back) is handed over at the next turn, once it has been held here a lease_s: its streams
+/// end, their clients reconnect through the router and find the other replica. Without it a
+/// session whose pilot stream reached one replica and robot stream another (each routed while
+/// the other replica was marked down) stays split: one holds the lease, the other is refused,
+/// for as long as the first stream lasts. The lease_s held first keeps a router that changes
+/// its mind from handing a session back and forth more than once a lease.
+///
 /// Time is the Clock's. The turns run on a thread of their own (start()), or are called by
 /// tests with a ManualClock (turn()). Thread-safe.
 class LeaseKeeper {
  public:
-  /// `on_lost(id)` is told of each session given up that way (another replica may take it);
-  /// called from turn() with no lock of the keeper's held. The store must outlive the keeper.
+  enum class Loss {
+    kLost,        ///< Not renewed in time, or taken by another replica after it ran out.
+    kHandedOver,  ///< Given to another replica that asked for it.
+  };
+  /// `on_lost(id, why)` is told of each session given up either way (another replica may take
+  /// it); called from turn() with no lock of the keeper's held. The store must outlive the
+  /// keeper.
   LeaseKeeper(SessionStore& store, std::string replica, double lease_s, const Clock& clock,
-              std::function<void(const std::string&)> on_lost);
+              std::function<void(const std::string&, Loss)> on_lost);
   /// Stops the thread (stop()).
   ~LeaseKeeper();
   LeaseKeeper(const LeaseKeeper&) = delete;
@@ -59,7 +73,7 @@ class LeaseKeeper {
   bool holds(const std::string& id) const;
 
   /// One turn at `now`: renews what is served, gives up what was released a turn ago, and
-  /// gives up (on_lost) what can no longer be renewed in time.
+  /// gives up (on_lost) what can no longer be renewed in time or another replica asked for.
   void turn(TimePoint now);
   /// Turns every lease_s / 3 on a thread of its own until stop() or the keeper is destroyed.
   void start();
@@ -73,6 +87,7 @@ class LeaseKeeper {
  private:
   struct Lease {
     std::size_t streams = 0;
+    TimePoint taken{};     ///< When the lease was taken here.
     TimePoint renewed{};   ///< When the last renewal that succeeded (or the take) was sent.
     TimePoint released{};  ///< When the last stream ended.
     std::shared_ptr<LeaseDeadline> deadline;  ///< renewed + lease_s.
@@ -83,7 +98,7 @@ class LeaseKeeper {
   const double lease_s_;
   const std::chrono::steady_clock::duration period_, ttl_;
   const Clock& clock_;
-  const std::function<void(const std::string&)> on_lost_;
+  const std::function<void(const std::string&, Loss)> on_lost_;
   mutable std::mutex mutex_;
   std::map<std::string, Lease> leases_;
   std::uint64_t turns_ = 0;

@@ -263,8 +263,17 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
   out.expired = take_up.expired.size();
   // The leases before the writer: its thread asks them what it may write from its first turn.
   if (store.shared()) {
-    leases_ = std::make_unique<LeaseKeeper>(store, params_.replica_name, params_.lease_s, clock_,
-                                            [this](const std::string& id) { hand_over(id); });
+    // What an operator reads in the log when a session leaves this replica.
+    leases_ = std::make_unique<LeaseKeeper>(
+        store, params_.replica_name, params_.lease_s, clock_,
+        [this, report](const std::string& id, LeaseKeeper::Loss why) {
+          hand_over(id);
+          if (!report) return;
+          report(why == LeaseKeeper::Loss::kHandedOver
+                     ? "session " + id + " handed over: another replica was asked for it"
+                     : "session " + id + " given up: its lease could not be renewed in time",
+                 false);
+        });
     leases_->start();
   }
   writer_ = std::make_unique<StoreWriter>(

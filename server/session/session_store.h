@@ -61,11 +61,19 @@ class SessionStore {
   /// @throws StoreError.
   virtual bool acquire_lease(const std::string& session_id, const std::string& replica,
                              double ttl_s) = 0;
+  /// What renew_leases did.
+  struct Renewal {
+    /// The ids renewed. Those missing are no longer the replica's (taken by another replica
+    /// after they expired, or their session was deleted).
+    std::vector<std::string> renewed;
+    /// Those of `renewed` another replica asked for (ask_for_lease) within the last
+    /// 2 x ttl_s: a stream of the session reached it, so the router sends the session there.
+    std::vector<std::string> wanted;
+  };
   /// Renews, in one statement, the leases `replica` holds on `session_ids`, until `ttl_s` from
-  /// now: the ids renewed. Those missing are no longer `replica`'s (taken by another replica
-  /// after they expired, or their session was deleted). @throws StoreError.
-  virtual std::vector<std::string> renew_leases(const std::vector<std::string>& session_ids,
-                                                const std::string& replica, double ttl_s) = 0;
+  /// now. @throws StoreError.
+  virtual Renewal renew_leases(const std::vector<std::string>& session_ids,
+                               const std::string& replica, double ttl_s) = 0;
   /// Gives the lease up, if `replica` holds it. @throws StoreError.
   virtual void release_lease(const std::string& session_id, const std::string& replica) = 0;
   /// A session's lease as the store sees it now.
@@ -75,6 +83,11 @@ class SessionStore {
   };
   /// @throws StoreError.
   virtual LeaseView lease_of(const std::string& session_id) = 0;
+  /// `replica` was refused the lease (acquire_lease) for a stream that reached it: tells the
+  /// holder, whose renewals report the session wanted until the lease changes hands, and
+  /// returns the lease as lease_of does. Nothing is asked of a lease that has expired.
+  /// @throws StoreError.
+  virtual LeaseView ask_for_lease(const std::string& session_id, const std::string& replica) = 0;
   /// Who holds the lease now (empty: nobody, or expired). @throws StoreError.
   std::string lease_holder(const std::string& session_id) { return lease_of(session_id).replica; }
 };

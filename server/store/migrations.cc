@@ -32,6 +32,9 @@ const std::vector<Migration>& migrations() {
         " touched_unix_s DOUBLE PRECISION NOT NULL)",
         "ALTER TABLE sessions ADD COLUMN grid_id TEXT",
         "ALTER TABLE maps ADD COLUMN grid_id TEXT"}},
+      // When another replica last asked for a lease (a stream of the session reached it):
+      // the holder hands the session over (lease_keeper.h). NULL: nobody asked.
+      {4, {"ALTER TABLE leases ADD COLUMN wanted_unix_s DOUBLE PRECISION"}},
   };
   return steps;
 }

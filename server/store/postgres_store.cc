@@ -217,7 +217,9 @@ bool PostgresStore::acquire_lease(const std::string& id, const std::string& repl
         std::string("INSERT INTO leases (session_id, replica, expires_unix_s) VALUES ($1, $2, ") +
             kNow +
             " + $3) ON CONFLICT (session_id) DO UPDATE SET replica = excluded.replica, "
-            "expires_unix_s = excluded.expires_unix_s WHERE leases.replica = excluded.replica "
+            "expires_unix_s = excluded.expires_unix_s, wanted_unix_s = CASE WHEN "
+            "leases.replica = excluded.replica THEN leases.wanted_unix_s END "
+            "WHERE leases.replica = excluded.replica "
             "OR leases.expires_unix_s < " +
             kNow + " RETURNING replica",
         id, replica, ttl_s);
@@ -226,10 +228,11 @@ bool PostgresStore::acquire_lease(const std::string& id, const std::string& repl
   });
 }
 
-std::vector<std::string> PostgresStore::renew_leases(const std::vector<std::string>& ids,
-                                                     const std::string& replica, double ttl_s) {
-  std::vector<std::string> renewed;
-  if (ids.empty()) return renewed;
+session::SessionStore::Renewal PostgresStore::renew_leases(const std::vector<std::string>& ids,
+                                                           const std::string& replica,
+                                                           double ttl_s) {
+  Renewal out;
+  if (ids.empty()) return out;
   const std::lock_guard lock(mutex_);
   return guarded("renew leases", [&](pqxx::connection& c) {
     pqxx::work w(c);
@@ -247,11 +250,16 @@ std::vector<std::string> PostgresStore::renew_leases(const std::vector<std::stri
     list += '}';
     const pqxx::result r = w.exec_params(
         std::string("UPDATE leases SET expires_unix_s = ") + kNow +
-            " + $3 WHERE replica = $2 AND session_id = ANY($1::text[]) RETURNING session_id",
+            " + $3 WHERE replica = $2 AND session_id = ANY($1::text[]) RETURNING session_id, "
+            "COALESCE(wanted_unix_s >= " +
+            kNow + " - 2 * $3, false)",
         list, replica, ttl_s);
     w.commit();
-    for (const auto& row : r) renewed.push_back(row[0].as<std::string>());
-    return renewed;
+    for (const auto& row : r) {
+      out.renewed.push_back(row[0].as<std::string>());
+      if (row[1].as<bool>()) out.wanted.push_back(out.renewed.back());
+    }
+    return out;
   });
 }
 
@@ -274,6 +282,22 @@ session::SessionStore::LeaseView PostgresStore::lease_of(const std::string& id) 
                                              "expires_unix_s >= " +
                                              kNow,
                                          id);
+    if (r.empty()) return LeaseView{};
+    return LeaseView{r[0][0].as<std::string>(), r[0][1].as<double>()};
+  });
+}
+
+session::SessionStore::LeaseView PostgresStore::ask_for_lease(const std::string& id,
+                                                              const std::string& replica) {
+  const std::lock_guard lock(mutex_);
+  return guarded("ask for a lease", [&](pqxx::connection& c) {
+    pqxx::work w(c);
+    const pqxx::result r =
+        w.exec_params(std::string("UPDATE leases SET wanted_unix_s = ") + kNow +
+                          " WHERE session_id = $1 AND replica <> $2 AND expires_unix_s >= " + kNow +
+                          " RETURNING replica, expires_unix_s - " + kNow,
+                      id, replica);
+    w.commit();
     if (r.empty()) return LeaseView{};
     return LeaseView{r[0][0].as<std::string>(), r[0][1].as<double>()};
   });

@@ -33,10 +33,11 @@ class PostgresStore final : public session::SessionStore {
   bool shared() const override;
   bool acquire_lease(const std::string& session_id, const std::string& replica,
                      double ttl_s) override;
-  std::vector<std::string> renew_leases(const std::vector<std::string>& session_ids,
-                                        const std::string& replica, double ttl_s) override;
+  Renewal renew_leases(const std::vector<std::string>& session_ids, const std::string& replica,
+                       double ttl_s) override;
   void release_lease(const std::string& session_id, const std::string& replica) override;
   LeaseView lease_of(const std::string& session_id) override;
+  LeaseView ask_for_lease(const std::string& session_id, const std::string& replica) override;
 
  private:
   struct Connection;  ///< libpqxx's, kept out of this header.

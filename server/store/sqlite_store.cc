@@ -250,8 +250,10 @@ bool SqliteStore::acquire_lease(const std::string& id, const std::string& replic
                                "VALUES (?1, ?2, ") +
                        kNow +
                        " + ?3) ON CONFLICT (session_id) DO UPDATE SET "
-                       "replica = excluded.replica, expires_unix_s = excluded.expires_unix_s "
-                       "WHERE leases.replica = excluded.replica OR leases.expires_unix_s < " +
+                       "replica = excluded.replica, expires_unix_s = excluded.expires_unix_s, "
+                       "wanted_unix_s = CASE WHEN leases.replica = excluded.replica THEN "
+                       "leases.wanted_unix_s END WHERE leases.replica = excluded.replica OR "
+                       "leases.expires_unix_s < " +
                        kNow + " RETURNING replica");
   s.bind(1, id).bind(2, replica).bind(3, ttl_s);
   const bool taken = s.step();
@@ -260,10 +262,10 @@ bool SqliteStore::acquire_lease(const std::string& id, const std::string& replic
   return taken;
 }
 
-std::vector<std::string> SqliteStore::renew_leases(const std::vector<std::string>& ids,
-                                                   const std::string& replica, double ttl_s) {
-  std::vector<std::string> renewed;
-  if (ids.empty()) return renewed;
+session::SessionStore::Renewal SqliteStore::renew_leases(const std::vector<std::string>& ids,
+                                                         const std::string& replica, double ttl_s) {
+  Renewal out;
+  if (ids.empty()) return out;
   const std::lock_guard lock(mutex_);
   // The ids as a JSON array, read back by json_each: one statement for any number of them.
   std::string list = "[";
@@ -279,10 +281,15 @@ std::vector<std::string> SqliteStore::renew_leases(const std::vector<std::string
   list += ']';
   Statement s(db_, std::string("UPDATE leases SET expires_unix_s = ") + kNow +
                        " + ?3 WHERE replica = ?2 AND session_id IN "
-                       "(SELECT value FROM json_each(?1)) RETURNING session_id");
+                       "(SELECT value FROM json_each(?1)) RETURNING session_id, "
+                       "COALESCE(wanted_unix_s >= " +
+                       kNow + " - 2 * ?3, 0)");
   s.bind(1, list).bind(2, replica).bind(3, ttl_s);
-  while (s.step()) renewed.push_back(s.text(0));
-  return renewed;
+  while (s.step()) {
+    out.renewed.push_back(s.text(0));
+    if (s.real(1) != 0.0) out.wanted.push_back(out.renewed.back());
+  }
+  return out;
 }
 
 void SqliteStore::release_lease(const std::string& id, const std::string& replica) {
@@ -298,6 +305,20 @@ session::SessionStore::LeaseView SqliteStore::lease_of(const std::string& id) {
   s.bind(1, id);
   if (!s.step()) return {};
   return {s.text(0), s.real(1)};
+}
+
+session::SessionStore::LeaseView SqliteStore::ask_for_lease(const std::string& id,
+                                                            const std::string& replica) {
+  const std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("UPDATE leases SET wanted_unix_s = ") + kNow +
+                       " WHERE session_id = ?1 AND replica <> ?2 AND expires_unix_s >= " + kNow +
+                       " RETURNING replica, expires_unix_s - " + kNow);
+  s.bind(1, id).bind(2, replica);
+  LeaseView out;
+  if (s.step()) out = {s.text(0), s.real(1)};
+  while (s.step()) {
+  }
+  return out;
 }
 
 std::vector<session::MapRecord> SqliteStore::load_maps() {

@@ -88,6 +88,29 @@ json get_session(const std::string& proxy, const std::string& id, const std::str
   return json::parse(r.out);
 }
 
+/// A replica named `name` on the store, listening on `listen` (a port of 0: any).
+std::unique_ptr<ChildProcess> start_replica(const std::string& dir, const std::string& store,
+                                            const std::string& name, const std::string& listen,
+                                            std::string* address) {
+  const std::string config = dir + "/" + name + ".yaml";
+  std::ofstream(config) << "store: " << store << "\nserver:\n  replica_name: " << name
+                        << "\n  lease_s: 1.0\n";
+  auto p = std::make_unique<ChildProcess>(std::vector<std::string>{
+      kServer, "--config", config, "--listen", listen, "--metrics-listen", "off"});
+  *address = start_server(*p);
+  return p;
+}
+
+/// Waits (bounded) until conav-ctl answers through the proxy.
+bool wait_healthy(const std::string& proxy) {
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < deadline) {
+    if (run_process(kCtl + " --server " + proxy + " health").exit_code == 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheGoal) {
   CONAV_REQUIRE(have_postgres_server(), "a PostgreSQL server (postgresql-15)");
   CONAV_REQUIRE(std::filesystem::exists(kNginx), "nginx (nginx-light)");
@@ -99,12 +122,8 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   std::map<std::string, std::unique_ptr<ChildProcess>> replicas;
   std::vector<std::string> addresses;
   for (const std::string name : {"r1", "r2", "r3"}) {
-    const std::string config = dir + "/" + name + ".yaml";
-    std::ofstream(config) << "store: " << pg.url() << "\nserver:\n  replica_name: " << name
-                          << "\n  lease_s: 1.0\n";
-    replicas[name] = std::make_unique<ChildProcess>(std::vector<std::string>{
-        kServer, "--config", config, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
-    addresses.push_back(start_server(*replicas[name]));
+    addresses.emplace_back();
+    replicas[name] = start_replica(dir, pg.url(), name, "127.0.0.1:0", &addresses.back());
   }
   const int port = free_loopback_port();
   write_nginx_config(dir, addresses, port);
@@ -113,13 +132,7 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   ASSERT_EQ(checked.exit_code, 0) << "nginx -t: " << checked.err;
   ChildProcess nginx({kNginx, "-p", dir, "-c", dir + "/nginx.conf", "-g", "daemon off;"});
   const std::string proxy = "127.0.0.1:" + std::to_string(port);
-  bool up = false;
-  const auto deadline = Clock::now() + std::chrono::seconds(10);
-  while (!up && Clock::now() < deadline) {
-    up = run_process(kCtl + " --server " + proxy + " health").exit_code == 0;
-    if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_TRUE(up) << read_text(dir + "/error.log");
+  ASSERT_TRUE(wait_healthy(proxy)) << read_text(dir + "/error.log");
 
   // How sessions spread: each is served by the replica its id hashes to.
   std::map<std::string, int> spread;
@@ -247,6 +260,96 @@ TEST(FailoverTest, AKilledReplicasSessionMovesToAnotherBehindNginxAndReachesTheG
   EXPECT_EQ(nginx.wait(10'000), 0);
   for (auto& [name, p] : replicas) {
     if (name == serving) continue;
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(10'000), 0) << name;
+  }
+}
+
+// nginx routed a session's station while the replica its ring names was down (to the next
+// one, which took the lease) and its robot once that replica was back: one replica holds the
+// lease for the station's stream, the other refuses the robot. Breaking it looks like: the
+// robot refused for as long as the station's stream lasts, the goal never reached (what the
+// chaos run found after restarting every replica at once).
+TEST(FailoverTest, ASessionSplitAcrossTwoReplicasComesTogetherOnTheOneNginxNames) {
+  CONAV_REQUIRE(have_postgres_server(), "a PostgreSQL server (postgresql-15)");
+  CONAV_REQUIRE(std::filesystem::exists(kNginx), "nginx (nginx-light)");
+  PostgresServer pg;
+  const std::string dir = temp_path("split");
+  std::filesystem::create_directories(dir);
+  ::chmod(dir.c_str(), 0777);
+  // Fixed ports: the replica restarted below must be where nginx knows it.
+  std::map<std::string, std::string> listen;
+  std::map<std::string, std::unique_ptr<ChildProcess>> replicas;
+  std::vector<std::string> addresses;
+  for (const std::string name : {"r1", "r2"}) {
+    listen[name] = "127.0.0.1:" + std::to_string(free_loopback_port());
+    addresses.emplace_back();
+    replicas[name] = start_replica(dir, pg.url(), name, listen[name], &addresses.back());
+  }
+  const int port = free_loopback_port();
+  write_nginx_config(dir, addresses, port);
+  ChildProcess nginx({kNginx, "-p", dir, "-c", dir + "/nginx.conf", "-g", "daemon off;"});
+  const std::string proxy = "127.0.0.1:" + std::to_string(port);
+  ASSERT_TRUE(wait_healthy(proxy)) << read_text(dir + "/error.log");
+
+  const ProcessResult made = run_process(kCtl + " --server " + proxy +
+                                         " --json create-session --turn-toward-safe-velocity");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json created = json::parse(made.out);
+  const std::string id = created["session_id"], token = created["token"];
+  const std::string named = get_session(proxy, id, token).value("replica", std::string());
+  ASSERT_TRUE(replicas.contains(named)) << "the replica nginx's ring names: " << named;
+  const std::string other = named == "r1" ? "r2" : "r1";
+  const auto holder = [&] {
+    const std::string h = pg.psql("SELECT replica FROM leases WHERE session_id = '" + id + "'");
+    return h.substr(0, h.find('\n'));
+  };
+
+  // The station while the named replica is down: nginx marks it failed, the other one serves.
+  replicas[named]->signal(SIGTERM);
+  ASSERT_EQ(replicas[named]->wait(10'000), 0);
+  ChildProcess station(
+      {kStation, "--server", proxy, "--session", id, "--token", token, "--exit-at-goal"});
+  for (int i = 0; i < 100 && holder() != other; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(holder(), other) << "the station's stream leased at the other replica";
+  // The named replica back, and nginx sending the session there again (after fail_timeout).
+  std::string again;
+  replicas[named] = start_replica(dir, pg.url(), named, listen[named], &again);
+  bool routed = false;
+  for (int i = 0; i < 100 && !routed; ++i) {
+    routed = get_session(proxy, id, token).value("replica", std::string()) == named;
+    if (!routed) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(routed) << "nginx routes the session to " << named << " again";
+  ASSERT_EQ(holder(), other) << "still split when the robot comes";
+
+  const std::string drive_log = dir + "/drive.jsonl";
+  ChildProcess robot(
+      {kRobot, "--server", proxy, "--session", id, "--token", token, "--drive-log", drive_log});
+  std::vector<std::string> lines;
+  for (std::string line; !(line = station.read_line(60'000)).empty();) lines.push_back(line);
+  EXPECT_EQ(station.wait(10'000), 0) << "the station saw the goal";
+  EXPECT_EQ(get_session(proxy, id, token).value("state", std::string()), "SESSION_STATE_AT_GOAL");
+  robot.signal(SIGTERM);
+  EXPECT_EQ(robot.wait(5000), 0);
+  std::ifstream in(drive_log);
+  std::set<std::string> drivers;
+  int moving = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (!json::accept(line)) continue;  // The last, cut by a kill.
+    const json d = json::parse(line);
+    if (std::abs(d["speed_mps"].get<double>()) < 1e-9) continue;
+    ++moving;
+    drivers.insert(d.value("replica", std::string()));
+  }
+  EXPECT_GT(moving, 0);
+  EXPECT_EQ(drivers, std::set<std::string>{named}) << "driven where nginx sends the session";
+
+  nginx.signal(SIGQUIT);
+  EXPECT_EQ(nginx.wait(10'000), 0);
+  for (auto& [name, p] : replicas) {
     p->signal(SIGTERM);
     EXPECT_EQ(p->wait(10'000), 0) << name;
   }

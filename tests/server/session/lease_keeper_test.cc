@@ -19,9 +19,11 @@ struct Fixture {
   }
   ManualClock clock;
   MemoryStore store;
-  std::vector<std::string> lost;
-  LeaseKeeper a{store, "a", 0.3, clock, [this](const std::string& id) { lost.push_back(id); }};
-  LeaseKeeper b{store, "b", 0.3, clock, [](const std::string&) {}};
+  std::vector<std::string> lost, handed;  // a's, by LeaseKeeper::Loss.
+  LeaseKeeper a{store, "a", 0.3, clock, [this](const std::string& id, LeaseKeeper::Loss why) {
+                  (why == LeaseKeeper::Loss::kLost ? lost : handed).push_back(id);
+                }};
+  LeaseKeeper b{store, "b", 0.3, clock, [](const std::string&, LeaseKeeper::Loss) {}};
   void step(std::chrono::milliseconds d) {
     clock.advance(d);
     a.turn(clock.now());
@@ -32,6 +34,9 @@ TEST(LeaseKeeperTest, OneReplicaAtATimeAndRenewedWhileItServes) {
   Fixture f;
   EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);
   EXPECT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kAlreadyHeld) << "a second stream";
+  for (int i = 0; i < 30; ++i) f.step(100ms);  // Three seconds, ten leases long.
+  EXPECT_TRUE(f.lost.empty()) << "renewed every turn";
+  EXPECT_EQ(f.store.lease_holder("s1"), "a");
   try {
     f.b.claim("s1");
     ADD_FAILURE() << "b took a lease a holds";
@@ -39,15 +44,37 @@ TEST(LeaseKeeperTest, OneReplicaAtATimeAndRenewedWhileItServes) {
     EXPECT_EQ(e.code(), ErrorCode::kUnavailable);
     EXPECT_NE(std::string(e.what()).find("replica 'a'"), std::string::npos) << e.what();
   }
-  for (int i = 0; i < 30; ++i) f.step(100ms);  // Three seconds, ten leases long.
-  EXPECT_TRUE(f.lost.empty()) << "renewed every turn";
-  EXPECT_EQ(f.store.lease_holder("s1"), "a");
-  EXPECT_THROW(f.b.claim("s1"), ServiceError);
+  EXPECT_EQ(f.store.lease_holder("s1"), "a") << "refused, b only asked for it";
 }
 
-// Breaking it looks like: the replica keeps serving until its lease has run out in the store
-// (the rule before issue 26 gave up only once the last renewal was a whole lease old, when
-// another replica could already be driving the session).
+// Breaking it looks like: a session whose pilot stream reached one replica and robot stream
+// another stays split for as long as the first stream lasts, the robot refused every time it
+// asks (what the chaos run found after all replicas restarted at once).
+TEST(LeaseKeeperTest, ALeaseAnotherReplicaAskedForIsHandedOverOnceHeldALease) {
+  Fixture f;
+  std::shared_ptr<const LeaseDeadline> d;
+  ASSERT_EQ(f.a.claim("s1", &d), LeaseKeeper::Claim::kTaken);  // Taken at t = 0.
+  f.step(100ms);
+  EXPECT_THROW(f.b.claim("s1"), ServiceError) << "refused, and asks for it";
+  f.step(100ms);  // 200 ms: held here less than a lease (0.3 s).
+  EXPECT_TRUE(f.handed.empty()) << "not handed back and forth faster than once a lease";
+  EXPECT_TRUE(f.a.holds("s1"));
+  EXPECT_EQ(f.store.lease_holder("s1"), "a");
+  f.step(100ms);  // 300 ms.
+  EXPECT_EQ(f.handed, std::vector<std::string>{"s1"});
+  EXPECT_TRUE(f.lost.empty()) << "handed over, not lost";
+  EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_FALSE(d->holds_at(f.clock.now())) << "no more driving here";
+  EXPECT_EQ(f.store.lease_holder("s1"), "") << "given up in the store, not left to run out";
+  EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken) << "at once";
+  // b holds it now: a's old want is gone with a's lease, so b keeps it.
+  for (int i = 0; i < 10; ++i) {
+    f.clock.advance(100ms);
+    f.b.turn(f.clock.now());
+  }
+  EXPECT_EQ(f.store.lease_holder("s1"), "b");
+}
+
 TEST(LeaseKeeperTest, AReplicaThatCannotRenewGivesUpBeforeItsLeaseRunsOut) {
   Fixture f;
   ASSERT_EQ(f.a.claim("s1"), LeaseKeeper::Claim::kTaken);

@@ -55,14 +55,17 @@ class MemoryStore final : public SessionStore {
     if (fail_) throw StoreError("memory: made to fail");
     const double now = now_s();
     auto it = leases_.find(id);
-    if (it != leases_.end() && it->second.first != replica && it->second.second >= now) {
+    if (it != leases_.end() && it->second.replica != replica && it->second.expires >= now) {
       return false;
     }
-    leases_[id] = {replica, now + ttl_s};
+    Lease& l = leases_[id];
+    if (l.replica != replica) l.wanted = kNever;  // Asked of the one before.
+    l.replica = replica;
+    l.expires = now + ttl_s;
     return true;
   }
-  std::vector<std::string> renew_leases(const std::vector<std::string>& ids,
-                                        const std::string& replica, double ttl_s) override {
+  Renewal renew_leases(const std::vector<std::string>& ids, const std::string& replica,
+                       double ttl_s) override {
     std::function<void()> hook;  // Called with no lock held: it may block, as a hung call.
     {
       const std::lock_guard lock(mutex_);
@@ -71,26 +74,38 @@ class MemoryStore final : public SessionStore {
     if (hook) hook();
     const std::lock_guard lock(mutex_);
     if (fail_) throw StoreError("memory: made to fail");
-    std::vector<std::string> renewed;
+    Renewal out;
+    const double now = now_s();
     for (const std::string& id : ids) {
       auto it = leases_.find(id);
-      if (it == leases_.end() || it->second.first != replica) continue;
-      it->second.second = now_s() + ttl_s;
-      renewed.push_back(id);
+      if (it == leases_.end() || it->second.replica != replica) continue;
+      it->second.expires = now + ttl_s;
+      out.renewed.push_back(id);
+      if (it->second.wanted >= now - 2 * ttl_s) out.wanted.push_back(id);
     }
-    return renewed;
+    return out;
   }
   void release_lease(const std::string& id, const std::string& replica) override {
     const std::lock_guard lock(mutex_);
-    if (auto it = leases_.find(id); it != leases_.end() && it->second.first == replica) {
+    if (auto it = leases_.find(id); it != leases_.end() && it->second.replica == replica) {
       leases_.erase(it);
     }
   }
   LeaseView lease_of(const std::string& id) override {
     const std::lock_guard lock(mutex_);
     auto it = leases_.find(id);
-    if (it == leases_.end() || it->second.second < now_s()) return {};
-    return {it->second.first, it->second.second - now_s()};
+    if (it == leases_.end() || it->second.expires < now_s()) return {};
+    return {it->second.replica, it->second.expires - now_s()};
+  }
+  LeaseView ask_for_lease(const std::string& id, const std::string& replica) override {
+    const std::lock_guard lock(mutex_);
+    if (fail_) throw StoreError("memory: made to fail");
+    auto it = leases_.find(id);
+    if (it == leases_.end() || it->second.replica == replica || it->second.expires < now_s()) {
+      return {};
+    }
+    it->second.wanted = now_s();
+    return {it->second.replica, it->second.expires - now_s()};
   }
   void set_shared(bool shared) { shared_ = shared; }
 
@@ -131,7 +146,13 @@ class MemoryStore final : public SessionStore {
   bool fail_ = false;
   std::function<void()> before_renew_;
   bool shared_ = false;
-  std::map<std::string, std::pair<std::string, double>> leases_;
+  static constexpr double kNever = -1e300;
+  struct Lease {
+    std::string replica;
+    double expires = 0.0;
+    double wanted = kNever;  ///< When another replica last asked for it.
+  };
+  std::map<std::string, Lease> leases_;
   const Clock* clock_ = nullptr;
   double now_s() const {
     const TimePoint now = clock_ ? clock_->now() : std::chrono::steady_clock::now();

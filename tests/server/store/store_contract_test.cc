@@ -372,14 +372,53 @@ TEST_P(StoreContractTest, LeasesAreRenewedTogetherOnlyWhileTheyAreTheReplicas) {
   ASSERT_TRUE(a->acquire_lease("s1", "replica-a", 0.3));
   ASSERT_TRUE(a->acquire_lease("s2", "replica-a", 0.3));
   ASSERT_TRUE(b->acquire_lease("s3", "replica-b", 5.0));
-  std::vector<std::string> renewed =
+  SessionStore::Renewal r =
       a->renew_leases({"s1", "s2", "s3", "s-none", "quote\"d"}, "replica-a", 5.0);
-  std::sort(renewed.begin(), renewed.end());
-  EXPECT_EQ(renewed, (std::vector<std::string>{"s1", "s2"})) << "not b's, not a missing one";
+  std::sort(r.renewed.begin(), r.renewed.end());
+  EXPECT_EQ(r.renewed, (std::vector<std::string>{"s1", "s2"})) << "not b's, not a missing one";
+  EXPECT_TRUE(r.wanted.empty());
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
   EXPECT_EQ(b->lease_holder("s1"), "replica-a") << "renewed past its first 0.3 s";
   EXPECT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
-  EXPECT_TRUE(a->renew_leases({}, "replica-a", 5.0).empty());
+  const SessionStore::Renewal none = a->renew_leases({}, "replica-a", 5.0);
+  EXPECT_TRUE(none.renewed.empty());
+  EXPECT_TRUE(none.wanted.empty());
+}
+
+TEST_P(StoreContractTest, ARefusedReplicaAsksTheHolderWhoseRenewalsSayItIsWanted) {
+  auto a = backend_->open();
+  auto b = backend_->open();
+  ASSERT_TRUE(a->acquire_lease("s1", "replica-a", 5.0));
+  ASSERT_TRUE(a->acquire_lease("s2", "replica-a", 5.0));
+  ASSERT_FALSE(b->acquire_lease("s1", "replica-b", 5.0));
+  // What a refused stream is told to wait (x-conav-retry-after-ms), on the store's clock.
+  const SessionStore::LeaseView asked = b->ask_for_lease("s1", "replica-b");
+  EXPECT_EQ(asked.replica, "replica-a");
+  EXPECT_GT(asked.left_s, 4.0);
+  EXPECT_LE(asked.left_s, 5.0);
+  EXPECT_EQ(b->ask_for_lease("s-none", "replica-b").replica, "") << "nobody's to ask";
+  EXPECT_EQ(a->ask_for_lease("s2", "replica-a").replica, "") << "not of itself";
+  SessionStore::Renewal r = a->renew_leases({"s1", "s2"}, "replica-a", 5.0);
+  std::sort(r.renewed.begin(), r.renewed.end());
+  EXPECT_EQ(r.renewed, (std::vector<std::string>{"s1", "s2"}));
+  EXPECT_EQ(r.wanted, std::vector<std::string>{"s1"});
+  EXPECT_TRUE(a->acquire_lease("s1", "replica-a", 5.0)) << "its own, renewed";
+  EXPECT_EQ(a->renew_leases({"s1"}, "replica-a", 5.0).wanted, std::vector<std::string>{"s1"})
+      << "still asked for";
+  // A want older than two leases is forgotten: the one who asked has gone elsewhere.
+  backend_->sql("UPDATE leases SET wanted_unix_s = wanted_unix_s - 11");
+  EXPECT_TRUE(a->renew_leases({"s1"}, "replica-a", 5.0).wanted.empty());
+  // Asked again, handed over: the new holder is not asked for it by what was asked of a.
+  b->ask_for_lease("s1", "replica-b");
+  a->release_lease("s1", "replica-a");
+  ASSERT_TRUE(b->acquire_lease("s1", "replica-b", 5.0));
+  EXPECT_TRUE(b->renew_leases({"s1"}, "replica-b", 5.0).wanted.empty());
+  // And taken over once run out (not released): the want is the old holder's too.
+  ASSERT_TRUE(a->acquire_lease("s3", "replica-a", 0.2));
+  b->ask_for_lease("s3", "replica-b");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(b->acquire_lease("s3", "replica-b", 5.0));
+  EXPECT_TRUE(b->renew_leases({"s3"}, "replica-b", 5.0).wanted.empty());
 }
 
 TEST_P(StoreContractTest, RemovingASessionRemovesItsLease) {
