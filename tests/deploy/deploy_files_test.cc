@@ -237,7 +237,9 @@ TEST(NginxConfTest, HashesOnTheSessionHeaderWithLongStreamTimeouts) {
   EXPECT_THAT(conf, HasSubstr("grpc_pass grpc://conav_replicas;"));
   EXPECT_THAT(conf, HasSubstr("http2;"));
   EXPECT_THAT(conf, HasSubstr("grpc_read_timeout 3600s;"));
-  EXPECT_THAT(conf, HasSubstr("max_fails=1 fail_timeout="));
+  // No passive marks: nginx would keep a restarted replica marked while drive streams last.
+  EXPECT_THAT(conf, HasSubstr("max_fails=0;"));
+  EXPECT_THAT(conf, ::testing::Not(HasSubstr("max_fails=1")));
 }
 
 }  // namespace
