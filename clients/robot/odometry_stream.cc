@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "clients/common/cancel_on_stop.h"
 #include "clients/common/connection.h"
 #include "proto/convert/geometry_wire.h"
 #include "server/config/pose_text.h"
@@ -28,10 +29,14 @@ geometry::Pose2 odom_origin(const std::shared_ptr<grpc::Channel>& channel,
 bool OdometryStream::operator()(Stream& stream, grpc::ClientContext& ctx) {
   bool streamed = false;
   std::string replica;  // Who drives it on this stream (for the drive log).
+  // Each state sent has its command back within a round trip: one that has not come in
+  // kReplySilence, the stream is dead however it looks (and the base already stopped).
+  CancelOnStop watchdog(ctx, stop_, kReplySilence);
   auto next = Clock::now();
   while (!stop_) {
     next += std::chrono::microseconds(1'000'000 / rate_hz_);
     std::this_thread::sleep_until(next);
+    watchdog.touch();  // Counted only while a Write or its Read waits.
     const auto odom = base_.latest_odometry();
     if (!odom || !hold_.fresh(Clock::now(), odom->stamp)) continue;  // Nothing true to send.
     v1::RobotState state;

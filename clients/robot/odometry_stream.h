@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -32,6 +33,9 @@ geometry::Pose2 odom_origin(const std::shared_ptr<grpc::Channel>& channel,
 /// shielded, held, and the replica that sent it, from x-conav-replica).
 class OdometryStream {
  public:
+  /// How long one state may wait for its command before the stream is ended and asked again.
+  static constexpr std::chrono::milliseconds kReplySilence{2000};
+
   using Stream = grpc::ClientReaderWriterInterface<v1::RobotState, v1::DriveCommand>;
 
   OdometryStream(devices::RobotBase& base, BaseHold& hold, geometry::Pose2 origin, int rate_hz,

@@ -220,5 +220,45 @@ TEST(RestartTest, AStoreThatCannotBeOpenedIsAOneLineErrorAtStart) {
       << pg.err;
 }
 
+// A server that stops answering (SIGSTOPped: the connection stays, nothing comes back; nginx
+// holding a stream whose replica went looks the same). Breaking it looks like: the robot waits
+// in its stream's Read for good, and a SIGTERM does not end it (the chaos run's robot, minutes).
+TEST(RestartTest, ARobotWhoseServerStopsAnsweringAsksAgainAndStillStopsWhenTold) {
+  ChildProcess server({kServer, "--listen", "127.0.0.1:0", "--metrics-listen", "off"});
+  const std::string address = start_server(server);
+  const ProcessResult made = run_process(kCtl + " --server " + address + " --json create-session");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const json created = json::parse(made.out);
+  const std::string dir = temp_path("silent");
+  std::filesystem::create_directories(dir);
+  const std::string drive_log = dir + "/drive.jsonl";
+  // Its stderr on the stdout the test reads.
+  ChildProcess robot({"/bin/sh", "-c", "exec \"$0\" \"$@\" 2>&1", kRobot, "--server", address,
+                      "--session", created["session_id"], "--token", created["token"],
+                      "--drive-log", drive_log});
+  bool driving = false;
+  for (int i = 0; i < 200 && !driving; ++i) {
+    driving = std::filesystem::exists(drive_log) && std::filesystem::file_size(drive_log) > 4096;
+    if (!driving) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(driving) << "the robot streams";
+  server.signal(SIGSTOP);
+  const double stopped_at = now_s();
+  double ended_at = 0.0;
+  for (std::string line; ended_at == 0.0 && !(line = robot.read_line(5000)).empty();) {
+    if (line.find("stream ended (CANCELLED") != std::string::npos) ended_at = now_s();
+  }
+  ASSERT_GT(ended_at, 0.0) << "the robot gave up the silent stream";
+  const double after = ended_at - stopped_at;
+  std::fprintf(stderr, "silent server: stream ended %.3f s after the stop\n", after);
+  EXPECT_GE(after, 1.9) << "not before its reply silence (2 s)";
+  EXPECT_LT(after, 4.0);
+  robot.signal(SIGTERM);  // Asking again meanwhile, of the same silent server.
+  EXPECT_EQ(robot.wait(3000), 0) << "stopped when told, the server still silent";
+  server.signal(SIGCONT);
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait(10'000), 0);
+}
+
 }  // namespace
 }  // namespace conav::testing
