@@ -61,6 +61,13 @@ if(CONAV_BUILD_TESTS)
   add_test(NAME conav_layering COMMAND bash ${PROJECT_SOURCE_DIR}/tests/layering.sh
                                        ${CMAKE_BINARY_DIR})
   set_tests_properties(conav_layering PROPERTIES LABELS unit)
+  # The chaos run of a site (tests/chaos/chaos_run.sh), in CI for 120 s with a fault every
+  # 15 s; the benchmark's is 600 s (docs/site.md). Its logs stay in the build folder.
+  add_test(NAME conav_chaos_run
+           COMMAND sh -c "rm -rf \"$1\" && exec bash \"$2\" --build \"$3\" --out \"$1\" --duration-s 120 --fault-every-s 15"
+                   chaos ${CMAKE_BINARY_DIR}/chaos ${PROJECT_SOURCE_DIR}/tests/chaos/chaos_run.sh
+                   ${CMAKE_BINARY_DIR})
+  set_tests_properties(conav_chaos_run PROPERTIES LABELS "chaos;slow" TIMEOUT 600)
 endif()
 if(CONAV_FUZZ)
   add_subdirectory(fuzz)

@@ -47,6 +47,7 @@ struct Metrics::Impl {
   prometheus::Family<prometheus::Counter>& rejected;
   prometheus::Family<prometheus::Gauge>& resources;
   prometheus::Family<prometheus::Gauge>& store;
+  prometheus::Family<prometheus::Gauge>& leases;
   std::mutex mutex;  // Family::Add is thread-safe; the histogram's Observe is too. Errors are rare.
 
   Impl(const std::string& listen, session::ThreadPriority priority)
@@ -96,7 +97,13 @@ struct Metrics::Impl {
                         "change not yet written), last_batch_seconds, max_batch_seconds, failing "
                         "(0 or 1), and the totals batches, records, failures, "
                         "batch_seconds_total")
-                  .Register(*registry)) {
+                  .Register(*registry)),
+        leases(prometheus::BuildGauge()
+                   .Name("conav_leases")
+                   .Help("This replica's session leases (a shared store), by kind: held, and "
+                         "the totals taken, refused (another replica held it), handed_over "
+                         "(to a replica that asked), lost (not renewed in time)")
+                   .Register(*registry)) {
     exposer.RegisterCollectable(registry);
   }
 };
@@ -113,6 +120,17 @@ void Metrics::update(const session::SessionManager::Usage& u) {
   for (const auto& [kind, value] : kinds) {
     impl_->resources.Add({{"kind", kind}}).Set(static_cast<double>(value));
   }
+}
+
+void Metrics::update_leases(const session::LeaseKeeper::Stats& s) {
+  const std::lock_guard lock(impl_->mutex);
+  const std::pair<const char*, double> kinds[] = {
+      {"held", static_cast<double>(s.held)},
+      {"taken", static_cast<double>(s.taken)},
+      {"refused", static_cast<double>(s.refused)},
+      {"handed_over", static_cast<double>(s.handed_over)},
+      {"lost", static_cast<double>(s.lost)}};
+  for (const auto& [kind, value] : kinds) impl_->leases.Add({{"kind", kind}}).Set(value);
 }
 
 void Metrics::update_foxglove(std::size_t clients, std::uint64_t dropped) {

@@ -33,6 +33,7 @@ class Metrics {
   void update_foxglove(std::size_t clients, std::uint64_t dropped);
   /// Sets conav_store{kind} from the store writer's figures.
   void update_store(const session::StoreWriter::Stats& stats);
+  void update_leases(const session::LeaseKeeper::Stats& stats);
 
  private:
   struct Impl;

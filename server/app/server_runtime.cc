@@ -193,6 +193,9 @@ void ServerRuntime::housekeeping() {
   give_back_memory(usage.trees.bytes);
   if (metrics_) metrics_->update(usage);
   if (metrics_ && foxglove_) metrics_->update_foxglove(foxglove_->clients(), foxglove_->dropped());
+  if (const auto leases = manager_->lease_stats()) {
+    if (metrics_) metrics_->update_leases(*leases);
+  }
   if (const auto stats = manager_->store_stats()) {
     if (metrics_) metrics_->update_store(*stats);
     // Once a second at most: the writer's own line says when it fails and recovers.

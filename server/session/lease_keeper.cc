@@ -48,6 +48,7 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
   const TimePoint sent = clock_.now();
   try {
     if (!store_.acquire_lease(id, replica_, lease_s_)) {
+      ++stats_.refused;
       SessionStore::LeaseView holder;
       try {
         holder = store_.ask_for_lease(id, replica_);  // The holder hands it over (turn()).
@@ -66,8 +67,11 @@ LeaseKeeper::Claim LeaseKeeper::claim(const std::string& id,
     throw ServiceError(ErrorCode::kUnavailable,
                        "the session store did not answer for the lease: " + std::string(e.what()));
   }
-  Lease& lease = leases_[id];               // Perhaps one being released: taken again.
-  if (!lease.deadline) lease.taken = sent;  // New here.
+  Lease& lease = leases_[id];  // Perhaps one being released: taken again.
+  if (!lease.deadline) {       // New here.
+    lease.taken = sent;
+    ++stats_.taken;
+  }
   lease.streams = 1;
   lease.renewed = sent;
   if (lease.deadline) {
@@ -156,6 +160,7 @@ void LeaseKeeper::turn(TimePoint now) {
       }
     }
     for (const auto& [id, why] : lost) {
+      ++(why == Loss::kHandedOver ? stats_.handed_over : stats_.lost);
       leases_[id].deadline->lapse();  // No more driving here, before the store lets it go.
       leases_.erase(id);
       if (why != Loss::kHandedOver) continue;
@@ -181,6 +186,13 @@ void LeaseKeeper::start() {
       lock.lock();
     }
   });
+}
+
+LeaseKeeper::Stats LeaseKeeper::stats() const {
+  const std::lock_guard lock(mutex_);
+  Stats out = stats_;
+  out.held = leases_.size();
+  return out;
 }
 
 std::uint64_t LeaseKeeper::turns() const {

@@ -81,6 +81,17 @@ class LeaseKeeper {
   void stop();
   /// Turns taken so far (for tests that wait for one).
   std::uint64_t turns() const;
+
+  /// What the leases did, for the metrics (conav_leases): how many are held now, and the
+  /// totals since start.
+  struct Stats {
+    std::size_t held = 0;
+    std::uint64_t taken = 0;        ///< Taken here (a session's first stream here).
+    std::uint64_t refused = 0;      ///< Claims refused: another replica held the lease.
+    std::uint64_t handed_over = 0;  ///< Given to a replica that asked for them.
+    std::uint64_t lost = 0;         ///< Not renewed in time, or taken after they ran out.
+  };
+  Stats stats() const;
   /// How often the turns come.
   std::chrono::steady_clock::duration period() const { return period_; }
 
@@ -102,6 +113,7 @@ class LeaseKeeper {
   mutable std::mutex mutex_;
   std::map<std::string, Lease> leases_;
   std::uint64_t turns_ = 0;
+  Stats stats_;  ///< Its totals (held is counted when asked).
   std::condition_variable wake_;
   bool stop_ = false;
   std::thread thread_;

@@ -294,8 +294,9 @@ class Session {
   std::optional<guidance::GridObstacles> grid_;  ///< On a grid map only.
   geometry::Pose2 robot_pose_;
   double robot_speed_mps_ = 0.0, robot_yaw_rate_radps_ = 0.0;  ///< As the robot reported.
-  std::optional<TimePoint> last_pilot_;    ///< The last driven command's arrival.
-  WindowedMin<double> pilot_delay_{10.0};  ///< arrival - stamp, this pilot stream's.
+  std::optional<TimePoint> last_pilot_;         ///< The last driven command's arrival.
+  std::optional<TimePoint> pilot_attached_at_;  ///< When the pilot stream now attached came.
+  WindowedMin<double> pilot_delay_{10.0};       ///< arrival - stamp, this pilot stream's.
   std::optional<TimePoint> last_robot_;
   /// The robot stream's count of localization jumps (unset until its first state).
   std::optional<std::uint64_t> relocalizations_;

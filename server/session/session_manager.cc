@@ -289,6 +289,11 @@ std::optional<StoreWriter::Stats> SessionManager::store_stats() const {
   return writer_->stats();
 }
 
+std::optional<LeaseKeeper::Stats> SessionManager::lease_stats() const {
+  if (!leases_) return std::nullopt;
+  return leases_->stats();
+}
+
 bool SessionManager::flush_store() { return writer_ ? writer_->flush() : true; }
 
 std::shared_ptr<Session> SessionManager::find(const std::string& id) const {

@@ -180,6 +180,8 @@ class SessionManager {
                      std::chrono::milliseconds period = std::chrono::milliseconds(100));
   /// The store writer's figures (for metrics); nothing without a store.
   std::optional<StoreWriter::Stats> store_stats() const;
+  /// This replica's leases (a shared store only).
+  std::optional<LeaseKeeper::Stats> lease_stats() const;
   /// Writes what changed to the store now; true without a store.
   bool flush_store();
 

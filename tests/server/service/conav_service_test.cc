@@ -115,6 +115,17 @@ class ServiceTest : public ::testing::Test {
     ctx->AddMetadata("x-conav-token", s.watch_token());
   }
 
+  /// A new pilot stream's commands drive once it has run pilot_timeout_s (200 ms here, the
+  /// backlog of its opening read by then): the clock past it, and the command sent again.
+  template <class Stream>
+  void past_learning(Stream& pilot, v1::PilotCommand c) {
+    clock_.advance(std::chrono::milliseconds(200));
+    c.set_seq(c.seq() + 1);
+    v1::GuidanceReply r;
+    ASSERT_TRUE(pilot.Write(c));
+    ASSERT_TRUE(pilot.Read(&r));
+  }
+
   static v1::PilotCommand command(std::uint64_t seq, double vx, double vy) {
     v1::PilotCommand c;
     c.set_seq(seq);
@@ -449,6 +460,7 @@ TEST_F(ServiceTest, TheRobotGetsThePilotsCommandUntilThePilotGoesSilent) {
   v1::GuidanceReply reply;
   ASSERT_TRUE(pilot->Write(command(1, 0.4, 0.0)));
   ASSERT_TRUE(pilot->Read(&reply));
+  past_learning(*pilot, command(1, 0.4, 0.0));
   v1::RobotState state;
   state.set_seq(7);
   state.mutable_pose()->set_x_m(1.0);
@@ -688,6 +700,7 @@ TEST_F(ServiceTest, ShutdownStopsRobotsFirstThenEndsStreamsUnavailable) {
   v1::GuidanceReply reply;
   ASSERT_TRUE(pilot->Write(command(1, 0.5, 0.0)));
   ASSERT_TRUE(pilot->Read(&reply));
+  past_learning(*pilot, command(1, 0.5, 0.0));
   v1::RobotState state;
   state.mutable_pose()->set_x_m(1.0);
   state.mutable_pose()->set_y_m(5.0);
@@ -881,6 +894,7 @@ TEST_F(ServiceTest, ClosingASessionEndsItsIdleStreamsAtOnceTheRobotStoppedFirst)
   ASSERT_TRUE(pilot->Write(command(1, 0.4, 0.0)));
   v1::GuidanceReply reply;
   ASSERT_TRUE(pilot->Read(&reply));
+  past_learning(*pilot, command(1, 0.4, 0.0));
   v1::RobotState state;
   state.mutable_pose()->set_x_m(1.0);
   state.mutable_pose()->set_y_m(5.0);
@@ -1082,6 +1096,7 @@ TEST_F(ServiceTest, WithTheShieldTheRobotIsToldTheFilteredCommandAndThatItWasFil
   v1::GuidanceReply reply;
   ASSERT_TRUE(pilot->Write(unicycle_command(1, 1.0, 0.0, 0.0)));  // Full speed ahead.
   ASSERT_TRUE(pilot->Read(&reply));
+  past_learning(*pilot, unicycle_command(1, 1.0, 0.0, 0.0));
   EXPECT_EQ(reply.cbf_model(), v1::CBF_MODEL_LOOKAHEAD);
   EXPECT_NE(reply.force_n().x(), 0.0) << "the pilot still gets the force";
   // Facing the first obstacle of the map, 5 cm outside its CBF ring: slowed; facing away: not.
@@ -1132,22 +1147,22 @@ TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {
   // arrives 10 ms after it was sent.
   double pilot_clock = 1000.0;
   v1::GuidanceReply r;
-  for (std::uint64_t i = 1; i <= 20; ++i) {
+  for (std::uint64_t i = 1; i <= 40; ++i) {  // Past the stream's learning too.
     pilot_clock += 0.01;
     clock_.advance(10ms);
     ASSERT_TRUE(pilot->Write(unicycle_command(i, 0.3, 0.0, pilot_clock)));
     ASSERT_TRUE(pilot->Read(&r));
     EXPECT_FALSE(r.late());
   }
-  EXPECT_EQ(drive_now().pilot_seq(), 20u);
-  // A 2 s cut: the commands sent meanwhile (21..220) arrive all at once after it.
+  EXPECT_EQ(drive_now().pilot_seq(), 40u);
+  // A 2 s cut: the commands sent meanwhile (41..240) arrive all at once after it.
   const double cut_begins = pilot_clock;
   clock_.advance(2s);
-  for (std::uint64_t i = 21; i <= 220; ++i) {
-    ASSERT_TRUE(pilot->Write(unicycle_command(i, 0.5, 0.0, cut_begins + 0.01 * (i - 20))));
+  for (std::uint64_t i = 41; i <= 240; ++i) {
+    ASSERT_TRUE(pilot->Write(unicycle_command(i, 0.5, 0.0, cut_begins + 0.01 * (i - 40))));
     ASSERT_TRUE(pilot->Read(&r));
     EXPECT_EQ(r.seq(), i);
-    const double lag = 2.0 - 0.01 * static_cast<double>(i - 20);
+    const double lag = 2.0 - 0.01 * static_cast<double>(i - 40);
     EXPECT_NEAR(r.lag_s(), lag, 1e-6);
     const v1::DriveCommand d = drive_now();
     if (std::abs(lag - 0.2) < 1e-6) continue;  // On the limit: either is right.
@@ -1171,12 +1186,17 @@ TEST_F(ServiceTest, ACommandHeldUpInTheLinkIsAnsweredButNeverDriven) {
   ASSERT_TRUE(again->Write(unicycle_command(1, 0.2, 0.0, 5.0)));
   ASSERT_TRUE(again->Read(&r));
   EXPECT_FALSE(r.late());
-  EXPECT_EQ(drive_now().pilot_seq(), 1u);
-  // Unstamped commands (stamp 0) are never judged late; a non-finite stamp is refused.
-  ASSERT_TRUE(again->Write(unicycle_command(2, 0.2, 0.0, 0.0)));
+  EXPECT_TRUE(drive_now().pilot_stale()) << "not before the new stream has run 200 ms";
+  clock_.advance(200ms);
+  ASSERT_TRUE(again->Write(unicycle_command(2, 0.2, 0.0, 5.2)));
   ASSERT_TRUE(again->Read(&r));
   EXPECT_FALSE(r.late());
-  ASSERT_TRUE(again->Write(unicycle_command(3, 0.2, 0.0, NAN)));
+  EXPECT_EQ(drive_now().pilot_seq(), 2u);
+  // Unstamped commands (stamp 0) are never judged late; a non-finite stamp is refused.
+  ASSERT_TRUE(again->Write(unicycle_command(3, 0.2, 0.0, 0.0)));
+  ASSERT_TRUE(again->Read(&r));
+  EXPECT_FALSE(r.late());
+  ASSERT_TRUE(again->Write(unicycle_command(4, 0.2, 0.0, NAN)));
   ASSERT_TRUE(again->Read(&r));
   EXPECT_TRUE(r.rejected());
   EXPECT_TRUE(r.no_force());

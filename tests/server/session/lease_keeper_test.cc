@@ -67,6 +67,14 @@ TEST(LeaseKeeperTest, ALeaseAnotherReplicaAskedForIsHandedOverOnceHeldALease) {
   EXPECT_FALSE(d->holds_at(f.clock.now())) << "no more driving here";
   EXPECT_EQ(f.store.lease_holder("s1"), "") << "given up in the store, not left to run out";
   EXPECT_EQ(f.b.claim("s1"), LeaseKeeper::Claim::kTaken) << "at once";
+  const LeaseKeeper::Stats a = f.a.stats(), b = f.b.stats();  // What conav_leases shows.
+  EXPECT_EQ(a.held, 0u);
+  EXPECT_EQ(a.taken, 1u);
+  EXPECT_EQ(a.handed_over, 1u);
+  EXPECT_EQ(a.lost, 0u);
+  EXPECT_EQ(b.held, 1u);
+  EXPECT_EQ(b.refused, 1u);
+  EXPECT_EQ(b.taken, 1u);
   // b holds it now: a's old want is gone with a's lease, so b keeps it.
   for (int i = 0; i < 10; ++i) {
     f.clock.advance(100ms);
@@ -107,6 +115,8 @@ TEST(LeaseKeeperTest, ARenewalThatHangsThenFailsIsJudgedByTheTimeItEnded) {
   f.step(100ms);  // The turn begins at 200 ms (its next, 300 ms, in time) and ends at 3.2 s.
   ASSERT_EQ(f.lost, std::vector<std::string>{"s1"});
   EXPECT_FALSE(f.a.holds("s1"));
+  EXPECT_EQ(f.a.stats().lost, 1u);
+  EXPECT_EQ(f.a.stats().handed_over, 0u);
 }
 
 // Breaking it looks like: the drive stream goes on driving on a lease the keeper no longer

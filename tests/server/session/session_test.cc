@@ -70,6 +70,53 @@ TEST(SessionTest, GuidanceAllocatesNothingWithAThousandDynamicObstacles) {
   EXPECT_EQ(testing::stop_counting_allocations(), 0);
 }
 
+// Breaking it looks like: the robot driven by a command 1.4 s old, the first of a backlog a
+// pilot stream delivered at once after its opening waited on a cut store link (the chaos run):
+// each command of the backlog was the best delay so far, so none looked late.
+TEST(SessionTest, ABacklogANewPilotStreamDeliversAtOnceDrivesNothing) {
+  using namespace std::chrono_literals;
+  Ready fresh;  // Made again below with a pilot_timeout_s of 0.2 s.
+  fresh.settings.pilot_timeout_s = 0.2;
+  fresh.session = std::make_unique<Session>("s2-abcd", "token", "watch", "open", "default",
+                                            fresh.scenario, fresh.settings, fresh.clock);
+  auto outcome = std::make_shared<TreeOutcome>();
+  outcome->tree = planning::plan_tree(fresh.scenario, fresh.settings.planner).tree;
+  outcome->solved = true;
+  fresh.session->on_tree(outcome, false);
+  Session& s = *fresh.session;
+  const auto stamp = [&](std::chrono::milliseconds ago) {  // The station's clock: 1000 s off.
+    return 1000.0 +
+           std::chrono::duration<double>((fresh.clock.now() - ago).time_since_epoch()).count();
+  };
+  s.drive({{1.0, 1.0, 0.0}, 0, 0});
+  ASSERT_TRUE(s.attach_pilot());
+  // 1.4 s of commands, 10 ms apart, all read now.
+  PilotInput in;
+  in.speed_mps = 0.3;
+  for (int k = 140; k >= 0; k -= 2) {
+    in.seq = 140 - k;
+    in.stamp_s = stamp(std::chrono::milliseconds(10 * k));
+    s.guide(in);
+    const DriveResult d = s.drive({{1.0, 1.0, 0.0}, 0, 0});
+    EXPECT_EQ(d.speed_mps, 0.0) << "command " << in.seq << ", " << 10 * k << " ms old";
+  }
+  // The stream runs on, commands as they come: driven once it has run pilot_timeout_s.
+  DriveResult d;
+  for (int i = 0; i < 30; ++i) {
+    fresh.clock.advance(10ms);
+    ++in.seq;
+    in.stamp_s = stamp(0ms);
+    s.guide(in);
+    d = s.drive({{1.0, 1.0, 0.0}, 0, 0});
+    if (i < 19) {
+      EXPECT_EQ(d.speed_mps, 0.0) << i;
+    }
+  }
+  EXPECT_GT(d.speed_mps, 0.0) << "a live pilot drives";
+  EXPECT_FALSE(d.pilot_stale);
+  EXPECT_EQ(d.pilot_seq, in.seq);
+}
+
 TEST(SessionTest, EventsReachEachObserverOnce) {
   Ready r;
   std::uint64_t cursor = 0, other = 0;
