@@ -29,7 +29,6 @@ class CancelOnStop {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
             if (silence.count() > 0 &&
                 Clock::now() - Clock::time_point(Clock::duration(last_.load())) > silence) {
-              silenced_ = true;
               ctx.TryCancel();
               return;
             }
@@ -45,12 +44,10 @@ class CancelOnStop {
 
   /// A reply came: the silence is counted from now.
   void touch() { last_ = Clock::now().time_since_epoch().count(); }
-  /// Whether it cancelled the stream for silence.
-  bool silenced() const { return silenced_; }
 
  private:
   std::atomic<Clock::rep> last_;
-  std::atomic<bool> done_{false}, silenced_{false};
+  std::atomic<bool> done_{false};
   std::thread thread_;
 };
 

@@ -303,18 +303,21 @@ DriveResult Session::drive(const RobotInput& in) {
   }
   const double silence =
       last_pilot_ ? std::chrono::duration<double>(now - *last_pilot_).count() : 1e300;
+  if (silence > settings_.pilot_timeout_s) {
+    // Once per silence, and only after a pilot had driven (not while none has come yet).
+    if (!pilot_stale_ && last_pilot_) event(SessionEvent::Kind::kPilotStale);
+    pilot_stale_ = true;
+    return d;  // Zero twist, stale.
+  }
   // A new pilot stream learns its delay's baseline (the best arrival - stamp) from its own
   // commands: a backlog handed over at once (a stream whose opening waited on the store, the
   // commands queued meanwhile) would each look fresh against the best so far. So its commands
   // drive only once the stream has run pilot_timeout_s, the backlog read and the baseline true.
   // Unstamped commands (a lockstep simulation's) have no delay to judge: none is held back.
-  const bool learning =
-      pilot_attached_at_ && last_command_.stamp_s > 0.0 &&
-      std::chrono::duration<double>(now - *pilot_attached_at_).count() < settings_.pilot_timeout_s;
-  if (silence > settings_.pilot_timeout_s || learning) {
-    // Once per silence, and only after a pilot had driven (not while none has come yet).
-    if (!pilot_stale_ && last_pilot_) event(SessionEvent::Kind::kPilotStale);
-    pilot_stale_ = true;
+  // Not a silence: no event.
+  if (pilot_attached_at_ && last_command_.stamp_s > 0.0 &&
+      std::chrono::duration<double>(now - *pilot_attached_at_).count() <
+          settings_.pilot_timeout_s) {
     return d;  // Zero twist, stale.
   }
   pilot_stale_ = false;

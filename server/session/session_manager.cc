@@ -271,7 +271,7 @@ SessionManager::Restored SessionManager::use_store(SessionStore& store,
           if (!report) return;
           report(why == LeaseKeeper::Loss::kHandedOver
                      ? "session " + id + " handed over: another replica was asked for it"
-                     : "session " + id + " given up: its lease could not be renewed in time",
+                     : "session " + id + " given up: its lease was not renewed in time",
                  false);
         });
     leases_->start();

@@ -88,6 +88,7 @@ TEST(SessionTest, ABacklogANewPilotStreamDeliversAtOnceDrivesNothing) {
     return 1000.0 +
            std::chrono::duration<double>((fresh.clock.now() - ago).time_since_epoch()).count();
   };
+  std::uint64_t events = 0;
   s.drive({{1.0, 1.0, 0.0}, 0, 0});
   ASSERT_TRUE(s.attach_pilot());
   // 1.4 s of commands, 10 ms apart, all read now.
@@ -115,6 +116,18 @@ TEST(SessionTest, ABacklogANewPilotStreamDeliversAtOnceDrivesNothing) {
   EXPECT_GT(d.speed_mps, 0.0) << "a live pilot drives";
   EXPECT_FALSE(d.pilot_stale);
   EXPECT_EQ(d.pilot_seq, in.seq);
+  // The station reconnects at once: its new stream learns again, and that is no silence.
+  s.snapshot(&events);  // From here on.
+  s.detach_pilot();
+  ASSERT_TRUE(s.attach_pilot());
+  fresh.clock.advance(10ms);
+  ++in.seq;
+  in.stamp_s = stamp(0ms);
+  s.guide(in);
+  EXPECT_EQ(s.drive({{1.0, 1.0, 0.0}, 0, 0}).speed_mps, 0.0) << "learning again";
+  for (const SessionEvent& e : s.snapshot(&events).events) {
+    EXPECT_NE(e.kind, SessionEvent::Kind::kPilotStale) << "learning is not a silent pilot";
+  }
 }
 
 TEST(SessionTest, EventsReachEachObserverOnce) {
