@@ -16,13 +16,10 @@ rounds=${ROUNDS:-3}
 per=${PER_REPLICA:-16}
 site_sessions=${SITE_SESSIONS:-$((per * 3))}
 seconds=${SECONDS_PER_ROUND:-5}
-pg=$(ls -d /usr/lib/postgresql/*/bin 2>/dev/null | sort -V | tail -n 1)
-[ -x "$pg/pg_ctl" ] || { echo "site_load: no PostgreSQL server (deploy/install-deps.sh)" >&2; exit 2; }
-[ -x /usr/sbin/nginx ] || { echo "site_load: no nginx (deploy/install-deps.sh)" >&2; exit 2; }
+source tests/chaos/site.sh
+site_tools site_load
 out=$(mktemp -d /tmp/conav-site-load-XXXXXX)
 pids=()
-as_pg() { if [ "$(id -u)" = 0 ]; then runuser -u postgres -- "$@"; else "$@"; fi; }
-free_port() { python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
 cleanup() {
   set +e
   for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null; done
@@ -33,13 +30,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
-[ "$(id -u)" = 0 ] && chown postgres: "$out"
-chmod 0777 "$out"
-as_pg "$pg/initdb" -D "$out/pg" -A trust -U conav --no-sync > /dev/null
+site_folder "$out"
 pg_port=$(free_port)
-as_pg "$pg/pg_ctl" -D "$out/pg" -l "$out/pg.log" -w -t 30 \
-  -o "-p $pg_port -k $out -c listen_addresses=127.0.0.1" start > /dev/null
-"$pg/createdb" -h 127.0.0.1 -p "$pg_port" -U conav conav
+site_pg_init "$out" "$pg_port"
 
 # Three replicas on the database (limits raised for the load), and one alone (memory store).
 limits='  max_sessions: 512\n  max_sessions_per_key: 512\n'
@@ -61,20 +54,7 @@ alone=$(sed -nE 's/^conav-server: listening on (.+)$/\1/p' "$out/alone.log")
 
 # nginx with the deployed site file, its replicas and listen line made loopback ones.
 proxy_port=$(free_port)
-python3 - "$out" "$proxy_port" "${ports[@]}" << 'EOF'
-import re, sys
-out, listen, *ports = sys.argv[1:]
-site = open("deploy/nginx/conav.conf").read()
-options = re.search(r"\n    server [^ ]+ ([^;]+);", site).group(1)
-servers = "".join(f"    server 127.0.0.1:{p} {options};\n" for p in ports)
-site = re.sub(r"# replicas begin\n(.|\n)*# replicas end\n", "# replicas begin\n" + servers + "    # replicas end\n", site)
-site = site.replace("listen 50050 http2;", f"listen 127.0.0.1:{listen} http2;")
-open(f"{out}/conav.conf", "w").write(site)
-temp = "".join(f"  {k}_temp_path {out}/{k};\n" for k in ["client_body", "proxy", "fastcgi", "uwsgi", "scgi"])
-open(f"{out}/nginx.conf", "w").write(
-    f"pid {out}/nginx.pid;\nerror_log {out}/nginx-error.log;\nevents {{ worker_connections 4096; }}\n"
-    f"http {{\n  access_log off;\n{temp}  include {out}/conav.conf;\n}}\n")
-EOF
+site_nginx "$out" "$proxy_port" "${ports[@]}"
 /usr/sbin/nginx -p "$out" -c "$out/nginx.conf"
 proxy=127.0.0.1:$proxy_port
 for _ in $(seq 200); do "$bin/conav-ctl" --server "$proxy" health > /dev/null 2>&1 && break; sleep 0.05; done

@@ -34,9 +34,8 @@ bin=$build/bin
 for b in conav-server conav-ctl conav-robot conav-station conav-relay; do
   [ -x "$bin/$b" ] || { echo "chaos_run: no $bin/$b (build first)" >&2; exit 2; }
 done
-pg=$(ls -d /usr/lib/postgresql/*/bin 2>/dev/null | sort -V | tail -n 1)
-[ -x "$pg/pg_ctl" ] || { echo "chaos_run: no PostgreSQL server (deploy/install-deps.sh)" >&2; exit 2; }
-[ -x /usr/sbin/nginx ] || { echo "chaos_run: no nginx (deploy/install-deps.sh)" >&2; exit 2; }
+source tests/chaos/site.sh
+site_tools chaos_run
 [ -n "$out" ] || out=$(mktemp -d /tmp/conav-chaos-XXXXXX)
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
@@ -50,8 +49,6 @@ offset=$(python3 -c 'import time; print(f"{time.time() - time.monotonic():.6f}")
 now() { awk -v t="$EPOCHREALTIME" -v o="$offset" 'BEGIN { printf "%.6f\n", t - o }'; }
 stamp() { echo "$EPOCHREALTIME"; }  # Taken at once; made steady by steady_of.
 steady_of() { awk -v t="$1" -v o="$offset" 'BEGIN { printf "%.6f\n", t - o }'; }
-as_pg() { if [ "$(id -u)" = 0 ]; then runuser -u postgres -- "$@"; else "$@"; fi; }
-free_port() { python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
 # Waits (at most 10 s) for "listening on ADDRESS" in a log; prints the address.
 address_in() {
   for _ in $(seq 200); do
@@ -81,16 +78,9 @@ cleanup() {
 trap cleanup EXIT
 
 # PostgreSQL, as user postgres when run as root.
-[ "$(id -u)" = 0 ] && chown postgres: "$out"
-chmod 0777 "$out"  # PostgreSQL's socket and nginx's workers (unprivileged) are in it too.
-as_pg "$pg/initdb" -D "$pg_dir" -A trust -U conav --no-sync > /dev/null
+site_folder "$out"
 pg_port=$(free_port)
-start_pg() {
-  as_pg "$pg/pg_ctl" -D "$pg_dir" -l "$out/pg.log" -w -t 30 \
-    -o "-p $pg_port -k $out -c listen_addresses=127.0.0.1" start > /dev/null
-}
-start_pg
-"$pg/createdb" -h 127.0.0.1 -p "$pg_port" -U conav conav
+site_pg_init "$out" "$pg_port"
 
 # A relay and a replica each; every replica keeps its port across restarts (nginx lists it).
 start_replica() {  # name
@@ -114,20 +104,7 @@ for r in r1 r2 r3; do address_in "$out/$r.log" > /dev/null; done
 # nginx with the deployed site file, its replicas and listen line made loopback ones.
 proxy_port=$(free_port)
 proxy=127.0.0.1:$proxy_port
-python3 - "$out" "$proxy_port" "${port[r1]}" "${port[r2]}" "${port[r3]}" << 'EOF'
-import re, sys
-out, listen, *ports = sys.argv[1:]
-site = open("deploy/nginx/conav.conf").read()
-options = re.search(r"\n    server [^ ]+ ([^;]+);", site).group(1)  # The deployed health checks.
-servers = "".join(f"    server 127.0.0.1:{p} {options};\n" for p in ports)
-site = re.sub(r"# replicas begin\n(.|\n)*# replicas end\n", "# replicas begin\n" + servers + "    # replicas end\n", site)
-site = site.replace("listen 50050 http2;", f"listen 127.0.0.1:{listen} http2;")
-open(f"{out}/conav.conf", "w").write(site)
-temp = "".join(f"  {k}_temp_path {out}/{k};\n" for k in ["client_body", "proxy", "fastcgi", "uwsgi", "scgi"])
-open(f"{out}/nginx.conf", "w").write(
-    f"pid {out}/nginx.pid;\nerror_log {out}/nginx-error.log info;\nevents {{ worker_connections 1024; }}\n"
-    f"http {{\n  access_log {out}/nginx-access.log;\n{temp}  include {out}/conav.conf;\n}}\n")
-EOF
+site_nginx "$out" "$proxy_port" "${port[r1]}" "${port[r2]}" "${port[r3]}"
 nginx_cmd=(/usr/sbin/nginx -p "$out" -c "$out/nginx.conf")
 "${nginx_cmd[@]}" -t > /dev/null 2>&1 || { "${nginx_cmd[@]}" -t; exit 2; }
 "${nginx_cmd[@]}"  # Daemonizes: a master (nginx.pid) and its worker; cleanup() ends both.
@@ -225,7 +202,7 @@ while before "$last_fault"; do
       target=pg
       pm=$(head -n 1 "$pg_dir/postmaster.pid")
       pkill -KILL -P "$pm" || true; kill -KILL "$pm" || true
-      sleep 2; start_pg; end=$(stamp) ;;
+      sleep 2; site_pg_start "$out" "$pg_port"; end=$(stamp) ;;
     cut_link)
       kill -STOP "${relay_pid[$target]}" || true; sleep 3
       end=$(stamp); kill -CONT "${relay_pid[$target]}" || true ;;
